@@ -1,0 +1,22 @@
+# Every dependency is a Debian 12 package; nothing is vendored or downloaded.
+find_package(PkgConfig REQUIRED)
+find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(cereal REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
+find_package(CLI11 CONFIG REQUIRED)
+find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
+
+if(HOWL_BUILD_CLIENT)
+  find_package(glfw3 REQUIRED)
+  find_package(OpenGL REQUIRED)
+  pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
+  pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
+  pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+endif()
+
+find_package(Python3 REQUIRED COMPONENTS Interpreter)

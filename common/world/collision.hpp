@@ -1,0 +1,73 @@
+// Static collision world built from level triangles: a bounding volume hierarchy answering
+// raycasts and capsule sweeps/overlaps. World space, metres.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace howl {
+
+struct RayHit {
+  float distance = 0.0f;    // metres along the (unit) ray direction
+  glm::vec3 point{0.0f};    // world space
+  glm::vec3 normal{0.0f};   // unit geometric normal of the hit triangle, facing the ray origin
+  uint32_t triangle = 0;    // index of the triangle (first index / 3)
+};
+
+// A capsule is the set of points within `radius` of the segment [a, b].
+struct Capsule {
+  glm::vec3 a{0.0f};
+  glm::vec3 b{0.0f};
+  float radius = 0.0f;
+};
+
+struct SweepHit {
+  float fraction = 1.0f;   // of the motion travelled before contact, in [0, 1]
+  glm::vec3 point{0.0f};   // contact point, world space
+  glm::vec3 normal{0.0f};  // unit, pointing from the geometry toward the capsule
+  uint32_t triangle = 0;
+};
+
+// One penetration found by an overlap query.
+struct Contact {
+  glm::vec3 normal{0.0f};  // unit push-out direction, from the geometry toward the capsule
+  float depth = 0.0f;      // metres the capsule must move along normal to stop touching
+  uint32_t triangle = 0;
+};
+
+class CollisionWorld {
+ public:
+  // Builds the BVH. `indices` is a triangle list into `positions`.
+  void Build(const std::vector<glm::vec3>& positions, const std::vector<uint32_t>& indices);
+
+  // First hit along origin + t * dir for t in [0, max_distance]; `dir` must be unit length.
+  bool Raycast(const glm::vec3& origin, const glm::vec3& dir, float max_distance,
+               RayHit* hit) const;
+
+  // Moves `capsule` by `delta` and reports the first contact, if any. A capsule that already
+  // overlaps geometry at the start reports fraction 0.
+  bool SweepCapsule(const Capsule& capsule, const glm::vec3& delta, SweepHit* hit) const;
+
+  // Appends up to `max_contacts` penetrations of `capsule` into `out` (cleared first);
+  // returns the number written.
+  int OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const;
+
+  uint32_t TriangleCount() const { return static_cast<uint32_t>(tris_.size()); }
+
+ private:
+  struct Tri {
+    glm::vec3 v0, v1, v2;
+    glm::vec3 normal;
+  };
+  struct Node {
+    glm::vec3 min, max;
+    uint32_t first;  // first triangle (leaf) or left child index (inner)
+    uint32_t count;  // triangles in a leaf; 0 for an inner node (right child = left + 1)
+  };
+  std::vector<Tri> tris_;
+  std::vector<Node> nodes_;
+};
+
+}  // namespace howl

@@ -1,0 +1,26 @@
+include(GoogleTest)
+
+# Unit tests, one binary per area; CTest labels: unit + area.
+foreach(area core anim)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
+  if(sources)
+    add_executable(howl-unit-${area} ${sources})
+    target_link_libraries(howl-unit-${area} PRIVATE howl_anim howl_common GTest::gtest_main)
+    target_compile_definitions(howl-unit-${area} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    gtest_discover_tests(howl-unit-${area} PROPERTIES LABELS "unit;${area}"
+      DISCOVERY_TIMEOUT 60)
+  endif()
+endforeach()
+
+# howl-bench: Google Benchmark suite over the real code paths.
+file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
+if(bench_sources)
+  add_executable(howl-bench ${bench_sources})
+  target_link_libraries(howl-bench PRIVATE howl_anim howl_common benchmark::benchmark_main)
+  target_compile_definitions(howl-bench PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  # A bounded smoke run so the suite keeps building and running; figures come from a full run.
+  add_test(NAME bench.smoke COMMAND howl-bench --benchmark_min_time=0.01)
+  set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
+endif()
+
+add_subdirectory(integration)
