@@ -42,7 +42,13 @@ struct MoveState {
 void SimulateMove(const CollisionWorld& world, const MoveParams& params, const MoveInput& input,
                   MoveState* state);
 
-// The forward direction for a yaw (unit, horizontal).
+// The forward direction for a yaw (unit, horizontal): (sin yaw, 0, cos yaw).
 glm::vec3 YawForward(float yaw);
+// The right-hand direction for a yaw: forward x up = (-cos yaw, 0, sin yaw). MoveInput::right
+// strafes along it.
+inline glm::vec3 YawRight(float yaw) {
+  const glm::vec3 f = YawForward(yaw);
+  return glm::vec3(-f.z, 0.0f, f.x);
+}
 
 }  // namespace howl
