@@ -1,0 +1,294 @@
+// The wire protocol shared by howl-server, howl and howl-bot: ids, limits, message types and one
+// `serialize` per message (Cereal binary archives) that serves both encode and decode.
+//
+// Packet data comes from the network and may be malicious: every variable-length field is read
+// through a Bounded* helper that checks the length against a fixed limit before allocating, and
+// Decode() rejects truncated input, trailing bytes and unknown types by returning false.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <type_traits>
+#include <variant>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace howl {
+
+// Rides in ENet's connect data as (kProtocolMagic << 16) | kProtocolVersion, and again in Hello.
+constexpr uint16_t kProtocolMagic = 0x484C;  // "HL"
+constexpr uint16_t kProtocolVersion = 1;
+constexpr uint32_t ConnectData() { return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion; }
+
+constexpr uint16_t kDefaultPort = 7777;
+constexpr int kChannelUnreliable = 0;  // inputs up, snapshots down (unreliable, sequenced)
+constexpr int kChannelReliable = 1;    // hello/welcome, events, round changes
+constexpr int kChannelCount = 2;
+
+constexpr size_t kMaxPacketBytes = 16 * 1024;  // also ENet's maximumPacketSize
+constexpr size_t kMaxPlayers = 64;
+constexpr size_t kMaxNameBytes = 16;
+constexpr size_t kMaxServerNameBytes = 32;
+constexpr size_t kMaxLevelNameBytes = 64;
+constexpr size_t kMaxTargets = 32;
+constexpr size_t kMaxInputsPerPacket = 8;  // redundancy: the newest inputs, newest last
+
+// Sent as ENet's disconnect data; the client shows ReasonText().
+enum class DisconnectReason : uint32_t {
+  kNone = 0,
+  kServerFull = 1,
+  kVersionMismatch = 2,
+  kServerShutdown = 3,
+  kMalformedPacket = 4,
+  kHelloTimeout = 5,
+  kBadName = 6,
+  kAbuse = 7,
+  kIdleTimeout = 8,
+  kClientQuit = 9,
+  kTooManyConnections = 10,
+};
+const char* ReasonText(DisconnectReason reason);
+const char* ReasonText(uint32_t reason);
+
+enum class MsgType : uint8_t {
+  kHello = 1,      // client -> server, reliable, first message
+  kWelcome = 2,    // server -> client, reliable
+  kInput = 3,      // client -> server, unreliable
+  kSnapshot = 4,   // server -> client, unreliable
+  kPlayerJoined = 5,
+  kPlayerLeft = 6,
+  kShot = 7,
+  kScore = 8,
+  kRound = 9,
+};
+
+// ---------------------------------------------------------------------------------------------
+// Bounded field helpers: one code path for both directions.
+
+template <class Archive>
+void BoundedString(Archive& ar, std::string& s, size_t max_bytes);
+template <class Archive, class T>
+void BoundedVector(Archive& ar, std::vector<T>& v, size_t max_count);
+
+// Thrown by the bounded helpers on a length over its limit; Decode() turns it into false.
+struct DecodeError {
+  const char* what;
+};
+
+// ---------------------------------------------------------------------------------------------
+// Messages
+
+struct Hello {
+  static constexpr MsgType kType = MsgType::kHello;
+  uint16_t magic = kProtocolMagic;
+  uint16_t version = kProtocolVersion;
+  std::string name;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(magic, version);
+    BoundedString(ar, name, kMaxNameBytes);
+  }
+};
+
+struct RosterEntry {
+  uint8_t id = 0;
+  std::string name;
+  uint16_t score = 0;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(id);
+    BoundedString(ar, name, kMaxNameBytes);
+    ar(score);
+  }
+};
+
+struct Welcome {
+  static constexpr MsgType kType = MsgType::kWelcome;
+  uint8_t player_id = 0;
+  uint16_t tick_rate = 60;      // simulation ticks per second
+  uint16_t snapshot_rate = 30;  // snapshots per second
+  uint32_t server_tick = 0;
+  std::string server_name;
+  std::string level;  // file name of the level, e.g. "arena.gltf"
+  std::vector<RosterEntry> roster;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(player_id, tick_rate, snapshot_rate, server_tick);
+    BoundedString(ar, server_name, kMaxServerNameBytes);
+    BoundedString(ar, level, kMaxLevelNameBytes);
+    BoundedVector(ar, roster, kMaxPlayers);
+  }
+};
+
+// One tick of a player's intent. Axes and angles are quantized here, on the client, before it
+// predicts, so the server and the client simulate bit-identical inputs.
+struct InputCmd {
+  uint32_t sequence = 0;
+  int8_t forward = 0;  // [-127, 127] -> [-1, 1]
+  int8_t right = 0;    // [-127, 127] -> [-1, 1]
+  uint16_t yaw = 0;    // [0, 65536) -> [0, 2 pi)
+  glm::vec3 aim_point{0.0f};  // world metres; where the mouse ray hit
+  uint8_t buttons = 0;        // kButtonFire, ...
+  // The server tick the client was showing remote players and targets at when it fired
+  // (interpolated time); used to rewind the world for lag compensation.
+  uint32_t view_tick = 0;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(sequence, forward, right, yaw, aim_point.x, aim_point.y, aim_point.z, buttons, view_tick);
+  }
+};
+constexpr uint8_t kButtonFire = 1;
+
+struct InputPacket {
+  static constexpr MsgType kType = MsgType::kInput;
+  std::vector<InputCmd> inputs;  // oldest first, consecutive sequences
+  template <class Ar>
+  void serialize(Ar& ar) {
+    BoundedVector(ar, inputs, kMaxInputsPerPacket);
+  }
+};
+
+// A player as seen in a snapshot. Positions are world metres quantized to 1/256 m (covering
+// +-128 m), velocities to 1/256 m/s, yaw to 16 bits.
+struct PlayerSnap {
+  uint8_t id = 0;
+  int16_t pos[3] = {0, 0, 0};
+  int16_t vel[3] = {0, 0, 0};
+  uint16_t yaw = 0;
+  int16_t aim[3] = {0, 0, 0};
+  uint8_t flags = 0;  // kSnapGrounded
+  uint16_t score = 0;
+  uint16_t round_score = 0;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(id, pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], yaw, aim[0], aim[1], aim[2], flags,
+       score, round_score);
+  }
+};
+constexpr uint8_t kSnapGrounded = 1;
+
+struct TargetSnap {
+  int16_t pos[3] = {0, 0, 0};
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(pos[0], pos[1], pos[2]);
+  }
+};
+
+enum class RoundPhase : uint8_t { kPlaying = 0, kIntermission = 1 };
+
+struct Snapshot {
+  static constexpr MsgType kType = MsgType::kSnapshot;
+  uint32_t server_tick = 0;
+  uint32_t last_input = 0;  // last input sequence the server simulated for the recipient
+  uint16_t round = 0;
+  RoundPhase phase = RoundPhase::kPlaying;
+  uint16_t phase_ms_left = 0;   // intermission countdown, milliseconds
+  uint32_t active_targets = 0;  // bit i set: target i is active
+  // The recipient's own movement state at last_input, unquantized, for reconciliation.
+  glm::vec3 own_position{0.0f};
+  glm::vec3 own_velocity{0.0f};
+  glm::vec3 own_ground_normal{0.0f, 1.0f, 0.0f};
+  uint8_t own_grounded = 0;
+  std::vector<PlayerSnap> players;
+  std::vector<TargetSnap> targets;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(server_tick, last_input, round, phase, phase_ms_left, active_targets);
+    ar(own_position.x, own_position.y, own_position.z, own_velocity.x, own_velocity.y,
+       own_velocity.z, own_ground_normal.x, own_ground_normal.y, own_ground_normal.z, own_grounded);
+    BoundedVector(ar, players, kMaxPlayers);
+    BoundedVector(ar, targets, kMaxTargets);
+  }
+};
+
+struct PlayerJoined {
+  static constexpr MsgType kType = MsgType::kPlayerJoined;
+  uint8_t id = 0;
+  std::string name;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(id);
+    BoundedString(ar, name, kMaxNameBytes);
+  }
+};
+
+struct PlayerLeft {
+  static constexpr MsgType kType = MsgType::kPlayerLeft;
+  uint8_t id = 0;
+  uint32_t reason = 0;  // DisconnectReason
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(id, reason);
+  }
+};
+
+enum class HitKind : uint8_t { kNothing = 0, kLevel = 1, kTarget = 2, kPlayer = 3 };
+
+// A resolved shot, so every client draws every laser.
+struct ShotEvent {
+  static constexpr MsgType kType = MsgType::kShot;
+  uint8_t shooter = 0;
+  uint32_t server_tick = 0;
+  uint32_t input_sequence = 0;  // the shooter's input that fired
+  glm::vec3 origin{0.0f};       // muzzle, world metres
+  glm::vec3 end{0.0f};          // hit point or end of range
+  HitKind hit = HitKind::kNothing;
+  uint8_t hit_index = 0;  // target index or player id
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(shooter, server_tick, input_sequence, origin.x, origin.y, origin.z, end.x, end.y, end.z,
+       hit, hit_index);
+  }
+};
+
+struct ScoreEvent {
+  static constexpr MsgType kType = MsgType::kScore;
+  uint8_t player = 0;
+  uint8_t target = 0;
+  uint16_t score = 0;        // the player's match total after this point
+  uint16_t round_score = 0;  // the player's points this round
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(player, target, score, round_score);
+  }
+};
+
+struct RoundEvent {
+  static constexpr MsgType kType = MsgType::kRound;
+  uint16_t round = 0;
+  RoundPhase phase = RoundPhase::kPlaying;  // kIntermission: round ended; kPlaying: new round
+  uint16_t phase_ms = 0;                    // length of the phase that starts, milliseconds
+  std::vector<RosterEntry> scores;          // round scores when a round ends
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(round, phase, phase_ms);
+    BoundedVector(ar, scores, kMaxPlayers);
+  }
+};
+
+using Message = std::variant<Hello, Welcome, InputPacket, Snapshot, PlayerJoined, PlayerLeft,
+                             ShotEvent, ScoreEvent, RoundEvent>;
+
+// Encodes one message: a type byte followed by its Cereal binary archive.
+template <class M>
+std::vector<uint8_t> Encode(const M& message);
+
+// Decodes one whole packet. Returns false (and leaves `error` saying why) on an unknown type,
+// a length over its limit, truncated data, trailing bytes or a packet over kMaxPacketBytes.
+bool Decode(std::span<const uint8_t> bytes, Message* out, const char** error);
+
+// Quantization used by inputs and snapshots.
+int16_t QuantizeCoord(float metres);
+float DequantizeCoord(int16_t q);
+uint16_t QuantizeYaw(float radians);
+float DequantizeYaw(uint16_t q);
+int8_t QuantizeAxis(float axis);
+float DequantizeAxis(int8_t q);
+
+}  // namespace howl
+
+#include "common/net/protocol_impl.hpp"

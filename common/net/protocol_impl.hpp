@@ -1,0 +1,81 @@
+// Template definitions for protocol.hpp.
+#pragma once
+
+#include <cstring>
+#include <istream>
+#include <ostream>
+#include <streambuf>
+
+#include <cereal/archives/binary.hpp>
+#include <cereal/types/common.hpp>
+
+namespace howl {
+
+template <class Archive>
+void BoundedString(Archive& ar, std::string& s, size_t max_bytes) {
+  if constexpr (Archive::is_loading::value) {
+    uint8_t size = 0;
+    ar(size);
+    if (size > max_bytes) throw DecodeError{"string too long"};
+    s.resize(size);
+    if (size > 0) ar(cereal::binary_data(s.data(), size));
+  } else {
+    const size_t size = s.size() < max_bytes ? s.size() : max_bytes;
+    const uint8_t size8 = static_cast<uint8_t>(size);
+    ar(size8);
+    if (size > 0) ar(cereal::binary_data(s.data(), size));
+  }
+}
+
+template <class Archive, class T>
+void BoundedVector(Archive& ar, std::vector<T>& v, size_t max_count) {
+  if constexpr (Archive::is_loading::value) {
+    uint8_t count = 0;
+    ar(count);
+    if (count > max_count) throw DecodeError{"array too long"};
+    v.resize(count);
+    for (T& item : v) ar(item);
+  } else {
+    const size_t count = v.size() < max_count ? v.size() : max_count;
+    ar(static_cast<uint8_t>(count));
+    for (size_t i = 0; i < count; ++i) ar(v[i]);
+  }
+}
+
+namespace detail {
+// Appends to a byte vector without an intermediate std::string.
+class VectorWriteBuf : public std::streambuf {
+ public:
+  explicit VectorWriteBuf(std::vector<uint8_t>* out) : out_(out) {}
+
+ protected:
+  std::streamsize xsputn(const char* s, std::streamsize n) override {
+    out_->insert(out_->end(), reinterpret_cast<const uint8_t*>(s),
+                 reinterpret_cast<const uint8_t*>(s) + n);
+    return n;
+  }
+  int_type overflow(int_type c) override {
+    if (c != traits_type::eof()) out_->push_back(static_cast<uint8_t>(c));
+    return c;
+  }
+
+ private:
+  std::vector<uint8_t>* out_;
+};
+}  // namespace detail
+
+template <class M>
+std::vector<uint8_t> Encode(const M& message) {
+  std::vector<uint8_t> bytes;
+  bytes.reserve(64);
+  bytes.push_back(static_cast<uint8_t>(M::kType));
+  detail::VectorWriteBuf buf(&bytes);
+  std::ostream stream(&buf);
+  {
+    cereal::BinaryOutputArchive ar(stream);
+    ar(const_cast<M&>(message));
+  }
+  return bytes;
+}
+
+}  // namespace howl

@@ -1,0 +1,50 @@
+// howl-server: the dedicated headless server. One match, fixed tick, no window.
+#include <csignal>
+#include <cstdio>
+
+#include <CLI/CLI.hpp>
+
+#include "server/server.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void OnSignal(int) { g_stop.store(true); }
+}  // namespace
+
+int main(int argc, char** argv) {
+  howl::ServerConfig config;
+  config.level_path = std::string(HOWL_ASSET_DIR) + "/levels/arena.gltf";
+  int port = howl::kDefaultPort;
+  int max_players = static_cast<int>(config.max_players);
+
+  CLI::App app{"howl-server: authoritative dedicated server for howl"};
+  app.add_option("--port", port, "UDP port to listen on")->check(CLI::Range(1, 65535));
+  app.add_option("--bind", config.bind_host, "address to bind (default: every address)");
+  app.add_option("--max-players", max_players, "players allowed at once")
+      ->check(CLI::Range(1, static_cast<int>(howl::kMaxPlayers)));
+  app.add_option("--tick-rate", config.tick_rate, "simulation ticks per second")
+      ->check(CLI::Range(10, 240));
+  app.add_option("--snapshot-rate", config.snapshot_rate, "snapshots per second to each client")
+      ->check(CLI::Range(1, 240));
+  app.add_option("--level", config.level_path, "level glTF file (.gltf or .glb)");
+  app.add_option("--name", config.name, "server name shown to players");
+  app.add_option("--hello-timeout", config.hello_timeout_s,
+                 "seconds a new connection has to send its hello")
+      ->check(CLI::Range(0.1, 60.0));
+  CLI11_PARSE(app, argc, argv);
+  config.port = static_cast<uint16_t>(port);
+  config.max_players = static_cast<size_t>(max_players);
+
+  std::signal(SIGINT, OnSignal);
+  std::signal(SIGTERM, OnSignal);
+  std::signal(SIGPIPE, SIG_IGN);
+
+  howl::Server server;
+  std::string error;
+  if (!server.Start(config, &error)) {
+    std::fprintf(stderr, "howl-server: %s\n", error.c_str());
+    return 1;
+  }
+  server.Run(g_stop);
+  return 0;
+}

@@ -1,0 +1,121 @@
+// The authoritative match server: fixed-tick simulation of every player's movement and shots,
+// targets and rounds, and snapshots to every client. Embeddable: howl-server runs one in its main
+// thread, the graphical client runs one on a thread for offline play.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <deque>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <enet/enet.h>
+
+#include "common/net/protocol.hpp"
+#include "common/sim/movement.hpp"
+#include "common/world/collision.hpp"
+#include "common/world/level.hpp"
+#include "server/match.hpp"
+
+namespace howl {
+
+struct ServerConfig {
+  std::string bind_host;  // "" = every address
+  uint16_t port = kDefaultPort;
+  size_t max_players = 16;
+  int tick_rate = 60;      // simulation ticks per second
+  int snapshot_rate = 30;  // snapshots per second, at most tick_rate
+  std::string level_path;
+  std::string name = "howl";
+  double hello_timeout_s = 2.0;  // a connected peer must send Hello within this
+  double intermission_s = 5.0;   // scores stay on show this long after a round
+  bool log_to_stdout = true;
+};
+
+// Checks the ranges of every field; returns false with a message naming the bad flag.
+bool ValidateServerConfig(const ServerConfig& config, std::string* error);
+
+struct ServerStats {
+  uint64_t ticks = 0;
+  uint64_t snapshots_sent = 0;
+  uint64_t shots = 0;
+  uint64_t malformed_packets = 0;
+  uint64_t refused = 0;
+};
+
+class Server {
+ public:
+  Server();
+  ~Server();
+  Server(const Server&) = delete;
+  Server& operator=(const Server&) = delete;
+
+  // Loads the level and binds the port. Returns false with a message on failure.
+  bool Start(const ServerConfig& config, std::string* error);
+
+  // Runs fixed ticks until `stop` becomes true, then tells every client why and returns
+  // (within about 0.3 s of `stop`).
+  void Run(const std::atomic<bool>& stop);
+
+  // One fixed tick, with network events handled first. Exposed for tests and embedding.
+  void Tick();
+  // Handles network events for up to `timeout_ms`.
+  void Service(uint32_t timeout_ms);
+  // Disconnects everyone with `reason` and waits briefly for the disconnects to go out.
+  void Shutdown(DisconnectReason reason);
+
+  uint16_t Port() const;
+  const ServerStats& Stats() const { return stats_; }
+  const Level& GetLevel() const { return level_; }
+  size_t PlayerCount() const;
+
+ private:
+  struct Client {
+    ENetPeer* peer = nullptr;
+    uint8_t id = 0;
+    bool joined = false;
+    double connected_at_s = 0.0;
+    std::string name;
+    std::string address;
+    MoveState move;
+    float yaw = 0.0f;
+    glm::vec3 aim_point{0.0f};
+    uint32_t last_input = 0;     // last simulated input sequence
+    std::deque<InputCmd> queue;  // received, not yet simulated; ascending sequence
+    int input_credit = 0;        // ticks' worth of inputs it may still simulate
+    uint64_t last_fire_tick = 0;
+    bool has_fired = false;
+  };
+
+  void HandleConnect(ENetPeer* peer, uint32_t data);
+  void HandleDisconnect(ENetPeer* peer);
+  void HandleReceive(ENetPeer* peer, const ENetPacket* packet);
+  void HandleHello(Client& client, const Hello& hello);
+  void HandleInput(Client& client, const InputPacket& input);
+  void Drop(Client& client, DisconnectReason reason, const std::string& why);
+  void SimulateInput(Client& client, const InputCmd& cmd);
+  void Fire(Client& client, const InputCmd& cmd);
+  void ApplyMatchEvents();
+  void SendSnapshots();
+  void Broadcast(const std::vector<uint8_t>& bytes, int channel);
+  void Log(const std::string& text) const;
+  double Now() const;  // simulation time, seconds since start
+  Client* FindClient(ENetPeer* peer);
+
+  ServerConfig config_;
+  Level level_;
+  CollisionWorld world_;
+  MoveParams move_params_;
+  std::unique_ptr<Match> match_;
+  ENetHost* host_ = nullptr;
+  std::vector<Client> clients_;  // slot i holds player id i; peer == nullptr when free
+  std::vector<MatchEvent> events_;
+  uint64_t tick_ = 0;
+  uint64_t fire_cooldown_ticks_ = 15;
+  double snapshot_accumulator_ = 0.0;
+  ServerStats stats_;
+};
+
+}  // namespace howl
