@@ -8,9 +8,13 @@ Match::Match(size_t target_count, double intermission_s)
     : target_count_(target_count < kMaxTargets ? target_count : kMaxTargets),
       intermission_s_(intermission_s) {}
 
-void Match::AddPlayer(uint8_t id) { scores_[id] = PlayerScore{}; }
+void Match::AddPlayer(uint8_t id) {
+  scores_[id] = PlayerScore{};
+}
 
-void Match::RemovePlayer(uint8_t id) { scores_.erase(id); }
+void Match::RemovePlayer(uint8_t id) {
+  scores_.erase(id);
+}
 
 PlayerScore Match::ScoreOf(uint8_t id) const {
   const auto it = scores_.find(id);
@@ -48,7 +52,8 @@ void Match::Update(double now_s, std::vector<MatchEvent>* events) {
   phase_ = RoundPhase::kPlaying;
   active_mask_ = 0;
   ++round_;
-  for (auto& [id, score] : scores_) score.round = 0;
+  for (auto& [id, score] : scores_)
+    score.round = 0;
   events->push_back({MatchEvent::Kind::kRoundStarted, 0, 0, round_});
 }
 

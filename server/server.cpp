@@ -38,8 +38,8 @@ std::string SanitizeName(const std::string& raw, uint8_t id) {
 }
 
 bool FiniteVec(const glm::vec3& v, float limit) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) &&
-         std::fabs(v.x) < limit && std::fabs(v.y) < limit && std::fabs(v.z) < limit;
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::fabs(v.x) < limit &&
+         std::fabs(v.y) < limit && std::fabs(v.z) < limit;
 }
 
 double CpuSeconds() {
@@ -94,21 +94,24 @@ bool Server::Start(const ServerConfig& config, std::string* error) {
   fire_cooldown_ticks_ =
       static_cast<uint64_t>(std::ceil(kFireCooldown * static_cast<float>(config.tick_rate)));
   match_ = std::make_unique<Match>(level_.targets.size(), config.intermission_s);
-  host_ = CreateServerHost(config.bind_host, config.port, config.max_players + kExtraPeerSlots,
-                           error);
+  host_ =
+      CreateServerHost(config.bind_host, config.port, config.max_players + kExtraPeerSlots, error);
   if (host_ == nullptr) return false;
   clients_.assign(host_->peerCount, Client{});
   Log("start name=\"" + config.name + "\" port=" + std::to_string(Port()) +
       " level=" + config.level_path + " max_players=" + std::to_string(config.max_players) +
-      " tick_rate=" + std::to_string(config.tick_rate) +
-      " snapshot_rate=" + std::to_string(config.snapshot_rate) +
-      " targets=" + std::to_string(level_.targets.size()));
+      " tick_rate=" + std::to_string(config.tick_rate) + " snapshot_rate=" +
+      std::to_string(config.snapshot_rate) + " targets=" + std::to_string(level_.targets.size()));
   return true;
 }
 
-uint16_t Server::Port() const { return host_ != nullptr ? host_->address.port : 0; }
+uint16_t Server::Port() const {
+  return host_ != nullptr ? host_->address.port : 0;
+}
 
-double Server::Now() const { return static_cast<double>(tick_) / config_.tick_rate; }
+double Server::Now() const {
+  return static_cast<double>(tick_) / config_.tick_rate;
+}
 
 size_t Server::PlayerCount() const {
   return static_cast<size_t>(
@@ -165,13 +168,18 @@ void Server::Service(uint32_t timeout_ms) {
   int result = enet_host_service(host_, &event, timeout_ms);
   while (result > 0) {
     switch (event.type) {
-      case ENET_EVENT_TYPE_CONNECT: HandleConnect(event.peer, event.data); break;
-      case ENET_EVENT_TYPE_DISCONNECT: HandleDisconnect(event.peer); break;
+      case ENET_EVENT_TYPE_CONNECT:
+        HandleConnect(event.peer, event.data);
+        break;
+      case ENET_EVENT_TYPE_DISCONNECT:
+        HandleDisconnect(event.peer);
+        break;
       case ENET_EVENT_TYPE_RECEIVE:
         HandleReceive(event.peer, event.packet);
         enet_packet_destroy(event.packet);
         break;
-      case ENET_EVENT_TYPE_NONE: break;
+      case ENET_EVENT_TYPE_NONE:
+        break;
     }
     result = enet_host_check_events(host_, &event);
   }
@@ -191,8 +199,7 @@ void Server::HandleConnect(ENetPeer* peer, uint32_t data) {
   const size_t index = static_cast<size_t>(peer - host_->peers);
   if (connected >= config_.max_players || index >= clients_.size()) {
     ++stats_.refused;
-    Log("refuse addr=" + address + " reason=\"" + ReasonText(DisconnectReason::kServerFull) +
-        "\"");
+    Log("refuse addr=" + address + " reason=\"" + ReasonText(DisconnectReason::kServerFull) + "\"");
     enet_peer_disconnect(peer, static_cast<uint32_t>(DisconnectReason::kServerFull));
     return;
   }
@@ -327,7 +334,8 @@ void Server::HandleInput(Client& client, const InputPacket& packet) {
     newest = cmd.sequence;
   }
   // A client sending faster than the tick rate only fills its queue; the oldest are discarded.
-  while (client.queue.size() > kMaxQueuedInputs) client.queue.pop_front();
+  while (client.queue.size() > kMaxQueuedInputs)
+    client.queue.pop_front();
 }
 
 void Server::SimulateInput(Client& client, const InputCmd& cmd) {
@@ -336,11 +344,17 @@ void Server::SimulateInput(Client& client, const InputCmd& cmd) {
   client.yaw = in.yaw;
   if (FiniteVec(cmd.aim_point, kMaxAimCoord)) client.aim_point = cmd.aim_point;
   client.last_input = cmd.sequence;
+  ++client.input_ticks;
   if ((cmd.buttons & kButtonFire) != 0) Fire(client, cmd);
 }
 
 void Server::Fire(Client& client, const InputCmd& cmd) {
-  if (client.has_fired && tick_ - client.last_fire_tick < fire_cooldown_ticks_) return;
+  // The cooldown counts the shooter's simulated inputs, not server ticks, so jitter that makes the
+  // server simulate two inputs in one tick does not eat a legitimate shot; input credit bounds
+  // how fast those inputs can come.
+  if (client.has_fired && client.input_ticks - client.last_fire_input < fire_cooldown_ticks_) {
+    return;
+  }
   if (!FiniteVec(cmd.aim_point, kMaxAimCoord)) return;
   const glm::vec3 origin = MuzzlePosition(client.move.position, client.yaw);
   std::vector<ShotTarget> targets;
@@ -355,7 +369,7 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
   ShotResult result;
   if (!ResolveShot(world_, move_params_, origin, cmd.aim_point, targets, players, &result)) return;
   client.has_fired = true;
-  client.last_fire_tick = tick_;
+  client.last_fire_input = client.input_ticks;
   ++stats_.shots;
 
   ShotEvent shot;
@@ -473,7 +487,8 @@ void Server::SendSnapshots() {
   for (const TargetSpec& t : level_.targets) {
     const glm::vec3 pos = TargetPositionAt(t, Now());
     TargetSnap ts;
-    for (int i = 0; i < 3; ++i) ts.pos[i] = QuantizeCoord(pos[i]);
+    for (int i = 0; i < 3; ++i)
+      ts.pos[i] = QuantizeCoord(pos[i]);
     snap.targets.push_back(ts);
   }
   for (const Client& c : clients_) {
@@ -514,7 +529,8 @@ void Server::Shutdown(DisconnectReason reason) {
     }
   }
   enet_host_flush(host_);
-  for (Client& c : clients_) c = Client{};
+  for (Client& c : clients_)
+    c = Client{};
   enet_host_destroy(host_);
   host_ = nullptr;
 }

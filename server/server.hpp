@@ -82,10 +82,11 @@ class Server {
     MoveState move;
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};
-    uint32_t last_input = 0;     // last simulated input sequence
-    std::deque<InputCmd> queue;  // received, not yet simulated; ascending sequence
-    int input_credit = 0;        // ticks' worth of inputs it may still simulate
-    uint64_t last_fire_tick = 0;
+    uint32_t last_input = 0;       // last simulated input sequence
+    std::deque<InputCmd> queue;    // received, not yet simulated; ascending sequence
+    int input_credit = 0;          // ticks' worth of inputs it may still simulate
+    uint64_t input_ticks = 0;      // inputs simulated: the client's own clock, in ticks
+    uint64_t last_fire_input = 0;  // input_ticks when it last fired
     bool has_fired = false;
   };
 

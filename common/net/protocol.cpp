@@ -46,17 +46,28 @@ bool ValidEnums(const Message& m) {
 
 const char* ReasonText(DisconnectReason reason) {
   switch (reason) {
-    case DisconnectReason::kNone: return "disconnected";
-    case DisconnectReason::kServerFull: return "server is full";
-    case DisconnectReason::kVersionMismatch: return "protocol version mismatch";
-    case DisconnectReason::kServerShutdown: return "server is shutting down";
-    case DisconnectReason::kMalformedPacket: return "malformed packet";
-    case DisconnectReason::kHelloTimeout: return "no hello in time";
-    case DisconnectReason::kBadName: return "invalid player name";
-    case DisconnectReason::kAbuse: return "too many invalid messages";
-    case DisconnectReason::kIdleTimeout: return "idle for too long";
-    case DisconnectReason::kClientQuit: return "client quit";
-    case DisconnectReason::kTooManyConnections: return "too many connections from this address";
+    case DisconnectReason::kNone:
+      return "disconnected";
+    case DisconnectReason::kServerFull:
+      return "server is full";
+    case DisconnectReason::kVersionMismatch:
+      return "protocol version mismatch";
+    case DisconnectReason::kServerShutdown:
+      return "server is shutting down";
+    case DisconnectReason::kMalformedPacket:
+      return "malformed packet";
+    case DisconnectReason::kHelloTimeout:
+      return "no hello in time";
+    case DisconnectReason::kBadName:
+      return "invalid player name";
+    case DisconnectReason::kAbuse:
+      return "too many invalid messages";
+    case DisconnectReason::kIdleTimeout:
+      return "idle for too long";
+    case DisconnectReason::kClientQuit:
+      return "client quit";
+    case DisconnectReason::kTooManyConnections:
+      return "too many connections from this address";
   }
   return "unknown reason";
 }
@@ -80,16 +91,36 @@ bool Decode(std::span<const uint8_t> bytes, Message* out, const char** error) {
   try {
     bool ok = false;
     switch (static_cast<MsgType>(bytes[0])) {
-      case MsgType::kHello: ok = DecodeAs<Hello>(buf, out); break;
-      case MsgType::kWelcome: ok = DecodeAs<Welcome>(buf, out); break;
-      case MsgType::kInput: ok = DecodeAs<InputPacket>(buf, out); break;
-      case MsgType::kSnapshot: ok = DecodeAs<Snapshot>(buf, out); break;
-      case MsgType::kPlayerJoined: ok = DecodeAs<PlayerJoined>(buf, out); break;
-      case MsgType::kPlayerLeft: ok = DecodeAs<PlayerLeft>(buf, out); break;
-      case MsgType::kShot: ok = DecodeAs<ShotEvent>(buf, out); break;
-      case MsgType::kScore: ok = DecodeAs<ScoreEvent>(buf, out); break;
-      case MsgType::kRound: ok = DecodeAs<RoundEvent>(buf, out); break;
-      default: *error = "unknown message type"; return false;
+      case MsgType::kHello:
+        ok = DecodeAs<Hello>(buf, out);
+        break;
+      case MsgType::kWelcome:
+        ok = DecodeAs<Welcome>(buf, out);
+        break;
+      case MsgType::kInput:
+        ok = DecodeAs<InputPacket>(buf, out);
+        break;
+      case MsgType::kSnapshot:
+        ok = DecodeAs<Snapshot>(buf, out);
+        break;
+      case MsgType::kPlayerJoined:
+        ok = DecodeAs<PlayerJoined>(buf, out);
+        break;
+      case MsgType::kPlayerLeft:
+        ok = DecodeAs<PlayerLeft>(buf, out);
+        break;
+      case MsgType::kShot:
+        ok = DecodeAs<ShotEvent>(buf, out);
+        break;
+      case MsgType::kScore:
+        ok = DecodeAs<ScoreEvent>(buf, out);
+        break;
+      case MsgType::kRound:
+        ok = DecodeAs<RoundEvent>(buf, out);
+        break;
+      default:
+        *error = "unknown message type";
+        return false;
     }
     if (!ok) return false;
   } catch (const DecodeError& e) {
@@ -120,7 +151,9 @@ int16_t QuantizeCoord(float metres) {
   return static_cast<int16_t>(std::lround(clamped * kCoordScale));
 }
 
-float DequantizeCoord(int16_t q) { return static_cast<float>(q) / kCoordScale; }
+float DequantizeCoord(int16_t q) {
+  return static_cast<float>(q) / kCoordScale;
+}
 
 uint16_t QuantizeYaw(float radians) {
   if (!std::isfinite(radians)) return 0;

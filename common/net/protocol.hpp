@@ -21,7 +21,9 @@ namespace howl {
 // Rides in ENet's connect data as (kProtocolMagic << 16) | kProtocolVersion, and again in Hello.
 constexpr uint16_t kProtocolMagic = 0x484C;  // "HL"
 constexpr uint16_t kProtocolVersion = 1;
-constexpr uint32_t ConnectData() { return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion; }
+constexpr uint32_t ConnectData() {
+  return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion;
+}
 
 constexpr uint16_t kDefaultPort = 7777;
 constexpr int kChannelUnreliable = 0;  // inputs up, snapshots down (unreliable, sequenced)
@@ -54,10 +56,10 @@ const char* ReasonText(DisconnectReason reason);
 const char* ReasonText(uint32_t reason);
 
 enum class MsgType : uint8_t {
-  kHello = 1,      // client -> server, reliable, first message
-  kWelcome = 2,    // server -> client, reliable
-  kInput = 3,      // client -> server, unreliable
-  kSnapshot = 4,   // server -> client, unreliable
+  kHello = 1,     // client -> server, reliable, first message
+  kWelcome = 2,   // server -> client, reliable
+  kInput = 3,     // client -> server, unreliable
+  kSnapshot = 4,  // server -> client, unreliable
   kPlayerJoined = 5,
   kPlayerLeft = 6,
   kShot = 7,
@@ -127,9 +129,9 @@ struct Welcome {
 // predicts, so the server and the client simulate bit-identical inputs.
 struct InputCmd {
   uint32_t sequence = 0;
-  int8_t forward = 0;  // [-127, 127] -> [-1, 1]
-  int8_t right = 0;    // [-127, 127] -> [-1, 1]
-  uint16_t yaw = 0;    // [0, 65536) -> [0, 2 pi)
+  int8_t forward = 0;         // [-127, 127] -> [-1, 1]
+  int8_t right = 0;           // [-127, 127] -> [-1, 1]
+  uint16_t yaw = 0;           // [0, 65536) -> [0, 2 pi)
   glm::vec3 aim_point{0.0f};  // world metres; where the mouse ray hit
   uint8_t buttons = 0;        // kButtonFire, ...
   // The server tick the client was showing remote players and targets at when it fired
@@ -240,8 +242,8 @@ struct ShotEvent {
   uint8_t hit_index = 0;  // target index or player id
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(shooter, server_tick, input_sequence, origin.x, origin.y, origin.z, end.x, end.y, end.z,
-       hit, hit_index);
+    ar(shooter, server_tick, input_sequence, origin.x, origin.y, origin.z, end.x, end.y, end.z, hit,
+       hit_index);
   }
 };
 

@@ -34,11 +34,13 @@ void BoundedVector(Archive& ar, std::vector<T>& v, size_t max_count) {
     ar(count);
     if (count > max_count) throw DecodeError{"array too long"};
     v.resize(count);
-    for (T& item : v) ar(item);
+    for (T& item : v)
+      ar(item);
   } else {
     const size_t count = v.size() < max_count ? v.size() : max_count;
     ar(static_cast<uint8_t>(count));
-    for (size_t i = 0; i < count; ++i) ar(v[i]);
+    for (size_t i = 0; i < count; ++i)
+      ar(v[i]);
   }
 }
 

@@ -13,8 +13,8 @@ glm::vec3 MuzzlePosition(const glm::vec3& feet, float yaw) {
          YawForward(yaw) * kMuzzleOffset.z;
 }
 
-bool RaySphere(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& centre,
-               float radius, float* t) {
+bool RaySphere(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& centre, float radius,
+               float* t) {
   const glm::vec3 m = origin - centre;
   const float b = glm::dot(m, dir);
   const float c = glm::dot(m, m) - radius * radius;

@@ -15,8 +15,8 @@ namespace howl {
 
 class CollisionWorld;
 
-constexpr float kShotRange = 100.0f;            // metres
-constexpr float kFireCooldown = 0.25f;          // seconds between shots, enforced by the server
+constexpr float kShotRange = 100.0f;    // metres
+constexpr float kFireCooldown = 0.25f;  // seconds between shots, enforced by the server
 // Muzzle relative to the feet in the player's yaw frame (x right, y up, z forward), metres:
 // where the wolf's right hand holds the gun.
 constexpr glm::vec3 kMuzzleOffset{0.28f, 1.32f, 0.45f};
@@ -35,9 +35,9 @@ struct ShotPlayer {
 
 struct ShotResult {
   HitKind hit = HitKind::kNothing;
-  uint8_t index = 0;       // target index or player id
-  glm::vec3 end{0.0f};     // where the beam stops, world metres
-  float distance = 0.0f;   // metres from the muzzle
+  uint8_t index = 0;      // target index or player id
+  glm::vec3 end{0.0f};    // where the beam stops, world metres
+  float distance = 0.0f;  // metres from the muzzle
 };
 
 // Resolves a shot from `origin` toward `aim_point`. `players` excludes the shooter. Returns false
@@ -47,8 +47,8 @@ bool ResolveShot(const CollisionWorld& world, const MoveParams& move, const glm:
                  std::span<const ShotPlayer> players, ShotResult* result);
 
 // Ray against sphere / capsule; distance along the unit `dir` to the first intersection.
-bool RaySphere(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& centre,
-               float radius, float* t);
+bool RaySphere(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& centre, float radius,
+               float* t);
 bool RayCapsule(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& a,
                 const glm::vec3& b, float radius, float* t);
 

@@ -1,0 +1,220 @@
+// howl-bot: headless bot clients (many in one process, each its own ENet host) for tests, load
+// and soak. They walk the arena, pick an inactive target in line of sight, aim and fire.
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+#include <random>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <glm/geometric.hpp>
+#include <nlohmann/json.hpp>
+
+#include "client/bot/brain.hpp"
+#include "client/core/session.hpp"
+#include "common/core/log.hpp"
+#include "common/world/collision.hpp"
+#include "common/world/level.hpp"
+
+namespace {
+
+struct Bot {
+  std::unique_ptr<howl::ClientSession> session;
+  howl::BotBrain brain;
+  bool ever_connected = false;
+  bool lost = false;  // dropped, refused or timed out after starting
+  std::string failure;
+};
+
+double NowSeconds() {
+  using Clock = std::chrono::steady_clock;
+  static const Clock::time_point start = Clock::now();
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string connect = "127.0.0.1:7777";
+  int count = 1;
+  double duration = 10.0;
+  uint32_t seed = 1;
+  std::string report;
+  std::string level_path = std::string(HOWL_ASSET_DIR) + "/levels/arena.gltf";
+  std::string name_prefix = "bot";
+  int protocol_version = howl::kProtocolVersion;
+  bool quiet = false;
+
+  CLI::App app{"howl-bot: headless bot clients for howl"};
+  app.add_option("--connect", connect, "server address HOST:PORT");
+  app.add_option("--count", count, "number of bots in this process")->check(CLI::Range(1, 256));
+  app.add_option("--duration", duration, "seconds to play, then leave")
+      ->check(CLI::Range(0.1, 86400.0));
+  app.add_option("--seed", seed, "random seed for the bots' choices");
+  app.add_option("--report", report, "print a report at exit")->check(CLI::IsMember({"json"}));
+  app.add_option("--level", level_path, "level file, for line of sight and prediction");
+  app.add_option("--name", name_prefix, "name prefix; bots are PREFIX-0, PREFIX-1, ...");
+  app.add_option("--protocol-version", protocol_version,
+                 "protocol version to announce (tests use a wrong one to check refusal)")
+      ->check(CLI::Range(0, 65535));
+  app.add_flag("--quiet", quiet, "no event lines on stderr");
+  CLI11_PARSE(app, argc, argv);
+
+  howl::Level level;
+  std::string error;
+  if (!howl::LoadLevel(level_path, &level, &error)) {
+    std::fprintf(stderr, "howl-bot: %s\n", error.c_str());
+    return 1;
+  }
+  howl::CollisionWorld world;
+  world.Build(level.positions, level.indices);
+
+  howl::ConnectOptions options;
+  options.hello_version = static_cast<uint16_t>(protocol_version);
+  if (protocol_version != howl::kProtocolVersion) {
+    options.connect_data =
+        (uint32_t{howl::kProtocolMagic} << 16) | static_cast<uint16_t>(protocol_version);
+  }
+
+  std::vector<Bot> bots(static_cast<size_t>(count));
+  for (size_t i = 0; i < bots.size(); ++i) {
+    Bot& bot = bots[i];
+    bot.session = std::make_unique<howl::ClientSession>(&world);
+    bot.brain = howl::BotBrain(&world, &level, seed * 7919u + static_cast<uint32_t>(i));
+    const std::string name = name_prefix + "-" + std::to_string(i);
+    if (!bot.session->Connect(connect, name, options, NowSeconds(), &error)) {
+      std::fprintf(stderr, "howl-bot: %s\n", error.c_str());
+      return 1;
+    }
+  }
+
+  const double tick = 1.0 / 60.0;
+  const double start = NowSeconds();
+  double next = start;
+  howl::WorldView view;
+  while (NowSeconds() - start < duration) {
+    const double now = NowSeconds();
+    for (Bot& bot : bots) {
+      howl::ClientSession& s = *bot.session;
+      const howl::ConnectionState before = s.State();
+      s.Poll(now);
+      if (s.InMatch()) bot.ever_connected = true;
+      if (s.State() != before && !quiet) {
+        std::string line = s.Name() + " " + howl::StateText(s.State());
+        if (s.State() == howl::ConnectionState::kRefused) {
+          line += std::string(": ") + howl::ReasonText(s.Reason());
+        }
+        howl::LogLine("bot", line, stderr);
+      }
+      if ((s.State() == howl::ConnectionState::kRefused ||
+           s.State() == howl::ConnectionState::kTimedOut) &&
+          !bot.lost) {
+        bot.lost = true;
+        bot.failure = s.State() == howl::ConnectionState::kRefused ? howl::ReasonText(s.Reason())
+                                                                   : "timed out";
+      }
+      if (!s.InMatch()) continue;
+      for (const howl::ScoreEvent& e : s.TakeScores()) {
+        if (e.player == s.PlayerId() && !quiet) {
+          howl::LogLine("bot",
+                        s.Name() + " scored " +
+                            level.targets[e.target % level.targets.size()].name +
+                            " total=" + std::to_string(e.score),
+                        stderr);
+        }
+      }
+      for (const howl::RoundEvent& e : s.TakeRounds()) {
+        if (!quiet && s.PlayerId() == bots.front().session->PlayerId()) {
+          howl::LogLine("bot",
+                        std::string("round ") + std::to_string(e.round) +
+                            (e.phase == howl::RoundPhase::kPlaying ? " started" : " ended"),
+                        stderr);
+        }
+      }
+      s.TakeShots();
+      s.Sample(now, &view);
+      const howl::BotCommand cmd = bot.brain.Think(view, s.Predicted(), s.CanFire(), tick);
+      s.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now);
+    }
+    next += tick;
+    const double sleep = next - NowSeconds();
+    if (sleep > 0) {
+      std::this_thread::sleep_for(std::chrono::duration<double>(sleep));
+    } else if (sleep < -0.25) {
+      next = NowSeconds();
+    }
+  }
+  const double elapsed = NowSeconds() - start;
+
+  // Final state is read before leaving, so "connected" means connected through the whole run.
+  nlohmann::json out;
+  out["bots"] = nlohmann::json::array();
+  bool all_ok = true;
+  uint64_t total_score = 0, total_shots = 0, total_hits = 0, total_snapshots = 0;
+  double total_in = 0, total_out = 0;
+  for (Bot& bot : bots) {
+    howl::ClientSession& s = *bot.session;
+    s.Poll(NowSeconds());
+    const bool connected = bot.ever_connected && !bot.lost && s.InMatch();
+    if (!connected) all_ok = false;
+    const howl::SessionStats& st = s.Stats();
+    nlohmann::json b;
+    b["name"] = s.Name();
+    b["id"] = s.PlayerId();
+    b["connected"] = connected;
+    if (!connected) b["failure"] = bot.failure.empty() ? howl::StateText(s.State()) : bot.failure;
+    b["score"] = s.Score();
+    b["shots"] = st.shots_server;
+    b["shots_sent"] = st.shots_fired;
+    b["hits"] = st.hits_server;
+    b["rtt_ms"] = s.RttMs();
+    b["bytes_in_per_s"] = static_cast<double>(st.bytes_in) / elapsed;
+    b["bytes_out_per_s"] = static_cast<double>(st.bytes_out) / elapsed;
+    b["snapshots"] = st.snapshots;
+    b["interpolation_underruns"] = st.interpolation_underruns;
+    b["prediction_error_mean_m"] =
+        st.reconciliations > 0 ? st.prediction_error_sum / st.reconciliations : 0.0;
+    b["prediction_error_max_m"] = st.prediction_error_max;
+    out["bots"].push_back(b);
+    total_score += s.Score();
+    total_shots += st.shots_server;
+    total_hits += st.hits_server;
+    total_snapshots += st.snapshots;
+    total_in += static_cast<double>(st.bytes_in) / elapsed;
+    total_out += static_cast<double>(st.bytes_out) / elapsed;
+  }
+  const double n = static_cast<double>(bots.size());
+  out["totals"] = {{"bots", bots.size()},
+                   {"connected", all_ok},
+                   {"score", total_score},
+                   {"shots", total_shots},
+                   {"hits", total_hits},
+                   {"snapshots", total_snapshots},
+                   {"bytes_in_per_s_mean", total_in / n},
+                   {"bytes_out_per_s_mean", total_out / n},
+                   {"duration_s", elapsed}};
+  for (Bot& bot : bots)
+    bot.session->Disconnect();
+  // Let the disconnects be acknowledged together rather than one bot at a time.
+  const double leave_deadline = NowSeconds() + 0.2;
+  while (NowSeconds() < leave_deadline) {
+    for (Bot& bot : bots)
+      bot.session->Poll(NowSeconds());
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  bots.clear();
+
+  if (report == "json") {
+    std::printf("%s\n", out.dump(2).c_str());
+  } else {
+    std::printf("%zu bots, %s, total score %llu, shots %llu, hits %llu\n", static_cast<size_t>(n),
+                all_ok ? "all stayed connected" : "some were not connected",
+                static_cast<unsigned long long>(total_score),
+                static_cast<unsigned long long>(total_shots),
+                static_cast<unsigned long long>(total_hits));
+  }
+  return all_ok ? 0 : 2;
+}

@@ -1,0 +1,175 @@
+// A client's connection to a howl server: join, input upload with client-side prediction using
+// the shared movement code, reconciliation against the server's last processed input, snapshot
+// interpolation of remote players and targets, and the server's events. No GL: the bots and the
+// graphical client both use it.
+//
+// Usage, once per fixed tick (tick_rate from the Welcome):
+//   session.Poll(now);  session.SendInput(cmd_fields, now);  session.Sample(now, &view);
+#pragma once
+
+#include <cstdint>
+#include <deque>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <enet/enet.h>
+#include <glm/vec3.hpp>
+
+#include "common/net/protocol.hpp"
+#include "common/sim/movement.hpp"
+
+namespace howl {
+
+class CollisionWorld;
+
+enum class ConnectionState {
+  kIdle,          // Connect() not called yet
+  kConnecting,    // ENet handshake in progress
+  kJoining,       // connected, Hello sent, waiting for Welcome
+  kConnected,     // in the match
+  kRefused,       // the server said no, or dropped us: see Reason()
+  kTimedOut,      // no answer / connection lost without a reason
+  kDisconnected,  // we left
+};
+const char* StateText(ConnectionState state);
+
+struct ConnectOptions {
+  uint32_t connect_data = ConnectData();  // overridable to test version refusal
+  uint16_t hello_version = kProtocolVersion;
+  double connect_timeout_s = 5.0;
+  double interpolation_delay_s = 0.1;  // remote players are shown this far behind
+  double max_extrapolation_s = 0.1;    // past the newest snapshot, then they stop
+};
+
+// A player as the client shows it this frame.
+struct PlayerView {
+  uint8_t id = 0;
+  std::string name;
+  glm::vec3 position{0.0f};  // feet, world metres
+  glm::vec3 velocity{0.0f};  // m/s
+  float yaw = 0.0f;          // radians
+  glm::vec3 aim_point{0.0f};
+  bool grounded = true;
+  bool is_local = false;
+  uint16_t score = 0;
+  uint16_t round_score = 0;
+};
+
+struct TargetView {
+  glm::vec3 position{0.0f};  // centre, world metres
+  bool active = false;
+};
+
+struct WorldView {
+  std::vector<PlayerView> players;  // the local player first
+  std::vector<TargetView> targets;
+  uint16_t round = 0;
+  RoundPhase phase = RoundPhase::kPlaying;
+  double phase_time_left_s = 0.0;
+  double render_tick = 0.0;  // server tick (fractional) the remote view shows
+};
+
+struct SessionStats {
+  uint64_t snapshots = 0;
+  uint64_t inputs_sent = 0;
+  uint64_t shots_fired = 0;   // fire inputs sent while the cooldown allowed
+  uint64_t shots_server = 0;  // our shots the server resolved
+  uint64_t hits_server = 0;   // of those, hits on a target or a player
+  uint64_t interpolation_underruns = 0;
+  uint64_t reconciliations = 0;
+  double prediction_error_sum = 0.0;  // metres, summed over reconciliations
+  double prediction_error_max = 0.0;
+  uint64_t bytes_in = 0;
+  uint64_t bytes_out = 0;
+};
+
+class ClientSession {
+ public:
+  explicit ClientSession(const CollisionWorld* world, MoveParams params = MoveParams{});
+  ~ClientSession();
+  ClientSession(const ClientSession&) = delete;
+  ClientSession& operator=(const ClientSession&) = delete;
+
+  bool Connect(const std::string& address, const std::string& name, const ConnectOptions& options,
+               double now_s, std::string* error);
+  // Handles everything the network delivered; `now_s` is the caller's monotonic clock.
+  void Poll(double now_s);
+  // One fixed tick of input: quantized, predicted locally, sent with the last few inputs.
+  // `yaw` in radians, axes in [-1, 1], aim point in world metres.
+  void SendInput(float forward, float right, float yaw, const glm::vec3& aim_point, bool fire,
+                 double now_s);
+  void Disconnect();
+
+  // Remote players interpolated for `now_s`; the local player from prediction.
+  void Sample(double now_s, WorldView* view);
+
+  ConnectionState State() const { return state_; }
+  DisconnectReason Reason() const { return reason_; }
+  bool InMatch() const { return state_ == ConnectionState::kConnected; }
+  uint8_t PlayerId() const { return player_id_; }
+  const std::string& Name() const { return name_; }
+  const Welcome& ServerInfo() const { return welcome_; }
+  const MoveState& Predicted() const { return predicted_; }
+  float PredictedYaw() const { return predicted_yaw_; }
+  bool CanFire() const;
+  uint16_t Score() const { return score_; }
+  uint16_t RoundScore() const { return round_score_; }
+  const std::map<uint8_t, std::string>& Names() const { return names_; }
+  uint32_t RttMs() const;
+  const SessionStats& Stats() const { return stats_; }
+  // Events since the last call (lasers, points, rounds), oldest first.
+  std::vector<ShotEvent> TakeShots();
+  std::vector<ScoreEvent> TakeScores();
+  std::vector<RoundEvent> TakeRounds();
+  // Latest snapshot received (for target activity and scores).
+  const Snapshot& LatestSnapshot() const { return latest_; }
+  // Estimated current server time in ticks.
+  double EstimatedServerTick(double now_s) const;
+
+ private:
+  struct PendingInput {
+    InputCmd cmd;
+    MoveState after;  // predicted state after simulating cmd
+  };
+  void HandlePacket(const ENetPacket* packet, double now_s);
+  void HandleSnapshot(const Snapshot& snap, double now_s);
+  void Fail(ConnectionState state, DisconnectReason reason);
+
+  const CollisionWorld* world_;
+  MoveParams params_;
+  ConnectOptions options_;
+  ENetHost* host_ = nullptr;
+  ENetPeer* peer_ = nullptr;
+  ConnectionState state_ = ConnectionState::kIdle;
+  DisconnectReason reason_ = DisconnectReason::kNone;
+  double connect_started_s_ = 0.0;
+  std::string name_;
+  uint8_t player_id_ = 0;
+  Welcome welcome_;
+  std::map<uint8_t, std::string> names_;
+
+  uint32_t next_sequence_ = 1;
+  std::deque<PendingInput> history_;  // unacknowledged inputs, ascending sequence
+  MoveState predicted_;
+  float predicted_yaw_ = 0.0f;
+  bool have_baseline_ = false;
+  uint32_t ticks_since_fire_ = 1000;
+  uint32_t fire_cooldown_ticks_ = 15;
+
+  std::deque<Snapshot> snapshots_;  // for interpolation, ascending server_tick
+  Snapshot latest_;
+  bool clock_synced_ = false;
+  double clock_offset_s_ = 0.0;  // server time - local time, smoothed
+  double last_render_tick_ = 0.0;
+  bool in_underrun_ = false;
+  uint16_t score_ = 0;
+  uint16_t round_score_ = 0;
+
+  std::vector<ShotEvent> shots_;
+  std::vector<ScoreEvent> scores_;
+  std::vector<RoundEvent> rounds_;
+  SessionStats stats_;
+};
+
+}  // namespace howl
