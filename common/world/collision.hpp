@@ -10,10 +10,10 @@
 namespace howl {
 
 struct RayHit {
-  float distance = 0.0f;    // metres along the (unit) ray direction
-  glm::vec3 point{0.0f};    // world space
-  glm::vec3 normal{0.0f};   // unit geometric normal of the hit triangle, facing the ray origin
-  uint32_t triangle = 0;    // index of the triangle (first index / 3)
+  float distance = 0.0f;   // metres along the (unit) ray direction
+  glm::vec3 point{0.0f};   // world space
+  glm::vec3 normal{0.0f};  // unit geometric normal of the hit triangle, facing the ray origin
+  uint32_t triangle = 0;   // index of the triangle (first index / 3)
 };
 
 // A capsule is the set of points within `radius` of the segment [a, b].
@@ -35,7 +35,13 @@ struct Contact {
   glm::vec3 normal{0.0f};  // unit push-out direction, from the geometry toward the capsule
   float depth = 0.0f;      // metres the capsule must move along normal to stop touching
   uint32_t triangle = 0;
+  glm::vec3 point{0.0f};  // closest point on the triangle, world space
 };
+
+// Sweeps report contact once the capsule's surface is within this distance (metres) of the
+// geometry. A capsule that starts within it and moves parallel to or away from a triangle does
+// not collide with that triangle, so movement can slide along surfaces it rests on.
+inline constexpr float kSweepTolerance = 1e-4f;
 
 class CollisionWorld {
  public:
@@ -56,11 +62,21 @@ class CollisionWorld {
 
   uint32_t TriangleCount() const { return static_cast<uint32_t>(tris_.size()); }
 
+  // Unit CCW face normal of triangle `triangle` (first index / 3, as in the hit structs);
+  // +Y for a triangle that was dropped as degenerate or is out of range.
+  glm::vec3 TriangleNormal(uint32_t triangle) const;
+
  private:
   struct Tri {
     glm::vec3 v0, v1, v2;
-    glm::vec3 normal;
+    glm::vec3 normal;  // unit, CCW front face
+    uint32_t index;    // triangle number in the input (first index / 3)
   };
+  // Calls visit(const Tri&) for every triangle whose node boxes overlap [bmin, bmax] until it
+  // returns false.
+  template <typename Visit>
+  void ForEachInBox(const glm::vec3& bmin, const glm::vec3& bmax, Visit&& visit) const;
+
   struct Node {
     glm::vec3 min, max;
     uint32_t first;  // first triangle (leaf) or left child index (inner)
@@ -68,6 +84,7 @@ class CollisionWorld {
   };
   std::vector<Tri> tris_;
   std::vector<Node> nodes_;
+  std::vector<uint32_t> normal_lookup_;  // input triangle number -> index into tris_, or ~0u
 };
 
 }  // namespace howl

@@ -1,0 +1,123 @@
+#include "common/world/geometry.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glm/geometric.hpp>
+
+namespace howl::geometry {
+
+glm::vec3 ClosestPointTriangle(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
+                               const glm::vec3& c) {
+  const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
+  const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
+  if (d1 <= 0.0f && d2 <= 0.0f) return a;
+  const glm::vec3 bp = p - b;
+  const float d3 = glm::dot(ab, bp), d4 = glm::dot(ac, bp);
+  if (d3 >= 0.0f && d4 <= d3) return b;
+  const float vc = d1 * d4 - d3 * d2;
+  if (vc <= 0.0f && d1 >= 0.0f && d3 <= 0.0f) {
+    const float den = d1 - d3;
+    return den > 0.0f ? a + ab * (d1 / den) : a;
+  }
+  const glm::vec3 cp = p - c;
+  const float d5 = glm::dot(ab, cp), d6 = glm::dot(ac, cp);
+  if (d6 >= 0.0f && d5 <= d6) return c;
+  const float vb = d5 * d2 - d1 * d6;
+  if (vb <= 0.0f && d2 >= 0.0f && d6 <= 0.0f) {
+    const float den = d2 - d6;
+    return den > 0.0f ? a + ac * (d2 / den) : a;
+  }
+  const float va = d3 * d6 - d5 * d4;
+  if (va <= 0.0f && (d4 - d3) >= 0.0f && (d5 - d6) >= 0.0f) {
+    const float den = (d4 - d3) + (d5 - d6);
+    return den > 0.0f ? b + (c - b) * ((d4 - d3) / den) : b;
+  }
+  const float sum = va + vb + vc;
+  if (!(sum > 0.0f)) return a;  // degenerate triangle
+  const float denom = 1.0f / sum;
+  return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+void ClosestSegmentSegment(const glm::vec3& p1, const glm::vec3& q1, const glm::vec3& p2,
+                           const glm::vec3& q2, glm::vec3* c1, glm::vec3* c2) {
+  constexpr float kEps = 1e-12f;
+  const glm::vec3 d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const float a = glm::dot(d1, d1), e = glm::dot(d2, d2), f = glm::dot(d2, r);
+  float s = 0.0f, t = 0.0f;
+  if (a <= kEps && e <= kEps) {
+    *c1 = p1;
+    *c2 = p2;
+    return;
+  }
+  if (a <= kEps) {
+    t = std::clamp(f / e, 0.0f, 1.0f);
+  } else {
+    const float c = glm::dot(d1, r);
+    if (e <= kEps) {
+      s = std::clamp(-c / a, 0.0f, 1.0f);
+    } else {
+      const float b = glm::dot(d1, d2);
+      const float denom = a * e - b * b;
+      s = denom > kEps * a * e ? std::clamp((b * f - c * e) / denom, 0.0f, 1.0f) : 0.0f;
+      t = (b * s + f) / e;
+      if (t < 0.0f) {
+        t = 0.0f;
+        s = std::clamp(-c / a, 0.0f, 1.0f);
+      } else if (t > 1.0f) {
+        t = 1.0f;
+        s = std::clamp((b - c) / a, 0.0f, 1.0f);
+      }
+    }
+  }
+  *c1 = p1 + d1 * s;
+  *c2 = p2 + d2 * t;
+}
+
+SegmentTriangleResult ClosestSegmentTriangle(const glm::vec3& p, const glm::vec3& q,
+                                             const glm::vec3& a, const glm::vec3& b,
+                                             const glm::vec3& c) {
+  SegmentTriangleResult best;
+  // Segment crossing the triangle's interior: distance 0.
+  const glm::vec3 n = glm::cross(b - a, c - a);
+  const float dp = glm::dot(p - a, n), dq = glm::dot(q - a, n);
+  if ((dp <= 0.0f && dq >= 0.0f) || (dp >= 0.0f && dq <= 0.0f)) {
+    if (dp != dq) {
+      const glm::vec3 x = p + (q - p) * (dp / (dp - dq));
+      // Inside test by edge orientation against n.
+      if (glm::dot(glm::cross(b - a, x - a), n) >= 0.0f &&
+          glm::dot(glm::cross(c - b, x - b), n) >= 0.0f &&
+          glm::dot(glm::cross(a - c, x - c), n) >= 0.0f) {
+        best.distance = 0.0f;
+        best.on_segment = x;
+        best.on_triangle = x;
+        return best;
+      }
+    }
+  }
+  // Otherwise the closest pair involves a segment endpoint or a triangle edge.
+  float best_d2 = 0.0f;
+  bool have = false;
+  auto consider = [&](const glm::vec3& on_seg, const glm::vec3& on_tri) {
+    const glm::vec3 d = on_seg - on_tri;
+    const float d2 = glm::dot(d, d);
+    if (!have || d2 < best_d2) {
+      have = true;
+      best_d2 = d2;
+      best.on_segment = on_seg;
+      best.on_triangle = on_tri;
+    }
+  };
+  consider(p, ClosestPointTriangle(p, a, b, c));
+  consider(q, ClosestPointTriangle(q, a, b, c));
+  const glm::vec3* edges[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
+  for (const auto& e : edges) {
+    glm::vec3 s, t;
+    ClosestSegmentSegment(p, q, *e[0], *e[1], &s, &t);
+    consider(s, t);
+  }
+  best.distance = std::sqrt(best_d2);
+  return best;
+}
+
+}  // namespace howl::geometry
