@@ -1,0 +1,110 @@
+"""Shared helpers for integration tests: real howl processes on free loopback UDP ports."""
+
+import argparse
+import json
+import os
+import re
+import socket
+import subprocess
+import sys
+import threading
+import time
+
+
+def parse_args():
+    parser = argparse.ArgumentParser()
+    parser.add_argument("--bin-dir", required=True)
+    parser.add_argument("--source-dir", required=True)
+    return parser.parse_args()
+
+
+def free_udp_port():
+    """A UDP port on loopback that nothing is bound to right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+class Process:
+    """A child process whose stdout/stderr lines are collected on background threads."""
+
+    def __init__(self, args, name):
+        self.name = name
+        self.args = args
+        self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+                                     text=True, bufsize=1)
+        self.out_lines = []
+        self.err_lines = []
+        self._threads = [
+            threading.Thread(target=self._pump, args=(self.proc.stdout, self.out_lines), daemon=True),
+            threading.Thread(target=self._pump, args=(self.proc.stderr, self.err_lines), daemon=True),
+        ]
+        for t in self._threads:
+            t.start()
+
+    def _pump(self, stream, lines):
+        for line in stream:
+            lines.append(line.rstrip("\n"))
+
+    def wait(self, timeout):
+        rc = self.proc.wait(timeout=timeout)
+        for t in self._threads:
+            t.join(timeout=2)
+        return rc
+
+    def stdout(self):
+        return "\n".join(self.out_lines)
+
+    def stderr(self):
+        return "\n".join(self.err_lines)
+
+    def wait_for_line(self, pattern, timeout, stream="out"):
+        lines = self.out_lines if stream == "out" else self.err_lines
+        deadline = time.time() + timeout
+        regex = re.compile(pattern)
+        while time.time() < deadline:
+            for line in list(lines):
+                if regex.search(line):
+                    return line
+            if self.proc.poll() is not None and stream == "out":
+                break
+            time.sleep(0.05)
+        raise AssertionError(f"{self.name}: no line matching {pattern!r} within {timeout}s\n"
+                             f"stdout:\n{self.stdout()}\nstderr:\n{self.stderr()}")
+
+    def kill(self):
+        if self.proc.poll() is None:
+            self.proc.kill()
+            self.proc.wait()
+
+
+def start_server(bin_dir, port, *extra):
+    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), *extra], "server")
+    server.wait_for_line(r" start ", timeout=10)
+    return server
+
+
+def run_bots(bin_dir, port, count, duration, *extra, timeout=None):
+    args = [os.path.join(bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--count",
+            str(count), "--duration", str(duration), "--report", "json", *extra]
+    bots = Process(args, "bots")
+    rc = bots.wait(timeout=timeout or duration + 30)
+    report = json.loads(bots.stdout()) if bots.stdout().strip().startswith("{") else None
+    return rc, report, bots
+
+
+def server_scores(server_log):
+    """Last logged total per player name, from 'score ... name=X ... total=N' lines."""
+    scores = {}
+    for line in server_log.splitlines():
+        m = re.search(r" score id=\d+ name=(\S+) target=\S+ total=(\d+)", line)
+        if m:
+            scores[m.group(1)] = int(m.group(2))
+    return scores
+
+
+def check(condition, message):
+    if not condition:
+        print("FAIL:", message)
+        sys.exit(1)
+    print("ok:", message)

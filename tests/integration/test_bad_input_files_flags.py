@@ -1,0 +1,49 @@
+"""Bad flags and bad level files: a clear error naming the problem, a non-zero exit, no crash."""
+
+import os
+import subprocess
+import tempfile
+
+from howl_testlib import check, parse_args
+
+args = parse_args()
+server = os.path.join(args.bin_dir, "howl-server")
+bot = os.path.join(args.bin_dir, "howl-bot")
+
+
+def run(cmd):
+    p = subprocess.run(cmd, capture_output=True, text=True, timeout=20)
+    return p.returncode, p.stdout + p.stderr
+
+
+for flags, expect in [
+    (["--port", "0"], "--port"),
+    (["--port", "70000"], "--port"),
+    (["--max-players", "0"], "--max-players"),
+    (["--tick-rate", "abc"], "--tick-rate"),
+    (["--snapshot-rate", "100", "--tick-rate", "60"], "--snapshot-rate"),
+    (["--name", ""], "--name"),
+    (["--bogus"], "bogus"),
+]:
+    rc, out = run([server, *flags])
+    check(rc != 0 and rc < 128, f"howl-server {' '.join(flags)} exits {rc} (non-zero, no crash)")
+    check(expect in out, f"its message names {expect}: {out.strip().splitlines()[-1]}")
+
+with tempfile.TemporaryDirectory() as tmp:
+    missing = os.path.join(tmp, "missing.gltf")
+    garbage = os.path.join(tmp, "garbage.gltf")
+    with open(garbage, "w") as f:
+        f.write("{ this is not json")
+    empty = os.path.join(tmp, "empty.gltf")
+    with open(empty, "w") as f:
+        f.write('{"asset": {"version": "2.0"}, "scenes": [{"nodes": []}], "scene": 0}')
+    for path in (missing, garbage, empty):
+        rc, out = run([server, "--port", "45999", "--level", path])
+        check(rc != 0 and rc < 128, f"howl-server --level {os.path.basename(path)} exits {rc}")
+        check(path in out, f"the error names the file: {out.strip().splitlines()[-1]}")
+    rc, out = run([bot, "--level", garbage, "--duration", "1"])
+    check(rc != 0 and rc < 128 and garbage in out, "howl-bot reports a broken level too")
+
+rc, out = run([bot, "--connect", "nonsense:port:x", "--duration", "1"])
+check(rc != 0 and rc < 128, f"howl-bot with a bad address exits {rc}")
+check("port" in out, f"and says what is wrong: {out.strip().splitlines()[-1]}")
