@@ -1,0 +1,363 @@
+#include "client/app/app.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <memory>
+
+#include <stb_image_write.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+
+#include "client/app/camera.hpp"
+#include "client/app/character.hpp"
+#include "client/app/game_view.hpp"
+#include "client/app/gl.hpp"
+#include "client/app/hud.hpp"
+#include "client/app/offline_game.hpp"
+#include "client/app/platform.hpp"
+#include "client/app/renderer.hpp"
+#include "client/app/settings.hpp"
+#include "common/world/collision.hpp"
+#include "common/world/level.hpp"
+
+namespace howl {
+
+namespace {
+
+constexpr float kAimRange = 100.0f;   // metres, matches the shot range
+constexpr float kLaserFade_s = 0.2f;  // seconds a laser takes to fade out
+constexpr float kFocusHeight = 1.5f;  // metres above the feet the camera orbits
+constexpr int kScriptFireLead = 6;    // frames before the last one the scripted shot fires
+
+using Clock = std::chrono::steady_clock;
+
+float MsSince(Clock::time_point t0) {
+  return std::chrono::duration<float, std::milli>(Clock::now() - t0).count();
+}
+
+// Distinct, saturated-but-not-garish fur tints per player id; white for the local player.
+glm::vec3 PlayerTint(const PlayerView& p) {
+  static const glm::vec3 kTints[] = {{1.0f, 0.80f, 0.62f},  {0.70f, 0.85f, 1.0f},
+                                     {0.85f, 1.0f, 0.75f},  {1.0f, 0.75f, 0.90f},
+                                     {0.95f, 0.95f, 0.70f}, {0.75f, 1.0f, 1.0f}};
+  if (p.is_local) return glm::vec3(1.0f);
+  return kTints[p.id % std::size(kTints)];
+}
+
+bool WritePng(const std::string& path, int width, int height, std::string* error) {
+  std::vector<uint8_t> rgba;
+  gl::ReadPixels(width, height, &rgba);
+  for (size_t i = 3; i < rgba.size(); i += 4)
+    rgba[i] = 255;  // the window's alpha is meaningless
+  if (!stbi_write_png(path.c_str(), width, height, 4, rgba.data(), width * 4)) {
+    *error = path + ": cannot write PNG";
+    return false;
+  }
+  return true;
+}
+
+struct PhaseTotals {
+  double net_ms = 0, simulation_ms = 0, animation_ms = 0, render_ms = 0, present_ms = 0;
+  double frame_ms = 0;
+  int frames = 0;
+};
+
+}  // namespace
+
+int RunApp(const AppOptions& opt) {
+  Settings settings;
+  const std::string settings_path = SettingsPath();
+  std::string error;
+  if (!LoadSettings(settings_path, &settings, &error)) {
+    std::fprintf(stderr, "howl: %s (using defaults)\n", error.c_str());
+  }
+  if (opt.fullscreen) settings.fullscreen = true;
+  const bool check_mode = opt.frames > 0;
+
+  Level level;
+  if (!LoadLevel(opt.level_path, &level, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
+  }
+  CollisionWorld world;
+  world.Build(level.positions, level.indices);
+
+  Platform platform;
+  WindowConfig window;
+  window.width = opt.width;
+  window.height = opt.height;
+  window.fullscreen = settings.fullscreen && !check_mode;
+  window.vsync = settings.vsync && !check_mode;  // the check mode runs as fast as it can
+  if (!platform.Open(window, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
+  }
+  std::string gl_version, gl_renderer;
+  if (!gl::CheckContext(&gl_version, &gl_renderer, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
+  }
+  std::printf("howl: OpenGL %s on %s\n", gl_version.c_str(), gl_renderer.c_str());
+
+  Renderer renderer;
+  if (!renderer.Init(opt.shader_dir, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
+  }
+  renderer.SetLevel(level);
+
+  std::unique_ptr<CharacterSet> characters = LoadWolf(opt.character_path, &world, &error);
+  if (!characters) {
+    std::fprintf(stderr, "howl: %s; drawing the built-in box wolf\n", error.c_str());
+    characters = MakeBoxWolf();
+  }
+  renderer.SetCharacterModel(characters->mesh());
+
+  Hud hud;
+  if (!hud.Init(&platform, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
+  }
+
+  std::unique_ptr<Game> game;
+  if (!opt.connect.empty()) {
+    std::fprintf(stderr,
+                 "howl: --connect needs the network session, not in this build yet; "
+                 "starting a local match\n");
+  }
+  OfflineGameConfig offline;
+  offline.player_name = opt.name;
+  offline.bots = opt.bots;
+  game = std::make_unique<OfflineGame>(level, world, offline);
+
+  OrbitCamera camera;
+  if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
+  bool debug_view = false;
+  PhaseTotals totals;
+  FrameTimes times;
+  std::vector<CharacterPose> poses;
+  RenderFrame frame;
+  double last_time = platform.TimeS();
+  int script_target = -1;
+
+  for (int frame_index = 0; !platform.ShouldClose(); ++frame_index) {
+    const Clock::time_point frame_start = Clock::now();
+    // ---- Update ----
+    platform.PollEvents();
+    const InputState& input = platform.input();
+    const double now = platform.TimeS();
+    // The check mode steps a fixed 1/60 s so its pictures do not depend on the machine's speed.
+    const float dt =
+        check_mode ? 1.0f / 60.0f : static_cast<float>(std::clamp(now - last_time, 0.0, 0.1));
+    last_time = now;
+    const glm::ivec2 fb = platform.FramebufferSize();
+    const glm::vec2 window_px(static_cast<float>(std::max(fb.x, 1)),
+                              static_cast<float>(std::max(fb.y, 1)));
+
+    if (hud.CapturingKey()) {
+      hud.OfferKey(input.last_key_pressed);
+    } else {
+      if (input.KeyPressed(kKeyEscape)) hud.SetMenuOpen(!hud.menu_open());
+      if (input.KeyPressed(settings.keys.debug_view)) debug_view = !debug_view;
+      if (input.KeyPressed(settings.keys.net_graph)) hud.ToggleNetGraph();
+    }
+    const bool playing = !hud.menu_open();
+    const bool mouse_free = playing && !hud.WantsMouse();
+    camera.Update(input, settings.camera, window_px, mouse_free, dt);
+
+    const GameView& view = game->view();
+    const PlayerView* local = nullptr;
+    for (const PlayerView& p : view.players) {
+      if (p.is_local) local = &p;
+    }
+    glm::vec2 cursor = input.mouse_px;
+    PlayerCommand command;
+    command.yaw = camera.yaw();
+    if (playing && !hud.CapturingKey()) {
+      command.forward = (input.KeyDown(settings.keys.forward) ? 1.0f : 0.0f) -
+                        (input.KeyDown(settings.keys.back) ? 1.0f : 0.0f);
+      command.right = (input.KeyDown(settings.keys.right) ? 1.0f : 0.0f) -
+                      (input.KeyDown(settings.keys.left) ? 1.0f : 0.0f);
+      command.fire = input.mouse_pressed[kMouseLeft] && mouse_free;
+    }
+    if (opt.script_fire && local && !view.targets.empty()) {
+      // Aim at the inactive target nearest the view's centre, fire shortly before the end.
+      if (script_target < 0) {
+        float best = 1e9f;
+        for (size_t i = 0; i < view.targets.size(); ++i) {
+          glm::vec2 px;
+          if (view.targets[i].active || !camera.WorldToScreen(view.targets[i].position, window_px,
+                                                              settings.camera.fov_deg, &px)) {
+            continue;
+          }
+          const float d = glm::length(px - window_px * 0.5f);
+          if (d < best) {
+            best = d;
+            script_target = static_cast<int>(i);
+          }
+        }
+        if (script_target < 0) script_target = 0;
+      }
+      camera.WorldToScreen(view.targets[script_target].position, window_px, settings.camera.fov_deg,
+                           &cursor);
+      command.fire = opt.frames - frame_index == kScriptFireLead;
+    }
+    const Ray ray = camera.ScreenRay(cursor, window_px, settings.camera.fov_deg);
+    command.aim_point = AimPoint(ray, &world, kAimRange);
+    if (opt.script_fire && script_target >= 0) {
+      command.aim_point = view.targets[script_target].position;
+    }
+
+    Clock::time_point t0 = Clock::now();
+    game->Update(command, dt);
+    times.simulation_ms = MsSince(t0);
+    times.net_ms = 0.0f;
+
+    t0 = Clock::now();
+    characters->Retain(view.players);
+    poses.resize(view.players.size());
+    for (size_t i = 0; i < view.players.size(); ++i) {
+      characters->Animate(view.players[i], dt, &poses[i]);
+    }
+    times.animation_ms = MsSince(t0);
+
+    for (const PlayerView& p : view.players) {
+      if (p.is_local) camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), &world);
+    }
+
+    // ---- Draw ----
+    t0 = Clock::now();
+    const float aspect = window_px.x / window_px.y;
+    frame.view = camera.View();
+    frame.projection = camera.Projection(aspect, settings.camera.fov_deg);
+    frame.eye = camera.eye();
+    frame.characters.resize(view.players.size());
+    for (size_t i = 0; i < view.players.size(); ++i) {
+      frame.characters[i].model = poses[i].model;
+      frame.characters[i].joints = poses[i].joints;
+      frame.characters[i].tint = PlayerTint(view.players[i]);
+    }
+    frame.spheres.clear();
+    frame.glows.clear();
+    frame.beams.clear();
+    for (const TargetView& t : view.targets) {
+      if (t.active) {
+        frame.spheres.push_back({t.position, t.radius, glm::vec4(0.25f, 1.0f, 0.4f, 1.0f), 0.9f});
+        frame.glows.push_back({t.position, t.radius * 2.6f, glm::vec4(0.2f, 1.0f, 0.35f, 0.55f)});
+      } else {
+        frame.spheres.push_back({t.position, t.radius, glm::vec4(0.9f, 0.06f, 0.04f, 1.0f), 0.3f});
+      }
+    }
+    for (const LaserView& l : view.lasers) {
+      const float fade = std::clamp(1.0f - l.age_s / kLaserFade_s, 0.0f, 1.0f);
+      if (fade <= 0.0f) continue;
+      glm::vec3 from = l.from;
+      for (size_t i = 0; i < view.players.size(); ++i) {
+        if (view.players[i].id == l.shooter_id) from = poses[i].muzzle;
+      }
+      frame.beams.push_back({from, l.to, glm::vec4(0.2f, 0.9f, 1.0f, fade), 0.06f});
+      frame.glows.push_back({from, 0.25f * fade, glm::vec4(0.4f, 0.95f, 1.0f, fade)});
+      if (l.hit) {
+        frame.glows.push_back({l.to, 0.2f + 0.5f * fade, glm::vec4(1.0f, 0.85f, 0.4f, fade)});
+        // A few short streaks flying out of the impact.
+        for (int k = 0; k < 6; ++k) {
+          const float a = static_cast<float>(k) * 1.047f + static_cast<float>(l.shooter_id);
+          const glm::vec3 dir =
+              glm::normalize(glm::vec3(std::cos(a), 0.8f + 0.3f * (k % 2), std::sin(a)));
+          const float reach = 0.15f + 0.6f * (1.0f - fade);
+          frame.beams.push_back({l.to + dir * reach * 0.4f, l.to + dir * reach,
+                                 glm::vec4(1.0f, 0.75f, 0.3f, fade), 0.025f});
+        }
+      }
+    }
+    frame.debug = debug_view;
+    frame.debug_spheres.clear();
+    frame.debug_lines.clear();
+    if (debug_view) {
+      for (const CharacterPose& pose : poses) {
+        for (const glm::vec3& p : pose.ik_targets) {
+          frame.debug_spheres.push_back({p, 0.06f, glm::vec4(1.0f, 0.1f, 0.1f, 1.0f), 1.0f});
+        }
+        for (const glm::vec3& p : pose.poles) {
+          frame.debug_spheres.push_back({p, 0.05f, glm::vec4(0.1f, 1.0f, 0.1f, 1.0f), 1.0f});
+        }
+        for (const auto& [a, b] : pose.chain_segments) {
+          frame.debug_lines.push_back({a, b, glm::vec4(1.0f, 0.9f, 0.2f, 1.0f)});
+        }
+      }
+    }
+    renderer.Draw(frame, fb.x, fb.y);
+
+    HudInput hud_in;
+    hud_in.game = &view;
+    hud_in.cursor_px = cursor;
+    hud_in.show_scoreboard = playing && input.KeyDown(settings.keys.scoreboard);
+    hud_in.debug_view = debug_view;
+    hud_in.times = times;
+    for (size_t i = 0; i < view.players.size(); ++i) {
+      NameTag tag;
+      if (!camera.WorldToScreen(poses[i].head + glm::vec3(0.0f, 0.35f, 0.0f), window_px,
+                                settings.camera.fov_deg, &tag.pixel)) {
+        continue;
+      }
+      tag.text = view.players[i].name;
+      tag.is_local = view.players[i].is_local;
+      hud_in.tags.push_back(tag);
+    }
+    const HudActions actions = hud.Build(hud_in, &settings);
+    hud.Render();
+    times.render_ms = MsSince(t0);
+    if (actions.quit) platform.RequestClose();
+    if (actions.disconnect) {
+      game->Disconnect();
+      platform.RequestClose();
+    }
+    if (actions.settings_changed) {
+      platform.SetFullscreen(settings.fullscreen);
+      platform.SetVsync(settings.vsync);
+      if (!SaveSettings(settings_path, settings, &error)) {
+        std::fprintf(stderr, "howl: %s\n", error.c_str());
+      }
+    }
+
+    const bool last = check_mode && frame_index + 1 >= opt.frames;
+    if (last && !opt.screenshot.empty()) {
+      if (!WritePng(opt.screenshot, fb.x, fb.y, &error)) {
+        std::fprintf(stderr, "howl: %s\n", error.c_str());
+        return 1;
+      }
+      std::printf("howl: wrote %s (%dx%d)\n", opt.screenshot.c_str(), fb.x, fb.y);
+    }
+    t0 = Clock::now();
+    platform.SwapBuffers();
+    const float present_ms = MsSince(t0);
+    times.frame_ms = MsSince(frame_start);
+
+    // The first frames pay for shader compilation; leave them out of the averages.
+    if (frame_index >= 5) {
+      totals.net_ms += times.net_ms;
+      totals.simulation_ms += times.simulation_ms;
+      totals.animation_ms += times.animation_ms;
+      totals.render_ms += times.render_ms;
+      totals.present_ms += present_ms;
+      totals.frame_ms += times.frame_ms;
+      totals.frames += 1;
+    }
+    if (last) break;
+  }
+
+  if (opt.stats && totals.frames > 0) {
+    const double n = totals.frames;
+    std::printf(
+        "howl stats: %d frames, %zu players, CPU ms/frame: net %.3f  simulation %.3f  "
+        "animation %.3f  render %.3f  (present/swap %.3f, whole frame %.3f)\n",
+        totals.frames, game->view().players.size(), totals.net_ms / n, totals.simulation_ms / n,
+        totals.animation_ms / n, totals.render_ms / n, totals.present_ms / n, totals.frame_ms / n);
+  }
+  hud.Shutdown();
+  return 0;
+}
+
+}  // namespace howl

@@ -1,0 +1,27 @@
+// The client's game loop: platform, game (offline scene or network session), animation, camera,
+// renderer and HUD, in update-then-draw order.
+#pragma once
+
+#include <string>
+
+namespace howl {
+
+struct AppOptions {
+  std::string connect;  // HOST:PORT; empty starts a local match
+  std::string name = "player";
+  int bots = 3;
+  std::string level_path;
+  std::string character_path;
+  std::string shader_dir;
+  int frames = 0;            // > 0: render this many frames, then exit
+  std::string screenshot;    // PNG written after the last frame
+  bool stats = false;        // print CPU ms per frame split by phase at exit
+  bool script_fire = false;  // the local player shoots a target shortly before the last frame
+  int width = 1280, height = 720;
+  bool fullscreen = false;  // overrides the saved setting when set
+};
+
+// Returns the process exit code.
+int RunApp(const AppOptions& options);
+
+}  // namespace howl

@@ -1,0 +1,53 @@
+// Per-player character animation for drawing: turns a PlayerView into a posed, skinned model
+// (joint matrices), the gun muzzle and the IK debug data. Backed by the animation library's
+// skinned wolf when it is built in, else by a simple built-in rigid-part wolf so the client
+// always has something to draw.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "client/app/game_view.hpp"
+#include "client/app/renderer.hpp"
+
+namespace howl {
+
+class CollisionWorld;
+
+// The result of animating one player this frame.
+struct CharacterPose {
+  glm::mat4 model{1.0f};          // model -> world
+  std::vector<glm::mat4> joints;  // skinning matrices, model space
+  glm::vec3 muzzle{0.0f};         // gun muzzle, world metres
+  glm::vec3 head{0.0f};           // top of the head, world metres (name tags)
+  // IK debug view, world metres.
+  std::vector<glm::vec3> ik_targets;
+  std::vector<glm::vec3> poles;
+  std::vector<std::pair<glm::vec3, glm::vec3>> chain_segments;
+};
+
+// One animated character kind (the wolf), shared by all players; per-player state lives in the
+// instances it creates.
+class CharacterSet {
+ public:
+  virtual ~CharacterSet() = default;
+  // The bind-pose mesh to upload to the renderer.
+  virtual const SkinnedMeshData& mesh() const = 0;
+  // Advances player `id`'s animation by `dt_s` and writes its pose. Creates state for new ids.
+  virtual void Animate(const PlayerView& player, float dt_s, CharacterPose* pose) = 0;
+  // Drops state of players no longer in the game.
+  virtual void Retain(const std::vector<PlayerView>& players) = 0;
+};
+
+// The animation library's wolf from `model_path` (with its rig profile beside it), animated
+// against `world`. On failure returns null and sets *error naming the file.
+std::unique_ptr<CharacterSet> LoadWolf(const std::string& model_path, const CollisionWorld* world,
+                                       std::string* error);
+// The built-in wolf made of boxes, animated with a procedural gait.
+std::unique_ptr<CharacterSet> MakeBoxWolf();
+
+}  // namespace howl

@@ -1,0 +1,86 @@
+// What the game layer (offline scene or network session) exposes each frame: plain data the
+// animation and the renderer read. Nothing here knows about the network or GL.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/vec3.hpp>
+
+namespace howl {
+
+struct PlayerView {
+  uint32_t id = 0;
+  std::string name;
+  glm::vec3 feet{0.0f};       // bottom of the capsule, world metres
+  float yaw = 0.0f;           // radians about +Y, 0 faces +Z
+  glm::vec3 velocity{0.0f};   // world m/s
+  glm::vec3 aim_point{0.0f};  // world metres, what the gun and head point at
+  int score = 0;
+  int ping_ms = 0;
+  bool is_local = false;
+};
+
+struct TargetView {
+  glm::vec3 position{0.0f};  // centre, world metres
+  float radius = 0.4f;       // metres
+  bool active = false;       // hit this round
+};
+
+// A shot drawn as a laser from the shooter's gun to where it stopped.
+struct LaserView {
+  uint32_t shooter_id = 0;
+  glm::vec3 from{0.0f};  // gun muzzle as the simulation saw it, world metres
+  glm::vec3 to{0.0f};    // first hit or end of range, world metres
+  float age_s = 0.0f;    // seconds since the shot
+  bool hit = false;      // stopped on something (draws a spark at `to`)
+};
+
+struct RoundView {
+  enum class Phase { kWaiting, kPlaying, kEnded };
+  Phase phase = Phase::kPlaying;
+  int number = 1;
+  int targets_left = 0;
+  float countdown_s = 0.0f;  // seconds until the next phase; 0 when none runs
+};
+
+// Connection and the figures of the net graph.
+struct NetView {
+  bool online = false;  // false for the offline scene
+  std::string status;   // "offline", "connecting to ...", "refused: server full", ...
+  float ping_ms = 0.0f;
+  float loss = 0.0f;  // fraction of snapshots lost, [0, 1]
+  float snapshot_hz = 0.0f;
+  float prediction_error_m = 0.0f;
+};
+
+struct GameView {
+  double time_s = 0.0;  // match time, seconds
+  std::vector<PlayerView> players;
+  std::vector<TargetView> targets;
+  std::vector<LaserView> lasers;
+  RoundView round;
+  NetView net;
+};
+
+// What the local player asks for this frame, from the camera and the bindings.
+struct PlayerCommand {
+  float forward = 0.0f;  // [-1, 1] along the camera's horizontal facing
+  float right = 0.0f;    // [-1, 1]
+  float yaw = 0.0f;      // camera yaw, radians about +Y
+  glm::vec3 aim_point{0.0f};
+  bool fire = false;  // pressed this frame
+};
+
+// The source of a GameView: the offline scripted scene now, the network session later.
+class Game {
+ public:
+  virtual ~Game() = default;
+  // Advances by `dt_s` seconds of wall time with the local player's command.
+  virtual void Update(const PlayerCommand& command, double dt_s) = 0;
+  virtual const GameView& view() const = 0;
+  virtual void Disconnect() {}
+};
+
+}  // namespace howl

@@ -1,0 +1,79 @@
+// The HUD and menus on Dear ImGui: crosshair, score, targets left, round state, name tags,
+// scoreboard, net graph, the Esc menu and settings. Reads plain data, returns what the player
+// chose; it never changes the game itself.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <glm/vec2.hpp>
+
+#include "client/app/game_view.hpp"
+#include "client/app/settings.hpp"
+
+namespace howl {
+
+class Platform;
+
+struct NameTag {
+  glm::vec2 pixel{0.0f};  // window pixels, where the tag's bottom centre goes
+  std::string text;
+  bool is_local = false;
+};
+
+struct FrameTimes {
+  float net_ms = 0.0f, simulation_ms = 0.0f, animation_ms = 0.0f, render_ms = 0.0f;
+  float frame_ms = 0.0f;  // wall time of the whole frame
+};
+
+struct HudInput {
+  const GameView* game = nullptr;
+  std::vector<NameTag> tags;
+  glm::vec2 cursor_px{0.0f};
+  bool show_scoreboard = false;  // binding held
+  bool debug_view = false;
+  FrameTimes times;
+};
+
+struct HudActions {
+  bool resume = false;
+  bool disconnect = false;
+  bool quit = false;
+  bool settings_changed = false;  // apply (fullscreen, vsync) and save
+};
+
+class Hud {
+ public:
+  ~Hud();
+  bool Init(Platform* platform, std::string* error);
+  void Shutdown();
+  // One ImGui frame: builds every window from `in` and returns the menu's choices.
+  HudActions Build(const HudInput& in, Settings* settings);
+  // Draws the built frame over the scene.
+  void Render();
+
+  bool menu_open() const { return menu_open_; }
+  void SetMenuOpen(bool open) { menu_open_ = open; }
+  void ToggleNetGraph() { net_graph_ = !net_graph_; }
+  // True while ImGui wants the mouse (a menu window under the cursor).
+  bool WantsMouse() const;
+  // True while a settings key binding waits for a key; the game should not act on keys.
+  bool CapturingKey() const { return rebinding_ != nullptr; }
+  // Feeds the key pressed this frame to a pending rebinding.
+  void OfferKey(int key);
+
+ private:
+  void BuildMenu(HudActions* actions, Settings* settings);
+  void BuildNetGraph(const HudInput& in);
+
+  Platform* platform_ = nullptr;
+  bool initialised_ = false;
+  bool menu_open_ = false;
+  bool settings_open_ = false;
+  bool net_graph_ = false;
+  int* rebinding_ = nullptr;  // the binding waiting for a key press
+  std::vector<float> frame_ms_history_;
+  std::vector<float> ping_history_;
+};
+
+}  // namespace howl

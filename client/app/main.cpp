@@ -1,0 +1,38 @@
+// howl: the graphical client. With no --connect it plays a local match with bots.
+#include <CLI/CLI.hpp>
+
+#include "client/app/app.hpp"
+
+int main(int argc, char** argv) {
+  howl::AppOptions opt;
+  opt.level_path = std::string(HOWL_ASSET_DIR) + "/levels/arena.gltf";
+  opt.character_path = std::string(HOWL_ASSET_DIR) + "/characters/wolf.gltf";
+  opt.shader_dir = HOWL_SHADER_DIR;
+
+  CLI::App cli{"howl: third-person wolf shooter"};
+  cli.add_option("--connect", opt.connect, "server HOST:PORT; without it a local match starts");
+  cli.add_option("--name", opt.name, "player name")->check([](const std::string& s) {
+    return s.empty() || s.size() > 16 ? std::string("names are 1 to 16 bytes") : std::string();
+  });
+  cli.add_option("--bots", opt.bots, "bots in the local match")->check(CLI::Range(0, 63));
+  cli.add_option("--level", opt.level_path, "level glTF file")->check(CLI::ExistingFile);
+  cli.add_option("--character", opt.character_path, "character glTF file");
+  cli.add_option("--shaders", opt.shader_dir, "folder with the GLSL shaders")
+      ->check(CLI::ExistingDirectory);
+  cli.add_option("--frames", opt.frames, "render N frames (fixed 1/60 s steps), then exit")
+      ->check(CLI::PositiveNumber);
+  cli.add_option("--screenshot", opt.screenshot,
+                 "write the last frame to this PNG (with --frames)");
+  cli.add_flag("--stats", opt.stats, "print CPU ms per frame: net, simulation, animation, render");
+  cli.add_flag("--script-fire", opt.script_fire,
+               "the local player shoots the target nearest the view centre near the last frame");
+  cli.add_option("--width", opt.width, "window width, pixels")->check(CLI::Range(64, 16384));
+  cli.add_option("--height", opt.height, "window height, pixels")->check(CLI::Range(64, 16384));
+  cli.add_flag("--fullscreen", opt.fullscreen, "start fullscreen");
+  CLI11_PARSE(cli, argc, argv);
+  if (!opt.screenshot.empty() && opt.frames <= 0) {
+    std::fprintf(stderr, "howl: --screenshot needs --frames N\n");
+    return 2;
+  }
+  return howl::RunApp(opt);
+}
