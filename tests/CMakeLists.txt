@@ -1,12 +1,13 @@
 include(GoogleTest)
 
 # Unit tests, one binary per area; CTest labels: unit + area.
+set(HOWL_UNIT_LIBS_core howl_server howl_common)
+set(HOWL_UNIT_LIBS_anim howl_anim howl_common)
 foreach(area core anim)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
   if(sources)
     add_executable(howl-unit-${area} ${sources})
-    target_link_libraries(howl-unit-${area} PRIVATE howl_anim howl_server howl_common
-      GTest::gtest_main)
+    target_link_libraries(howl-unit-${area} PRIVATE ${HOWL_UNIT_LIBS_${area}} GTest::gtest_main)
     target_compile_definitions(howl-unit-${area} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     gtest_discover_tests(howl-unit-${area} PROPERTIES LABELS "unit;${area}"
       DISCOVERY_TIMEOUT 60)
