@@ -1,0 +1,475 @@
+#include "common/anim/character.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <sstream>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+
+#include "common/anim/fabrik.hpp"
+
+namespace howl {
+namespace {
+
+enum EndMode { kEndInherit = 0, kEndRest = 1, kEndExplicit = 2 };
+
+bool Finite(const glm::vec3& v) {
+  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
+}
+
+glm::vec3 Translation(const glm::mat4& m) {
+  return glm::vec3(m[3]);
+}
+
+// A unit vector perpendicular to `d`, from the character axis least aligned with it.
+glm::vec3 ReferenceNormal(const glm::vec3& d) {
+  const glm::vec3 axis = std::abs(d.x) < 0.7f ? glm::vec3(1, 0, 0) : glm::vec3(0, 1, 0);
+  return glm::normalize(axis - d * glm::dot(axis, d));
+}
+
+// Shortest rotation taking unit `a` onto unit `b`.
+glm::quat FromTo(const glm::vec3& a, const glm::vec3& b) {
+  const float c = glm::dot(a, b);
+  if (c < -0.999999f) {
+    glm::vec3 axis = glm::cross(glm::vec3(1, 0, 0), a);
+    if (glm::length(axis) < 1e-3f) axis = glm::cross(glm::vec3(0, 1, 0), a);
+    return glm::angleAxis(3.14159265f, glm::normalize(axis));
+  }
+  const glm::vec3 axis = glm::cross(a, b);
+  return glm::normalize(glm::quat(1.0f + c, axis.x, axis.y, axis.z));
+}
+
+// The rotation taking the basis (d0, n0) onto (d1, n1); all unit, n perpendicular to d.
+glm::mat3 BasisRotation(const glm::vec3& d0, const glm::vec3& n0, const glm::vec3& d1,
+                        const glm::vec3& n1) {
+  const glm::mat3 from(d0, n0, glm::cross(d0, n0));
+  const glm::mat3 to(d1, n1, glm::cross(d1, n1));
+  return to * glm::transpose(from);
+}
+
+// Rotation of a bone whose rest direction is `rest_dir` and reference normal `rest_normal`,
+// now pointing along `dir` (unit), with its normal kept as close as possible to the parent's
+// rotation of the rest normal: the bone never rolls against its parent.
+glm::mat3 BoneRotation(const glm::mat3& parent_delta, const glm::vec3& rest_dir,
+                       const glm::vec3& rest_normal, const glm::vec3& dir) {
+  const glm::vec3 carried = parent_delta * rest_normal;
+  glm::vec3 n = carried - dir * glm::dot(carried, dir);
+  const float len = glm::length(n);
+  if (len < 1e-4f) {
+    // The carried normal lies along the bone: fall back to the smallest turn from the parent.
+    const glm::quat q = FromTo(glm::normalize(parent_delta * rest_dir), dir);
+    return glm::mat3_cast(q) * parent_delta;
+  }
+  return BasisRotation(rest_dir, rest_normal, dir, n / len);
+}
+
+bool BuildChain(const ChainProfile& profile, const std::vector<glm::mat4>& rest,
+                ChainRuntime* out) {
+  out->name = profile.name;
+  out->joints = profile.joints;
+  out->tolerance = profile.tolerance;
+  out->max_iterations = profile.max_iterations;
+  out->use_pole = profile.use_pole;
+  out->pole_offset = profile.pole_offset;
+  out->bend_signs = profile.bend_signs;
+  out->lengths.clear();
+  out->rest_dirs.clear();
+  out->rest_normals.clear();
+  out->length = 0.0f;
+  for (size_t i = 0; i + 1 < profile.joints.size(); ++i) {
+    const glm::vec3 a = Translation(rest[profile.joints[i]]);
+    const glm::vec3 b = Translation(rest[profile.joints[i + 1]]);
+    const float len = glm::length(b - a);
+    const glm::vec3 dir = len > 1e-6f ? (b - a) / len : glm::vec3(0, -1, 0);
+    out->lengths.push_back(len);
+    out->rest_dirs.push_back(dir);
+    out->rest_normals.push_back(ReferenceNormal(dir));
+    out->length += len;
+  }
+  return out->length > 0.0f;
+}
+
+}  // namespace
+
+bool AnimateInput::Validate() const {
+  return Finite(root_position) && std::isfinite(yaw) && Finite(velocity) && Finite(aim_point) &&
+         std::isfinite(dt) && dt >= 0.0f && dt <= 10.0f;
+}
+
+bool CharacterRig::Load(const std::string& profile_path, CharacterRig* out, std::string* error) {
+  std::string model_path;
+  if (!ReadRigProfileModelPath(profile_path, &model_path, error)) return false;
+  SkinnedModel model;
+  if (!LoadSkinnedModel(model_path, &model, error)) return false;
+  std::ifstream file(profile_path);
+  std::stringstream text;
+  text << file.rdbuf();
+  return Build(std::move(model), text.str(), profile_path, out, error);
+}
+
+bool CharacterRig::Build(SkinnedModel model, const std::string& profile_json,
+                         const std::string& profile_path, CharacterRig* out, std::string* error) {
+  CharacterRig rig;
+  rig.model_ = std::move(model);
+  if (!ParseRigProfile(profile_json, profile_path, rig.model_.skeleton, rig.model_.path,
+                       &rig.profile_, error)) {
+    return false;
+  }
+  const Skeleton& sk = rig.model_.skeleton;
+  const int n = sk.JointCount();
+  rig.rest_character_.resize(n);
+  rig.rest_linear_inverse_.resize(n);
+  for (int j = 0; j < n; ++j) {
+    rig.rest_character_[j] = rig.profile_.model_to_character * sk.rest_model[j];
+    rig.rest_linear_inverse_[j] = glm::inverse(glm::mat3(rig.rest_character_[j]));
+  }
+  auto fail = [&](const std::string& chain) {
+    if (error) *error = profile_path + ": chain '" + chain + "' has zero length";
+    return false;
+  };
+  for (const LegProfile& leg : rig.profile_.legs) {
+    ChainRuntime c;
+    if (!BuildChain(leg.chain, rig.rest_character_, &c)) return fail(leg.chain.name);
+    GaitLeg g;
+    g.home = Translation(rig.rest_character_[c.joints.back()]);
+    g.hip = Translation(rig.rest_character_[c.joints.front()]);
+    g.length = c.length;
+    g.phase_group = leg.phase_group;
+    rig.legs_.push_back(std::move(c));
+    rig.gait_legs_.push_back(g);
+  }
+  if (rig.profile_.has_aim_arm &&
+      !BuildChain(rig.profile_.aim_arm.chain, rig.rest_character_, &rig.aim_arm_)) {
+    return fail("aim_arm");
+  }
+  if (rig.profile_.has_support_arm &&
+      !BuildChain(rig.profile_.support_arm.chain, rig.rest_character_, &rig.support_arm_)) {
+    return fail("support_arm");
+  }
+  if (rig.profile_.has_tail &&
+      !BuildChain(rig.profile_.tail.chain, rig.rest_character_, &rig.tail_)) {
+    return fail("tail");
+  }
+  rig.pelvis_height_ = Translation(rig.rest_character_[rig.profile_.pelvis]).y;
+  *out = std::move(rig);
+  // Pointers into *out, taken after the move.
+  out->chains_.clear();
+  for (const ChainRuntime& c : out->legs_)
+    out->chains_.push_back(&c);
+  if (out->profile_.has_aim_arm) out->chains_.push_back(&out->aim_arm_);
+  if (out->profile_.has_support_arm) out->chains_.push_back(&out->support_arm_);
+  if (out->profile_.has_tail) out->chains_.push_back(&out->tail_);
+  return true;
+}
+
+CharacterAnimator::CharacterAnimator(const CharacterRig* rig) : rig_(rig) {
+  const int n = rig->skeleton().JointCount();
+  joint_character_.assign(rig->rest_character().begin(), rig->rest_character().end());
+  joint_world_ = joint_character_;
+  skinning_.resize(n);
+  computed_.assign(n, 0);
+  size_t points = 0, longest = 0;
+  for (const ChainRuntime* c : rig->chains()) {
+    points += c->joints.size();
+    longest = std::max(longest, c->joints.size());
+  }
+  scratch_.resize(longest);
+  debug_.points.resize(points);
+  debug_.chains.resize(rig->chains().size());
+  uint32_t first = 0;
+  for (size_t i = 0; i < rig->chains().size(); ++i) {
+    const ChainRuntime* c = rig->chains()[i];
+    debug_.chains[i].name = c->name;
+    debug_.chains[i].first_point = first;
+    debug_.chains[i].point_count = static_cast<uint32_t>(c->joints.size());
+    debug_.chains[i].has_pole = c->use_pole;
+    first += static_cast<uint32_t>(c->joints.size());
+  }
+  debug_.feet.resize(rig->legs().size());
+  feet_.resize(rig->legs().size());
+  for (size_t j = 0; j < skinning_.size(); ++j) {
+    skinning_[j] = joint_world_[j] * rig->skeleton().inverse_bind[j];
+  }
+}
+
+void CharacterAnimator::Reset() {
+  gait_initialized_ = false;
+  tail_state_ = TailSpringState{};
+  body_offset_ = 0.0f;
+}
+
+const glm::mat4& CharacterAnimator::Global(int joint) {
+  if (!computed_[joint]) {
+    const int parent = rig_->skeleton().parents[joint];
+    const glm::mat4& local = rig_->skeleton().rest_local[joint];
+    joint_character_[joint] =
+        parent >= 0 ? Global(parent) * local : rig_->profile().model_to_character * local;
+    computed_[joint] = 1;
+  }
+  return joint_character_[joint];
+}
+
+void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& target, int end_mode,
+                                   const glm::mat3* end_rotation, uint32_t debug_index) {
+  const size_t m = c.joints.size();
+  const int parent = rig_->skeleton().parents[c.joints[0]];
+  const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
+  const glm::mat3 parent_delta =
+      parent >= 0 ? glm::mat3(Global(parent)) * rest_inv[parent] : glm::mat3(1.0f);
+  // Start from the rest pose under the current parent, so every frame solves from the same
+  // configuration and nothing accumulates.
+  glm::vec3* p = scratch_.data();
+  {
+    glm::mat4 g = parent >= 0 ? Global(parent) : rig_->profile().model_to_character;
+    for (size_t i = 0; i < m; ++i) {
+      g = g * rig_->skeleton().rest_local[c.joints[i]];
+      p[i] = Translation(g);
+    }
+  }
+  FabrikJob job;
+  job.positions = std::span<glm::vec3>(p, m);
+  job.lengths = c.lengths;
+  job.target = target;
+  job.use_pole = c.use_pole;
+  job.pole = p[0] + c.pole_offset;
+  job.bend_signs = c.bend_signs;
+  job.tolerance = c.tolerance;
+  job.max_iterations = c.max_iterations;
+  job.Run();
+  debug_.ik_iterations += job.iterations;
+
+  glm::mat3 delta = parent_delta;
+  for (size_t i = 0; i < m; ++i) {
+    const int joint = c.joints[i];
+    if (i + 1 < m) {
+      const glm::vec3 d = p[i + 1] - p[i];
+      const float len = glm::length(d);
+      if (len > 1e-7f) delta = BoneRotation(delta, c.rest_dirs[i], c.rest_normals[i], d / len);
+    } else if (end_mode == kEndRest) {
+      delta = glm::mat3(1.0f);
+    } else if (end_mode == kEndExplicit) {
+      delta = *end_rotation;
+    }
+    const glm::mat3 linear = delta * glm::mat3(rig_->rest_character()[joint]);
+    glm::mat4& out = joint_character_[joint];
+    out = glm::mat4(linear);
+    out[3] = glm::vec4(p[i], 1.0f);
+    computed_[joint] = 1;
+  }
+
+  ChainDebug& dbg = debug_.chains[debug_index];
+  dbg.target = glm::vec3(character_to_world_ * glm::vec4(target, 1.0f));
+  dbg.pole = glm::vec3(character_to_world_ * glm::vec4(job.pole, 1.0f));
+  for (size_t i = 0; i < m; ++i) {
+    debug_.points[dbg.first_point + i] = glm::vec3(character_to_world_ * glm::vec4(p[i], 1.0f));
+  }
+}
+
+void CharacterAnimator::PoseLook(const glm::vec3& aim) {
+  const LookProfile& look = rig_->profile().look;
+  const int last = look.joints.back();
+  // Look from the head's rest position under the current body.
+  const int first_parent = rig_->skeleton().parents[look.joints.front()];
+  glm::mat4 g = first_parent >= 0 ? Global(first_parent) : rig_->profile().model_to_character;
+  for (int j : look.joints)
+    g = g * rig_->skeleton().rest_local[j];
+  (void)last;
+  const glm::vec3 eye = Translation(g);
+  const glm::vec3 to = aim - eye;
+  const float horizontal = std::sqrt(to.x * to.x + to.z * to.z);
+  float yaw = std::atan2(to.x, to.z);
+  float pitch = std::atan2(to.y, horizontal);
+  if (!(horizontal > 1e-4f || std::abs(to.y) > 1e-4f)) yaw = pitch = 0.0f;
+  yaw = std::clamp(yaw, -look.max_yaw, look.max_yaw);
+  pitch = std::clamp(pitch, -look.max_pitch, look.max_pitch);
+  const glm::quat total =
+      glm::angleAxis(yaw, glm::vec3(0, 1, 0)) * glm::angleAxis(-pitch, glm::vec3(1, 0, 0));
+  float share = 0.0f;
+  const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
+  for (size_t k = 0; k < look.joints.size(); ++k) {
+    const int j = look.joints[k];
+    share += look.weights[k];
+    const int parent = rig_->skeleton().parents[j];
+    const glm::mat4 parent_g = parent >= 0 ? Global(parent) : rig_->profile().model_to_character;
+    const glm::vec3 pos = Translation(parent_g * rig_->skeleton().rest_local[j]);
+    // The joint keeps its rest orientation relative to the body, turned by its share.
+    (void)rest_inv;
+    const glm::mat3 linear = glm::mat3_cast(glm::slerp(glm::quat(1, 0, 0, 0), total, share)) *
+                             glm::mat3(rig_->rest_character()[j]);
+    glm::mat4& out = joint_character_[j];
+    out = glm::mat4(linear);
+    out[3] = glm::vec4(pos, 1.0f);
+    computed_[j] = 1;
+  }
+}
+
+bool CharacterAnimator::Update(const AnimateInput& in) {
+  if (!in.Validate()) return false;
+  const CharacterRig& rig = *rig_;
+  const RigProfile& prof = rig.profile();
+  debug_.ik_iterations = 0;
+
+  GaitJob gait;
+  gait.profile = &prof.gait;
+  gait.legs = rig.gait_legs();
+  gait.feet = feet_;
+  gait.body_offset = &body_offset_;
+  gait.initialized = &gait_initialized_;
+  gait.root = in.root_position;
+  gait.yaw = in.yaw;
+  gait.velocity = in.velocity;
+  gait.dt = in.dt;
+  gait.world = in.world;
+  if (!gait.Run()) return false;
+
+  character_to_world_ =
+      glm::translate(glm::mat4(1.0f), in.root_position + glm::vec3(0.0f, body_offset_, 0.0f)) *
+      glm::rotate(glm::mat4(1.0f), in.yaw, glm::vec3(0, 1, 0));
+  const glm::mat4 world_to_character = glm::inverse(character_to_world_);
+  auto to_character = [&](const glm::vec3& w) {
+    return glm::vec3(world_to_character * glm::vec4(w, 1.0f));
+  };
+  std::fill(computed_.begin(), computed_.end(), 0);
+  const glm::vec3 aim = to_character(in.aim_point);
+
+  if (prof.has_look) {
+    PoseLook(in.aim ? aim : glm::vec3(0.0f, 1.5f, 10.0f));
+  }
+
+  uint32_t chain_index = 0;
+  for (size_t i = 0; i < rig.legs().size(); ++i) {
+    SolveChain(rig.legs()[i], to_character(feet_[i].position), kEndRest, nullptr, chain_index++);
+  }
+
+  if (const ChainRuntime* arm = rig.aim_arm()) {
+    if (in.aim) {
+      const SocketProfile& mz = prof.muzzle;
+      const int hand = arm->joints.back();
+      const glm::mat4& rest_hand = rig.rest_character()[hand];
+      const glm::mat4& rest_mz = rig.rest_character()[mz.joint];
+      const glm::vec3 rest_forward = glm::normalize(glm::mat3(rest_mz) * mz.forward);
+      const glm::vec3 rest_offset =
+          glm::vec3(rest_mz * glm::vec4(mz.offset, 1.0f)) - Translation(rest_hand);
+      const glm::vec3 up(0, 1, 0);
+      const glm::vec3 rest_up = ReferenceNormal(rest_forward) * 0.0f +
+                                glm::normalize(up - rest_forward * glm::dot(up, rest_forward));
+      // Hand rotation pointing the muzzle at the aim point from where the muzzle is, gun
+      // upright (its rest up kept in the vertical plane of the aim line).
+      auto orient = [&](const glm::vec3& hand_pos, const glm::mat3& current) {
+        const glm::vec3 muzzle = hand_pos + current * rest_offset;
+        const glm::vec3 to = aim - muzzle;
+        const float len = glm::length(to);
+        if (len < 1e-4f) return current;
+        const glm::vec3 d = to / len;
+        const glm::vec3 u = up - d * glm::dot(up, d);
+        if (glm::length(u) < 1e-4f) {
+          return glm::mat3_cast(FromTo(rest_forward, d));
+        }
+        return BasisRotation(rest_forward, rest_up, d, glm::normalize(u));
+      };
+      const int parent = rig.skeleton().parents[arm->joints.front()];
+      const glm::vec3 shoulder =
+          Translation(Global(parent) * rig.skeleton().rest_local[arm->joints.front()]);
+      glm::vec3 ray = aim - shoulder;
+      const float ray_len = glm::length(ray);
+      ray = ray_len > 1e-4f ? ray / ray_len : glm::vec3(0, 0, 1);
+      const glm::vec3 hand_target =
+          shoulder + ray * std::min(prof.aim_arm.reach * arm->length, ray_len);
+      glm::mat3 hand_rot(1.0f);
+      for (int it = 0; it < 3; ++it)
+        hand_rot = orient(hand_target, hand_rot);
+      SolveChain(*arm, hand_target, kEndExplicit, &hand_rot,
+                 static_cast<uint32_t>(rig.legs().size()));
+      // Re-aim from where the hand actually ended (within the chain's tolerance).
+      const glm::vec3 hand_pos = Translation(joint_character_[hand]);
+      for (int it = 0; it < 2; ++it)
+        hand_rot = orient(hand_pos, hand_rot);
+      glm::mat4& h = joint_character_[hand];
+      const glm::vec3 keep = Translation(h);
+      h = glm::mat4(hand_rot * glm::mat3(rest_hand));
+      h[3] = glm::vec4(keep, 1.0f);
+    }
+    chain_index = static_cast<uint32_t>(rig.legs().size()) + 1;
+    if (const ChainRuntime* support = rig.support_arm()) {
+      if (in.aim) {
+        const SocketProfile& grip = prof.support_grip;
+        const glm::vec3 target = glm::vec3(Global(grip.joint) * glm::vec4(grip.offset, 1.0f));
+        SolveChain(*support, target, kEndInherit, nullptr, chain_index);
+      }
+      ++chain_index;
+    }
+  }
+
+  if (const ChainRuntime* tail = rig.tail()) {
+    const int parent = rig.skeleton().parents[tail->joints.front()];
+    glm::mat4 g = parent >= 0 ? Global(parent) : prof.model_to_character;
+    for (int j : tail->joints)
+      g = g * rig.skeleton().rest_local[j];
+    TailSpringJob spring;
+    spring.profile = &prof.tail;
+    spring.state = &tail_state_;
+    spring.anchor = glm::vec3(character_to_world_ * glm::vec4(Translation(g), 1.0f));
+    spring.dt = in.dt;
+    spring.Run();
+    SolveChain(*tail, to_character(spring.tip), kEndInherit, nullptr, chain_index++);
+  }
+
+  for (int j : rig.skeleton().order)
+    Global(j);
+  const std::vector<glm::mat4>& inverse_bind = rig.skeleton().inverse_bind;
+  for (size_t j = 0; j < joint_character_.size(); ++j) {
+    joint_world_[j] = character_to_world_ * joint_character_[j];
+    skinning_[j] = joint_world_[j] * inverse_bind[j];
+  }
+  for (size_t i = 0; i < rig.legs().size(); ++i) {
+    debug_.feet[i] = Translation(joint_world_[rig.legs()[i].joints.back()]);
+  }
+
+  if (prof.has_muzzle) {
+    const SocketProfile& mz = prof.muzzle;
+    const glm::mat4& g = joint_world_[mz.joint];
+    const glm::vec3 pos = glm::vec3(g * glm::vec4(mz.offset, 1.0f));
+    const glm::vec3 fwd = glm::normalize(glm::mat3(g) * mz.forward);
+    glm::vec3 right = glm::cross(glm::vec3(0, 1, 0), fwd);
+    right = glm::length(right) > 1e-4f ? glm::normalize(right) : glm::vec3(1, 0, 0);
+    const glm::vec3 up = glm::cross(fwd, right);
+    muzzle_world_ =
+        glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(fwd, 0), glm::vec4(pos, 1));
+    const glm::vec3 to = in.aim_point - pos;
+    debug_.aim_error_rad =
+        glm::length(to) > 1e-4f
+            ? std::acos(std::clamp(glm::dot(fwd, glm::normalize(to)), -1.0f, 1.0f))
+            : 0.0f;
+  }
+  return true;
+}
+
+float MaxRollError(const CharacterRig& rig, std::span<const glm::mat4> pose) {
+  const std::span<const glm::mat3> rest_inv = rig.rest_linear_inverse();
+  float worst = 0.0f;
+  for (const ChainRuntime* c : rig.chains()) {
+    const int root_parent = rig.skeleton().parents[c->joints.front()];
+    for (size_t i = 0; i + 1 < c->joints.size(); ++i) {
+      const int j = c->joints[i];
+      const int parent = i == 0 ? root_parent : c->joints[i - 1];
+      const glm::mat3 delta = glm::mat3(pose[j]) * rest_inv[j];
+      const glm::mat3 parent_delta =
+          parent >= 0 ? glm::mat3(pose[parent]) * rest_inv[parent] : glm::mat3(1.0f);
+      const glm::vec3 d = glm::vec3(pose[c->joints[i + 1]][3]) - glm::vec3(pose[j][3]);
+      if (glm::length(d) < 1e-6f) continue;
+      const glm::vec3 dir = glm::normalize(d);
+      const glm::vec3 carried = parent_delta * c->rest_normals[i];
+      const glm::vec3 wanted = carried - dir * glm::dot(carried, dir);
+      if (glm::length(wanted) < 1e-3f) continue;
+      const glm::vec3 actual = glm::normalize(delta * c->rest_normals[i]);
+      const float cosine = std::clamp(glm::dot(actual, glm::normalize(wanted)), -1.0f, 1.0f);
+      worst = std::max(worst, std::acos(cosine));
+    }
+  }
+  return worst;
+}
+
+}  // namespace howl

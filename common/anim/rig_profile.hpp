@@ -1,0 +1,117 @@
+// Rig profile: the JSON file beside a model that maps its joints onto the animation system
+// (legs with phase groups, aim and support arms, tail, neck/head, gun muzzle) with per-chain
+// settings. Parsed once and resolved against a Skeleton into joint indices.
+//
+// Spaces: "model space" is the glTF file's scene space; "character space" is +Y up, +Z forward,
+// metres, origin between the feet on the ground. The profile's `model_space` block says how the
+// first maps onto the second; every other length and offset in the profile is character space.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "common/anim/skinned_model.hpp"
+
+namespace howl {
+
+// Settings shared by every IK chain.
+struct ChainProfile {
+  std::string name;
+  std::vector<int> joints;  // skeleton joint indices, root first; each the parent of the next
+  float tolerance = 1e-3f;  // FABRIK end-effector tolerance, metres
+  int max_iterations = 10;  // FABRIK passes per solve
+  bool use_pole = false;
+  // Pole, character space metres, relative to the chain's root joint (the body moves it).
+  glm::vec3 pole_offset{0.0f};
+  std::vector<int8_t> bend_signs;  // per inner joint, +1 bends toward the pole, -1 away
+};
+
+struct LegProfile {
+  ChainProfile chain;
+  int phase_group = 0;  // legs of one group step together; groups take turns
+};
+
+struct GaitProfile {
+  float step_height = 0.12f;      // swing apex above the higher end of the path, metres
+  float swing_time_slow = 0.34f;  // seconds per swing at walking speed and below
+  float swing_time_fast = 0.16f;  // seconds per swing at run_speed and above
+  float run_speed = 5.0f;         // m/s at which swing_time_fast applies
+  float idle_threshold = 0.12f;   // metres a foot may be off its home before an idle step
+  float stop_speed = 0.05f;       // m/s below which the character counts as stopped
+  float body_rate = 12.0f;        // 1/s, how fast the body eases to its target height
+  float max_lift = 0.40f;         // metres the body may rise above the root
+  float max_drop = 0.45f;         // metres the body may sink below its rest height
+  float fall_speed = 2.5f;        // m/s a foot reaching for ground moves down
+  float ray_up = 0.8f;            // metres above the root a ground ray starts
+  float ray_down = 1.6f;          // metres below the root a ground ray reaches
+  float reach = 0.985f;           // fraction of a leg's length a planted foot may be away
+};
+
+struct TailProfile {
+  ChainProfile chain;
+  float stiffness = 60.0f;        // 1/s^2, spring acceleration per metre of stretch
+  float damping = 9.0f;           // 1/s, velocity damping
+  float max_stretch = 0.35f;      // metres the tip may be away from its anchor
+  float gravity = 3.0f;           // m/s^2 pulling the tip down (world -Y)
+  float substep = 1.0f / 240.0f;  // seconds per fixed integration step
+};
+
+struct ArmProfile {
+  ChainProfile chain;
+  // Fraction of the arm's length at which the hand is held toward its target.
+  float reach = 0.9f;
+};
+
+// A point and direction fixed to a joint: the gun muzzle, the support hand's grip.
+struct SocketProfile {
+  int joint = -1;
+  glm::vec3 offset{0.0f};               // joint local space, model units
+  glm::vec3 forward{0.0f, 0.0f, 1.0f};  // joint local space, unit
+};
+
+struct LookProfile {
+  std::vector<int> joints;     // neck ... head, root first
+  std::vector<float> weights;  // share of the look rotation each joint takes, summing to 1
+  float max_yaw = 1.2f;        // radians left/right of the body's facing
+  float max_pitch = 0.7f;      // radians up/down
+};
+
+struct RigProfile {
+  std::string path;        // the profile file
+  std::string model_path;  // resolved model file
+
+  // Model space -> character space: rotation and uniform scale, no translation beyond
+  // `model_origin` (model-space point that becomes the character origin).
+  glm::mat4 model_to_character{1.0f};
+  int pelvis = -1;  // the joint the body height moves with (for metrics and debug)
+
+  std::vector<LegProfile> legs;
+  int phase_group_count = 0;
+  GaitProfile gait;
+  bool has_aim_arm = false;
+  ArmProfile aim_arm;
+  bool has_support_arm = false;
+  ArmProfile support_arm;
+  SocketProfile support_grip;  // where the support hand holds
+  bool has_tail = false;
+  TailProfile tail;
+  bool has_look = false;
+  LookProfile look;
+  bool has_muzzle = false;
+  SocketProfile muzzle;
+};
+
+// Parses `json_text` (the contents of `path`) against `skeleton`. `model_path` is recorded in
+// the result. Errors name `path` and, for joints, the joint and `skeleton_path`.
+bool ParseRigProfile(const std::string& json_text, const std::string& path,
+                     const Skeleton& skeleton, const std::string& skeleton_path, RigProfile* out,
+                     std::string* error);
+
+// Reads the "model" entry of the profile at `path`, resolved relative to the profile's folder.
+bool ReadRigProfileModelPath(const std::string& path, std::string* model_path, std::string* error);
+
+}  // namespace howl

@@ -1,0 +1,388 @@
+#include "common/anim/skinned_model.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <functional>
+
+#include <tiny_gltf.h>
+
+#include <glm/gtc/matrix_transform.hpp>
+#include <glm/gtc/quaternion.hpp>
+#include <glm/gtc/type_ptr.hpp>
+
+namespace howl {
+namespace {
+
+bool Fail(const std::string& path, const std::string& what, std::string* error) {
+  if (error) *error = path + ": " + what;
+  return false;
+}
+
+glm::mat4 NodeLocal(const tinygltf::Node& node) {
+  if (node.matrix.size() == 16) {
+    glm::mat4 m;
+    for (int i = 0; i < 16; ++i)
+      glm::value_ptr(m)[i] = static_cast<float>(node.matrix[i]);
+    return m;
+  }
+  glm::mat4 m(1.0f);
+  if (node.translation.size() == 3) {
+    m = glm::translate(m, glm::vec3(node.translation[0], node.translation[1], node.translation[2]));
+  }
+  if (node.rotation.size() == 4) {
+    // glTF stores quaternions as x, y, z, w.
+    const glm::quat q(static_cast<float>(node.rotation[3]), static_cast<float>(node.rotation[0]),
+                      static_cast<float>(node.rotation[1]), static_cast<float>(node.rotation[2]));
+    m = m * glm::mat4_cast(glm::normalize(q));
+  }
+  if (node.scale.size() == 3) {
+    m = glm::scale(m, glm::vec3(node.scale[0], node.scale[1], node.scale[2]));
+  }
+  return m;
+}
+
+// Reads element `index` of `accessor` as up to 4 floats (normalised integers mapped to [0, 1],
+// plain integers converted). Returns false on an out-of-range read.
+class AccessorReader {
+ public:
+  bool Init(const tinygltf::Model& model, int accessor_index, std::string* what) {
+    if (accessor_index < 0 || accessor_index >= static_cast<int>(model.accessors.size())) {
+      *what = "accessor " + std::to_string(accessor_index) + " does not exist";
+      return false;
+    }
+    acc_ = &model.accessors[accessor_index];
+    if (acc_->sparse.isSparse) {
+      *what = "sparse accessor " + std::to_string(accessor_index) + " is not supported";
+      return false;
+    }
+    if (acc_->bufferView < 0 || acc_->bufferView >= static_cast<int>(model.bufferViews.size())) {
+      *what = "accessor " + std::to_string(accessor_index) + " has no buffer view";
+      return false;
+    }
+    const tinygltf::BufferView& view = model.bufferViews[acc_->bufferView];
+    if (view.buffer < 0 || view.buffer >= static_cast<int>(model.buffers.size())) {
+      *what = "buffer view " + std::to_string(acc_->bufferView) + " has no buffer";
+      return false;
+    }
+    const std::vector<unsigned char>& buffer = model.buffers[view.buffer].data;
+    components_ = tinygltf::GetNumComponentsInType(acc_->type);
+    component_size_ = tinygltf::GetComponentSizeInBytes(acc_->componentType);
+    if (components_ <= 0 || component_size_ <= 0) {
+      *what = "accessor " + std::to_string(accessor_index) + " has an unknown type";
+      return false;
+    }
+    const size_t element = static_cast<size_t>(components_ * component_size_);
+    stride_ = view.byteStride ? view.byteStride : element;
+    const size_t begin = view.byteOffset + acc_->byteOffset;
+    const size_t needed = acc_->count == 0 ? 0 : (acc_->count - 1) * stride_ + element;
+    if (begin > buffer.size() || needed > buffer.size() - begin ||
+        acc_->byteOffset + needed > view.byteLength) {
+      *what = "accessor " + std::to_string(accessor_index) + " reads past its buffer";
+      return false;
+    }
+    data_ = buffer.data() + begin;
+    return true;
+  }
+  size_t Count() const { return acc_->count; }
+  int Components() const { return components_; }
+  int ComponentType() const { return acc_->componentType; }
+
+  glm::vec4 Read(size_t i) const {
+    glm::vec4 out(0.0f);
+    const unsigned char* src = data_ + i * stride_;
+    for (int c = 0; c < components_ && c < 4; ++c) {
+      out[c] = ReadComponent(src + c * component_size_);
+    }
+    return out;
+  }
+  glm::mat4 ReadMat4(size_t i) const {
+    glm::mat4 m;
+    const unsigned char* src = data_ + i * stride_;
+    for (int c = 0; c < 16; ++c)
+      glm::value_ptr(m)[c] = ReadComponent(src + c * component_size_);
+    return m;
+  }
+  uint32_t ReadIndex(size_t i) const {
+    const unsigned char* src = data_ + i * stride_;
+    switch (acc_->componentType) {
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return *src;
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, src, 2);
+        return v;
+      }
+      default: {
+        uint32_t v;
+        std::memcpy(&v, src, 4);
+        return v;
+      }
+    }
+  }
+
+ private:
+  float ReadComponent(const unsigned char* src) const {
+    const bool norm = acc_->normalized;
+    switch (acc_->componentType) {
+      case TINYGLTF_COMPONENT_TYPE_FLOAT: {
+        float v;
+        std::memcpy(&v, src, 4);
+        return v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+        return norm ? *src / 255.0f : static_cast<float>(*src);
+      case TINYGLTF_COMPONENT_TYPE_BYTE: {
+        const float v = static_cast<float>(static_cast<int8_t>(*src));
+        return norm ? std::max(v / 127.0f, -1.0f) : v;
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+        uint16_t v;
+        std::memcpy(&v, src, 2);
+        return norm ? v / 65535.0f : static_cast<float>(v);
+      }
+      case TINYGLTF_COMPONENT_TYPE_SHORT: {
+        int16_t v;
+        std::memcpy(&v, src, 2);
+        return norm ? std::max(v / 32767.0f, -1.0f) : static_cast<float>(v);
+      }
+      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT: {
+        uint32_t v;
+        std::memcpy(&v, src, 4);
+        return static_cast<float>(v);
+      }
+      default:
+        return 0.0f;
+    }
+  }
+
+  const tinygltf::Accessor* acc_ = nullptr;
+  const unsigned char* data_ = nullptr;
+  size_t stride_ = 0;
+  int components_ = 0;
+  int component_size_ = 0;
+};
+
+bool EndsWith(const std::string& s, const char* suffix) {
+  const size_t n = std::strlen(suffix);
+  if (s.size() < n) return false;
+  std::string tail = s.substr(s.size() - n);
+  std::transform(tail.begin(), tail.end(), tail.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return tail == suffix;
+}
+
+// Images are not needed for animation or flat-shaded drawing; skip decoding them.
+bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
+               const unsigned char*, int, void*) {
+  return true;
+}
+
+}  // namespace
+
+int Skeleton::FindJoint(std::string_view name) const {
+  for (size_t i = 0; i < joint_names.size(); ++i) {
+    if (joint_names[i] == name) return static_cast<int>(i);
+  }
+  return -1;
+}
+
+bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* error) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  loader.SetImageLoader(SkipImage, nullptr);
+  std::string err, warn;
+  const bool ok = EndsWith(path, ".glb") ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
+                                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
+  if (!ok) return Fail(path, "cannot load glTF: " + (err.empty() ? "unknown error" : err), error);
+  if (model.skins.empty()) return Fail(path, "no skin (the model is not rigged)", error);
+  const tinygltf::Skin& skin = model.skins[0];
+  if (skin.joints.empty()) return Fail(path, "skin 0 has no joints", error);
+
+  const int node_count = static_cast<int>(model.nodes.size());
+  std::vector<int> node_parent(node_count, -1);
+  for (int n = 0; n < node_count; ++n) {
+    for (int c : model.nodes[n].children) {
+      if (c < 0 || c >= node_count || node_parent[c] != -1 || c == n) {
+        return Fail(path, "node " + std::to_string(n) + " has a bad child " + std::to_string(c),
+                    error);
+      }
+      node_parent[c] = n;
+    }
+  }
+  // Global (scene) transform of every node; depth is bounded by node_count against cycles.
+  std::vector<glm::mat4> node_global(node_count);
+  std::vector<char> done(node_count, 0);
+  std::function<bool(int, int)> global = [&](int n, int depth) -> bool {
+    if (done[n]) return true;
+    if (depth > node_count) return false;
+    glm::mat4 parent(1.0f);
+    if (node_parent[n] >= 0) {
+      if (!global(node_parent[n], depth + 1)) return false;
+      parent = node_global[node_parent[n]];
+    }
+    node_global[n] = parent * NodeLocal(model.nodes[n]);
+    done[n] = 1;
+    return true;
+  };
+  for (int n = 0; n < node_count; ++n) {
+    if (!global(n, 0)) return Fail(path, "node hierarchy has a cycle", error);
+  }
+
+  SkinnedModel result;
+  result.path = path;
+  Skeleton& sk = result.skeleton;
+  const int joint_count = static_cast<int>(skin.joints.size());
+  if (joint_count > 65535) return Fail(path, "more than 65535 joints", error);
+  std::vector<int> joint_of_node(node_count, -1);
+  for (int j = 0; j < joint_count; ++j) {
+    const int n = skin.joints[j];
+    if (n < 0 || n >= node_count) {
+      return Fail(path, "skin joint " + std::to_string(j) + " names no node", error);
+    }
+    if (joint_of_node[n] != -1) return Fail(path, "node listed twice in the skin", error);
+    joint_of_node[n] = j;
+  }
+  sk.joint_names.resize(joint_count);
+  sk.parents.assign(joint_count, -1);
+  sk.rest_local.resize(joint_count);
+  sk.rest_model.resize(joint_count);
+  for (int j = 0; j < joint_count; ++j) {
+    const int n = skin.joints[j];
+    sk.joint_names[j] =
+        model.nodes[n].name.empty() ? "joint" + std::to_string(j) : model.nodes[n].name;
+    // The nearest ancestor that is a joint is the parent; other ancestors fold into the local.
+    int a = node_parent[n];
+    while (a >= 0 && joint_of_node[a] < 0)
+      a = node_parent[a];
+    if (a >= 0) {
+      sk.parents[j] = joint_of_node[a];
+      sk.rest_local[j] = glm::inverse(node_global[a]) * node_global[n];
+    } else {
+      sk.rest_local[j] = node_global[n];
+    }
+    sk.rest_model[j] = node_global[n];
+  }
+  for (int j = 0; j < joint_count; ++j) {
+    if (std::count(sk.joint_names.begin(), sk.joint_names.end(), sk.joint_names[j]) > 1) {
+      return Fail(path, "joint name '" + sk.joint_names[j] + "' is used twice", error);
+    }
+  }
+  // Parents before children: repeatedly emit joints whose parent has been emitted.
+  std::vector<char> emitted(joint_count, 0);
+  while (static_cast<int>(sk.order.size()) < joint_count) {
+    const size_t before = sk.order.size();
+    for (int j = 0; j < joint_count; ++j) {
+      if (!emitted[j] && (sk.parents[j] < 0 || emitted[sk.parents[j]])) {
+        emitted[j] = 1;
+        sk.order.push_back(j);
+      }
+    }
+    if (sk.order.size() == before) return Fail(path, "joint hierarchy has a cycle", error);
+  }
+
+  std::string what;
+  sk.inverse_bind.assign(joint_count, glm::mat4(1.0f));
+  if (skin.inverseBindMatrices >= 0) {
+    AccessorReader ibm;
+    if (!ibm.Init(model, skin.inverseBindMatrices, &what)) return Fail(path, what, error);
+    if (ibm.Count() < static_cast<size_t>(joint_count) || ibm.Components() != 16 ||
+        ibm.ComponentType() != TINYGLTF_COMPONENT_TYPE_FLOAT) {
+      return Fail(path, "inverseBindMatrices must be one float MAT4 per joint", error);
+    }
+    for (int j = 0; j < joint_count; ++j)
+      sk.inverse_bind[j] = ibm.ReadMat4(j);
+  }
+
+  SkinnedMesh& mesh = result.mesh;
+  for (int n = 0; n < node_count; ++n) {
+    const tinygltf::Node& node = model.nodes[n];
+    if (node.mesh < 0 || node.skin != 0) continue;
+    if (node.mesh >= static_cast<int>(model.meshes.size())) {
+      return Fail(path, "node " + std::to_string(n) + " names a missing mesh", error);
+    }
+    for (const tinygltf::Primitive& prim : model.meshes[node.mesh].primitives) {
+      if (prim.mode != -1 && prim.mode != TINYGLTF_MODE_TRIANGLES) continue;
+      auto attr = [&](const char* name) {
+        auto it = prim.attributes.find(name);
+        return it == prim.attributes.end() ? -1 : it->second;
+      };
+      const int pos_index = attr("POSITION");
+      const int joints_index = attr("JOINTS_0");
+      const int weights_index = attr("WEIGHTS_0");
+      if (pos_index < 0 || joints_index < 0 || weights_index < 0) {
+        return Fail(
+            path,
+            "mesh '" + model.meshes[node.mesh].name + "' lacks POSITION, JOINTS_0 or WEIGHTS_0",
+            error);
+      }
+      AccessorReader pos, nrm, jnt, wgt;
+      if (!pos.Init(model, pos_index, &what) || !jnt.Init(model, joints_index, &what) ||
+          !wgt.Init(model, weights_index, &what)) {
+        return Fail(path, what, error);
+      }
+      const int normal_index = attr("NORMAL");
+      if (normal_index >= 0 && !nrm.Init(model, normal_index, &what))
+        return Fail(path, what, error);
+      const size_t count = pos.Count();
+      if (jnt.Count() != count || wgt.Count() != count ||
+          (normal_index >= 0 && nrm.Count() != count)) {
+        return Fail(path, "vertex attributes of one primitive differ in count", error);
+      }
+      const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
+      for (size_t v = 0; v < count; ++v) {
+        mesh.positions.push_back(glm::vec3(pos.Read(v)));
+        mesh.normals.push_back(normal_index >= 0 ? glm::vec3(nrm.Read(v)) : glm::vec3(0, 1, 0));
+        const glm::vec4 jv = jnt.Read(v);
+        glm::vec4 wv = wgt.Read(v);
+        glm::u16vec4 ji(0);
+        for (int c = 0; c < 4; ++c) {
+          if (!(jv[c] >= 0.0f && jv[c] < static_cast<float>(joint_count))) {
+            if (wv[c] != 0.0f) {
+              return Fail(path,
+                          "vertex " + std::to_string(v) + " names joint " +
+                              std::to_string(static_cast<int>(jv[c])) + " of " +
+                              std::to_string(joint_count),
+                          error);
+            }
+            wv[c] = 0.0f;
+            continue;
+          }
+          ji[c] = static_cast<uint16_t>(jv[c]);
+          if (!(wv[c] >= 0.0f)) wv[c] = 0.0f;
+        }
+        const float sum = wv.x + wv.y + wv.z + wv.w;
+        if (!(sum > 0.0f) || !std::isfinite(sum)) {
+          return Fail(path, "vertex " + std::to_string(v) + " has no skin weight", error);
+        }
+        mesh.joints.push_back(ji);
+        mesh.weights.push_back(wv / sum);
+      }
+      SkinnedPrimitive out_prim;
+      out_prim.first_index = static_cast<uint32_t>(mesh.indices.size());
+      if (prim.indices >= 0) {
+        AccessorReader idx;
+        if (!idx.Init(model, prim.indices, &what)) return Fail(path, what, error);
+        for (size_t i = 0; i < idx.Count(); ++i) {
+          const uint32_t k = idx.ReadIndex(i);
+          if (k >= count) return Fail(path, "index " + std::to_string(k) + " out of range", error);
+          mesh.indices.push_back(base + k);
+        }
+      } else {
+        for (size_t i = 0; i < count; ++i)
+          mesh.indices.push_back(base + static_cast<uint32_t>(i));
+      }
+      out_prim.index_count = static_cast<uint32_t>(mesh.indices.size()) - out_prim.first_index;
+      if (prim.material >= 0 && prim.material < static_cast<int>(model.materials.size())) {
+        const std::vector<double>& c =
+            model.materials[prim.material].pbrMetallicRoughness.baseColorFactor;
+        if (c.size() == 4) out_prim.base_color = glm::vec4(c[0], c[1], c[2], c[3]);
+      }
+      mesh.primitives.push_back(out_prim);
+    }
+  }
+  *out = std::move(result);
+  return true;
+}
+
+}  // namespace howl
