@@ -15,6 +15,7 @@
 #include "client/app/game_view.hpp"
 #include "client/app/gl.hpp"
 #include "client/app/hud.hpp"
+#include "client/app/network_game.hpp"
 #include "client/app/offline_game.hpp"
 #include "client/app/platform.hpp"
 #include "client/app/renderer.hpp"
@@ -38,7 +39,7 @@ float MsSince(Clock::time_point t0) {
 }
 
 // Distinct, saturated-but-not-garish fur tints per player id; white for the local player.
-glm::vec3 PlayerTint(const PlayerView& p) {
+glm::vec3 PlayerTint(const GamePlayer& p) {
   static const glm::vec3 kTints[] = {{1.0f, 0.80f, 0.62f},  {0.70f, 0.85f, 1.0f},
                                      {0.85f, 1.0f, 0.75f},  {1.0f, 0.75f, 0.90f},
                                      {0.95f, 0.95f, 0.70f}, {0.75f, 1.0f, 1.0f}};
@@ -122,15 +123,28 @@ int RunApp(const AppOptions& opt) {
   }
 
   std::unique_ptr<Game> game;
-  if (!opt.connect.empty()) {
-    std::fprintf(stderr,
-                 "howl: --connect needs the network session, not in this build yet; "
-                 "starting a local match\n");
+  if (!opt.offline) {
+    NetworkGameConfig net;
+    net.connect = opt.connect;
+    net.name = opt.name;
+    net.bots = opt.bots;
+    net.level_path = opt.level_path;
+    auto network = std::make_unique<NetworkGame>(level, world);
+    if (network->Start(net, &error)) {
+      game = std::move(network);
+    } else if (!opt.connect.empty()) {
+      std::fprintf(stderr, "howl: %s\n", error.c_str());
+      return 1;
+    } else {
+      std::fprintf(stderr, "howl: %s; playing the offline scene instead\n", error.c_str());
+    }
   }
-  OfflineGameConfig offline;
-  offline.player_name = opt.name;
-  offline.bots = opt.bots;
-  game = std::make_unique<OfflineGame>(level, world, offline);
+  if (!game) {
+    OfflineGameConfig offline;
+    offline.player_name = opt.name;
+    offline.bots = opt.bots;
+    game = std::make_unique<OfflineGame>(level, world, offline);
+  }
 
   OrbitCamera camera;
   if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
@@ -141,6 +155,7 @@ int RunApp(const AppOptions& opt) {
   RenderFrame frame;
   double last_time = platform.TimeS();
   int script_target = -1;
+  bool camera_placed = false;
 
   for (int frame_index = 0; !platform.ShouldClose(); ++frame_index) {
     const Clock::time_point frame_start = Clock::now();
@@ -149,8 +164,11 @@ int RunApp(const AppOptions& opt) {
     const InputState& input = platform.input();
     const double now = platform.TimeS();
     // The check mode steps a fixed 1/60 s so its pictures do not depend on the machine's speed.
-    const float dt =
-        check_mode ? 1.0f / 60.0f : static_cast<float>(std::clamp(now - last_time, 0.0, 0.1));
+    // Effects (laser fades) always use it; a network game itself runs on the wall clock, and
+    // animation follows whichever clock moves the players.
+    const float wall_dt = static_cast<float>(std::clamp(now - last_time, 0.0, 0.1));
+    const float dt = check_mode ? 1.0f / 60.0f : wall_dt;
+    const float anim_dt = game->UsesWallClock() ? wall_dt : dt;
     last_time = now;
     const glm::ivec2 fb = platform.FramebufferSize();
     const glm::vec2 window_px(static_cast<float>(std::max(fb.x, 1)),
@@ -168,8 +186,8 @@ int RunApp(const AppOptions& opt) {
     camera.Update(input, settings.camera, window_px, mouse_free, dt);
 
     const GameView& view = game->view();
-    const PlayerView* local = nullptr;
-    for (const PlayerView& p : view.players) {
+    const GamePlayer* local = nullptr;
+    for (const GamePlayer& p : view.players) {
       if (p.is_local) local = &p;
     }
     glm::vec2 cursor = input.mouse_px;
@@ -183,8 +201,10 @@ int RunApp(const AppOptions& opt) {
       command.fire = input.mouse_pressed[kMouseLeft] && mouse_free;
     }
     if (opt.script_fire && local && !view.targets.empty()) {
-      // Aim at the inactive target nearest the view's centre, fire shortly before the end.
-      if (script_target < 0) {
+      // Aim at the inactive target nearest the view's centre until the shot, shortly before the
+      // last frame; the cursor (and so the crosshair) follows it.
+      const int frames_left = opt.frames - frame_index;
+      if (frames_left >= kScriptFireLead) {
         float best = 1e9f;
         for (size_t i = 0; i < view.targets.size(); ++i) {
           glm::vec2 px;
@@ -198,33 +218,44 @@ int RunApp(const AppOptions& opt) {
             script_target = static_cast<int>(i);
           }
         }
-        if (script_target < 0) script_target = 0;
       }
-      camera.WorldToScreen(view.targets[script_target].position, window_px, settings.camera.fov_deg,
-                           &cursor);
-      command.fire = opt.frames - frame_index == kScriptFireLead;
+      if (script_target >= 0 && script_target < static_cast<int>(view.targets.size())) {
+        camera.WorldToScreen(view.targets[script_target].position, window_px,
+                             settings.camera.fov_deg, &cursor);
+        command.fire = frames_left == kScriptFireLead;
+      }
     }
     const Ray ray = camera.ScreenRay(cursor, window_px, settings.camera.fov_deg);
     command.aim_point = AimPoint(ray, &world, kAimRange);
-    if (opt.script_fire && script_target >= 0) {
+    if (opt.script_fire && script_target >= 0 &&
+        script_target < static_cast<int>(view.targets.size())) {
       command.aim_point = view.targets[script_target].position;
     }
 
     Clock::time_point t0 = Clock::now();
     game->Update(command, dt);
-    times.simulation_ms = MsSince(t0);
-    times.net_ms = 0.0f;
+    times.net_ms = static_cast<float>(game->LastNetMs());
+    times.simulation_ms = MsSince(t0) - times.net_ms;
 
     t0 = Clock::now();
     characters->Retain(view.players);
     poses.resize(view.players.size());
     for (size_t i = 0; i < view.players.size(); ++i) {
-      characters->Animate(view.players[i], dt, &poses[i]);
+      characters->Animate(view.players[i], anim_dt, &poses[i]);
     }
     times.animation_ms = MsSince(t0);
 
-    for (const PlayerView& p : view.players) {
-      if (p.is_local) camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), &world);
+    for (const GamePlayer& p : view.players) {
+      if (!p.is_local) continue;
+      if (!camera_placed) {
+        // First sight of our player: look from it toward the middle of the arena.
+        const glm::vec3 mid = (level.bounds_min + level.bounds_max) * 0.5f;
+        if (glm::length(glm::vec2(mid.x - p.feet.x, mid.z - p.feet.z)) > 0.5f) {
+          camera.SetYaw(std::atan2(mid.x - p.feet.x, mid.z - p.feet.z));
+        }
+        camera_placed = true;
+      }
+      camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight, &world);
     }
 
     // ---- Draw ----
@@ -242,7 +273,7 @@ int RunApp(const AppOptions& opt) {
     frame.spheres.clear();
     frame.glows.clear();
     frame.beams.clear();
-    for (const TargetView& t : view.targets) {
+    for (const GameTarget& t : view.targets) {
       if (t.active) {
         frame.spheres.push_back({t.position, t.radius, glm::vec4(0.25f, 1.0f, 0.4f, 1.0f), 0.9f});
         frame.glows.push_back({t.position, t.radius * 2.6f, glm::vec4(0.2f, 1.0f, 0.35f, 0.55f)});
@@ -250,7 +281,7 @@ int RunApp(const AppOptions& opt) {
         frame.spheres.push_back({t.position, t.radius, glm::vec4(0.9f, 0.06f, 0.04f, 1.0f), 0.3f});
       }
     }
-    for (const LaserView& l : view.lasers) {
+    for (const GameLaser& l : view.lasers) {
       const float fade = std::clamp(1.0f - l.age_s / kLaserFade_s, 0.0f, 1.0f);
       if (fade <= 0.0f) continue;
       glm::vec3 from = l.from;

@@ -19,6 +19,7 @@ struct AppOptions {
   bool script_fire = false;  // the local player shoots a target shortly before the last frame
   int width = 1280, height = 720;
   bool fullscreen = false;  // overrides the saved setting when set
+  bool offline = false;     // scripted local scene without any server
 };
 
 // Returns the process exit code.

@@ -58,7 +58,7 @@ class BoxWolf : public CharacterSet {
 
   const SkinnedMeshData& mesh() const override { return mesh_; }
 
-  void Animate(const PlayerView& p, float dt_s, CharacterPose* pose) override {
+  void Animate(const GamePlayer& p, float dt_s, CharacterPose* pose) override {
     State& s = states_[p.id];
     const float speed = glm::length(glm::vec2(p.velocity.x, p.velocity.z));
     s.phase += dt_s * speed * 3.2f;  // radians of stride per metre
@@ -105,9 +105,9 @@ class BoxWolf : public CharacterSet {
     pose->ik_targets.push_back(p.aim_point);
   }
 
-  void Retain(const std::vector<PlayerView>& players) override {
+  void Retain(const std::vector<GamePlayer>& players) override {
     std::map<uint32_t, State> kept;
-    for (const PlayerView& p : players) {
+    for (const GamePlayer& p : players) {
       auto it = states_.find(p.id);
       if (it != states_.end()) kept.insert(*it);
     }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "client/app/platform.hpp"
@@ -63,13 +64,25 @@ void OrbitCamera::Update(const InputState& input, const CameraSettings& s, glm::
   distance_ = std::clamp(distance_ * std::pow(0.88f, input.scroll), kMinDistance, kMaxDistance);
 }
 
-void OrbitCamera::Follow(const glm::vec3& focus, const CollisionWorld* world) {
+void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, const CollisionWorld* world) {
   focus_ = focus;
   const glm::vec3 back = -Forward(yaw_, pitch_);
   float distance = distance_;
-  RayHit hit;
-  if (world && world->Raycast(focus, back, distance_, &hit)) {
-    distance = std::max(hit.distance - 0.25f, 0.4f);
+  if (world) {
+    const glm::vec3 eye = focus + back * distance_;
+    // Keep both the chest and the feet in view: pull in before whatever hides either.
+    const glm::vec3 feet = focus - glm::vec3(0.0f, focus_height * 0.75f, 0.0f);
+    RayHit hit;
+    if (world->Raycast(focus, back, distance_, &hit)) {
+      distance = std::min(distance, hit.distance - 0.25f);
+    }
+    const glm::vec3 to_eye = eye - feet;
+    const float len = glm::length(to_eye);
+    if (len > 1e-3f && world->Raycast(feet, to_eye / len, len, &hit)) {
+      // Where the feet-to-eye line is blocked, move the eye along `back` to the same fraction.
+      distance = std::min(distance, distance_ * hit.distance / len - 0.25f);
+    }
+    distance = std::max(distance, 0.4f);
   }
   eye_ = focus + back * distance;
 }

@@ -29,9 +29,9 @@ class OrbitCamera {
   // Orbits/zooms from this frame's input. `allow_mouse` is false while a menu owns the mouse.
   void Update(const InputState& input, const CameraSettings& settings, glm::vec2 window_px,
               bool allow_mouse, float dt_s);
-  // Places the eye behind `focus` (world, usually the local player's chest), pulled in front of
-  // walls so the player stays visible.
-  void Follow(const glm::vec3& focus, const CollisionWorld* world);
+  // Places the eye behind `focus` (world, the local player's chest, `focus_height` metres above
+  // the feet), pulled in front of walls so the player stays visible.
+  void Follow(const glm::vec3& focus, float focus_height, const CollisionWorld* world);
 
   glm::mat4 View() const;
   glm::mat4 Projection(float aspect, float fov_deg) const;
@@ -49,7 +49,7 @@ class OrbitCamera {
 
  private:
   float yaw_ = 0.0f;
-  float pitch_ = 0.45f;    // radians above the horizon, looking down onto the player
+  float pitch_ = 0.5f;     // radians above the horizon, looking down onto the player
   float distance_ = 6.0f;  // metres from focus
   glm::vec3 focus_{0.0f};
   glm::vec3 eye_{0.0f, 3.0f, -6.0f};

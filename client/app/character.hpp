@@ -1,4 +1,4 @@
-// Per-player character animation for drawing: turns a PlayerView into a posed, skinned model
+// Per-player character animation for drawing: turns a GamePlayer into a posed, skinned model
 // (joint matrices), the gun muzzle and the IK debug data. Backed by the animation library's
 // skinned wolf when it is built in, else by a simple built-in rigid-part wolf so the client
 // always has something to draw.
@@ -38,9 +38,9 @@ class CharacterSet {
   // The bind-pose mesh to upload to the renderer.
   virtual const SkinnedMeshData& mesh() const = 0;
   // Advances player `id`'s animation by `dt_s` and writes its pose. Creates state for new ids.
-  virtual void Animate(const PlayerView& player, float dt_s, CharacterPose* pose) = 0;
+  virtual void Animate(const GamePlayer& player, float dt_s, CharacterPose* pose) = 0;
   // Drops state of players no longer in the game.
-  virtual void Retain(const std::vector<PlayerView>& players) = 0;
+  virtual void Retain(const std::vector<GamePlayer>& players) = 0;
 };
 
 // The animation library's wolf from `model_path` (with its rig profile beside it), animated

@@ -10,7 +10,7 @@
 
 namespace howl {
 
-struct PlayerView {
+struct GamePlayer {
   uint32_t id = 0;
   std::string name;
   glm::vec3 feet{0.0f};       // bottom of the capsule, world metres
@@ -22,14 +22,14 @@ struct PlayerView {
   bool is_local = false;
 };
 
-struct TargetView {
+struct GameTarget {
   glm::vec3 position{0.0f};  // centre, world metres
   float radius = 0.4f;       // metres
   bool active = false;       // hit this round
 };
 
 // A shot drawn as a laser from the shooter's gun to where it stopped.
-struct LaserView {
+struct GameLaser {
   uint32_t shooter_id = 0;
   glm::vec3 from{0.0f};  // gun muzzle as the simulation saw it, world metres
   glm::vec3 to{0.0f};    // first hit or end of range, world metres
@@ -37,7 +37,7 @@ struct LaserView {
   bool hit = false;      // stopped on something (draws a spark at `to`)
 };
 
-struct RoundView {
+struct GameRound {
   enum class Phase { kWaiting, kPlaying, kEnded };
   Phase phase = Phase::kPlaying;
   int number = 1;
@@ -46,7 +46,7 @@ struct RoundView {
 };
 
 // Connection and the figures of the net graph.
-struct NetView {
+struct GameNet {
   bool online = false;  // false for the offline scene
   std::string status;   // "offline", "connecting to ...", "refused: server full", ...
   float ping_ms = 0.0f;
@@ -57,11 +57,11 @@ struct NetView {
 
 struct GameView {
   double time_s = 0.0;  // match time, seconds
-  std::vector<PlayerView> players;
-  std::vector<TargetView> targets;
-  std::vector<LaserView> lasers;
-  RoundView round;
-  NetView net;
+  std::vector<GamePlayer> players;
+  std::vector<GameTarget> targets;
+  std::vector<GameLaser> lasers;
+  GameRound round;
+  GameNet net;
 };
 
 // What the local player asks for this frame, from the camera and the bindings.
@@ -81,6 +81,11 @@ class Game {
   virtual void Update(const PlayerCommand& command, double dt_s) = 0;
   virtual const GameView& view() const = 0;
   virtual void Disconnect() {}
+  // CPU ms of the last Update spent on the network (the rest counts as simulation).
+  virtual double LastNetMs() const { return 0.0; }
+  // True when the game runs on the wall clock whatever dt it is given (a network session), so
+  // animation must follow the wall clock too.
+  virtual bool UsesWallClock() const { return false; }
 };
 
 }  // namespace howl

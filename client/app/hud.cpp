@@ -19,13 +19,13 @@ void Push(std::vector<float>* history, float value) {
   history->push_back(value);
 }
 
-const char* PhaseName(RoundView::Phase phase) {
+const char* PhaseName(GameRound::Phase phase) {
   switch (phase) {
-    case RoundView::Phase::kWaiting:
+    case GameRound::Phase::kWaiting:
       return "Waiting for players";
-    case RoundView::Phase::kPlaying:
+    case GameRound::Phase::kPlaying:
       return "Round in progress";
-    case RoundView::Phase::kEnded:
+    case GameRound::Phase::kEnded:
       return "Round over";
   }
   return "";
@@ -109,8 +109,8 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
   }
 
   // Score, targets and round, top left.
-  const PlayerView* local = nullptr;
-  for (const PlayerView& p : g.players) {
+  const GamePlayer* local = nullptr;
+  for (const GamePlayer& p : g.players) {
     if (p.is_local) local = &p;
   }
   ImGui::SetNextWindowPos(ImVec2(12, 12));
@@ -126,12 +126,12 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
   if (in.debug_view) ImGui::TextColored(ImVec4(1, 0.5f, 0.5f, 1), "IK debug view (F1)");
   ImGui::End();
 
-  if (in.show_scoreboard || g.round.phase == RoundView::Phase::kEnded) {
-    std::vector<const PlayerView*> sorted;
-    for (const PlayerView& p : g.players)
+  if (in.show_scoreboard || g.round.phase == GameRound::Phase::kEnded) {
+    std::vector<const GamePlayer*> sorted;
+    for (const GamePlayer& p : g.players)
       sorted.push_back(&p);
     std::stable_sort(sorted.begin(), sorted.end(),
-                     [](const PlayerView* a, const PlayerView* b) { return a->score > b->score; });
+                     [](const GamePlayer* a, const GamePlayer* b) { return a->score > b->score; });
     ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.3f),
                             ImGuiCond_Always, ImVec2(0.5f, 0.0f));
     ImGui::SetNextWindowBgAlpha(0.75f);
@@ -143,7 +143,7 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
       ImGui::TableSetupColumn("Score", ImGuiTableColumnFlags_WidthFixed, 60.0f);
       ImGui::TableSetupColumn("Ping", ImGuiTableColumnFlags_WidthFixed, 60.0f);
       ImGui::TableHeadersRow();
-      for (const PlayerView* p : sorted) {
+      for (const GamePlayer* p : sorted) {
         ImGui::TableNextRow();
         ImGui::TableNextColumn();
         if (p->is_local) {

@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   opt.shader_dir = HOWL_SHADER_DIR;
 
   CLI::App cli{"howl: third-person wolf shooter"};
-  cli.add_option("--connect", opt.connect, "server HOST:PORT; without it a local match starts");
+  CLI::Option* connect = cli.add_option(
+      "--connect", opt.connect, "server HOST:PORT; without it a local server and bots start");
   cli.add_option("--name", opt.name, "player name")->check([](const std::string& s) {
     return s.empty() || s.size() > 16 ? std::string("names are 1 to 16 bytes") : std::string();
   });
@@ -29,6 +30,8 @@ int main(int argc, char** argv) {
   cli.add_option("--width", opt.width, "window width, pixels")->check(CLI::Range(64, 16384));
   cli.add_option("--height", opt.height, "window height, pixels")->check(CLI::Range(64, 16384));
   cli.add_flag("--fullscreen", opt.fullscreen, "start fullscreen");
+  cli.add_flag("--offline", opt.offline, "play a scripted local scene without any server")
+      ->excludes(connect);
   CLI11_PARSE(cli, argc, argv);
   if (!opt.screenshot.empty() && opt.frames <= 0) {
     std::fprintf(stderr, "howl: --screenshot needs --frames N\n");

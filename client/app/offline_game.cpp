@@ -51,7 +51,7 @@ OfflineGame::OfflineGame(const Level& level, const CollisionWorld& world,
     a.waypoint = (static_cast<size_t>(i) * 3 + 1) % waypoints_.size();
     a.next_fire_s = 0.6 + 0.45 * i;
     actors_.push_back(a);
-    PlayerView p;
+    GamePlayer p;
     p.id = static_cast<uint32_t>(i);
     p.name = i == 0 ? config.player_name : kBotNames[(i - 1) % std::size(kBotNames)];
     p.is_local = i == 0;
@@ -74,9 +74,9 @@ void OfflineGame::Update(const PlayerCommand& command, double dt_s) {
     Tick(c);
   }
   // Lasers age in real frame time so they fade smoothly.
-  for (LaserView& l : view_.lasers)
+  for (GameLaser& l : view_.lasers)
     l.age_s += static_cast<float>(dt_s);
-  std::erase_if(view_.lasers, [](const LaserView& l) { return l.age_s > kLaserLife_s; });
+  std::erase_if(view_.lasers, [](const GameLaser& l) { return l.age_s > kLaserLife_s; });
 }
 
 void OfflineGame::BotThink(size_t index, PlayerCommand* command) {
@@ -95,7 +95,7 @@ void OfflineGame::BotThink(size_t index, PlayerCommand* command) {
   // Aim at the nearest inactive target; fall back to straight ahead.
   float best = 1e9f;
   command->aim_point = a.move.position + YawForward(command->yaw) * 10.0f + glm::vec3(0, 1.2f, 0);
-  for (const TargetView& t : view_.targets) {
+  for (const GameTarget& t : view_.targets) {
     const float d = glm::length(t.position - a.move.position);
     if (!t.active && d < best) {
       best = d;
@@ -128,20 +128,20 @@ void OfflineGame::Tick(const PlayerCommand& local) {
       a.move.position = level_.spawns[i % level_.spawns.size()].position;
     }
     a.yaw = c.yaw;
-    PlayerView& p = view_.players[i];
+    GamePlayer& p = view_.players[i];
     p.feet = a.move.position;
     p.velocity = a.move.velocity;
     p.yaw = a.yaw;
     p.aim_point = c.aim_point;
     if (c.fire) Fire(i, c.aim_point);
   }
-  if (view_.round.phase == RoundView::Phase::kEnded) {
+  if (view_.round.phase == GameRound::Phase::kEnded) {
     end_countdown_s_ -= params_.tick_dt;
     view_.round.countdown_s = static_cast<float>(std::max(end_countdown_s_, 0.0));
     if (end_countdown_s_ <= 0.0) {
-      for (TargetView& t : view_.targets)
+      for (GameTarget& t : view_.targets)
         t.active = false;
-      view_.round.phase = RoundView::Phase::kPlaying;
+      view_.round.phase = GameRound::Phase::kPlaying;
       view_.round.number += 1;
       view_.round.targets_left = static_cast<int>(view_.targets.size());
       view_.round.countdown_s = 0.0f;
@@ -150,27 +150,27 @@ void OfflineGame::Tick(const PlayerCommand& local) {
 }
 
 void OfflineGame::Fire(size_t shooter, const glm::vec3& aim_point) {
-  const PlayerView& p = view_.players[shooter];
+  const GamePlayer& p = view_.players[shooter];
   const glm::vec3 origin = MuzzlePosition(p.feet, p.yaw);
   std::vector<ShotTarget> targets;
-  for (const TargetView& t : view_.targets)
+  for (const GameTarget& t : view_.targets)
     targets.push_back({t.position, t.radius});
   std::vector<ShotPlayer> players;
-  for (const PlayerView& o : view_.players) {
+  for (const GamePlayer& o : view_.players) {
     if (o.id != p.id) players.push_back({static_cast<uint8_t>(o.id), o.feet});
   }
   ShotResult result;
   if (!ResolveShot(world_, params_, origin, aim_point, targets, players, &result)) return;
   view_.lasers.push_back({p.id, origin, result.end, 0.0f, result.hit != HitKind::kNothing});
   if (result.hit == HitKind::kTarget && result.index < view_.targets.size() &&
-      view_.round.phase == RoundView::Phase::kPlaying) {
-    TargetView& t = view_.targets[result.index];
+      view_.round.phase == GameRound::Phase::kPlaying) {
+    GameTarget& t = view_.targets[result.index];
     if (!t.active) {
       t.active = true;
       view_.players[shooter].score += 1;
       view_.round.targets_left -= 1;
       if (view_.round.targets_left <= 0) {
-        view_.round.phase = RoundView::Phase::kEnded;
+        view_.round.phase = GameRound::Phase::kEnded;
         end_countdown_s_ = kRoundEndPause_s;
       }
     }
