@@ -90,6 +90,7 @@ MoveResult SweepMove(const Ctx& c, const glm::vec3& feet, const glm::vec3& delta
 struct Ground {
   bool found = false;
   glm::vec3 normal{0.0f, 1.0f, 0.0f};  // face normal of the supporting triangle, unit
+  float contact_y = 0.0f;              // height of the supporting point, world metres
 };
 
 // Support under the capsule: a touching triangle whose face is walkable and whose closest point
@@ -111,6 +112,7 @@ Ground ProbeGround(const Ctx& c, const glm::vec3& feet) {
       best_depth = ct.depth;
       g.found = true;
       g.normal = face;
+      g.contact_y = ct.point.y;
     }
   }
   return g;
@@ -174,20 +176,36 @@ SlideResult SlideMove(const Ctx& c, const glm::vec3& feet, glm::vec3 delta, bool
   return s;
 }
 
-// Pushes the capsule out of any geometry it overlaps (from float drift or a bad start).
+// Pushes the capsule out of any geometry it overlaps or nearly touches (float drift, a bad
+// start), so that it rests kSkin away from every surface.
 glm::vec3 Depenetrate(const Ctx& c, glm::vec3 feet) {
   Contact contacts[kMaxContacts];
+  constexpr float kReach = 0.5f * kSkin;
   for (int iter = 0; iter < 4; ++iter) {
-    const int n = c.world.OverlapCapsule(CapsuleAt(c, feet), contacts, kMaxContacts);
+    const int n = c.world.OverlapCapsule(CapsuleAt(c, feet, kReach), contacts, kMaxContacts);
     if (n == 0) break;
     int deepest = 0;
     for (int i = 1; i < n; ++i)
       if (contacts[i].depth > contacts[deepest].depth) deepest = i;
     // Bounded so a capsule deep inside a thin wall cannot be thrown through it.
-    const float push = std::min(contacts[deepest].depth + kSkin, c.p.radius);
+    const float push = std::min(contacts[deepest].depth + kReach, c.p.radius);
     feet += contacts[deepest].normal * push;
   }
   return feet;
+}
+
+// Sweeps down by up to `distance` and settles on walkable support if there is any there.
+Ground SnapDown(const Ctx& c, float distance, glm::vec3* feet) {
+  SweepHit h;
+  const glm::vec3 delta(0.0f, -distance, 0.0f);
+  if (!c.world.SweepCapsule(CapsuleAt(c, *feet), delta, &h)) return Ground{};
+  // Already resting within the skin: stay exactly where we are, so standing still is still.
+  if (h.fraction * distance <= 2.0f * kSkin) return ProbeGround(c, *feet);
+  const MoveResult down = SweepMove(c, *feet, delta);
+  if (!down.hit) return Ground{};
+  const Ground g = ProbeGround(c, down.position);
+  if (g.found) *feet = down.position;
+  return g;
 }
 
 struct StepState {
@@ -224,7 +242,9 @@ void GroundStep(const Ctx& c, const glm::vec3& horizontal, StepState* s) {
       const float got_b = glm::length(Horizontal(down.position - s->position));
       if (down.hit && down.position.y > s->position.y + 1e-3f && got_b > got_a + 1e-5f) {
         const Ground g = ProbeGround(c, down.position);
-        if (g.found) {
+        // The support must be a tread no higher than step_height, not the nose of a taller
+        // obstacle that the rounded bottom happens to rest on.
+        if (g.found && g.contact_y <= s->position.y + c.p.step_height + kSkin) {
           chosen = across;
           chosen.position = down.position;
           s->ground_normal = g.normal;
@@ -240,17 +260,9 @@ void GroundStep(const Ctx& c, const glm::vec3& horizontal, StepState* s) {
   }
 
   // Snap down to the ground (walking down stairs and ramps) or fall.
-  Ground g = ProbeGround(c, s->position);
-  if (!g.found) {
-    const MoveResult down = SweepMove(c, s->position, glm::vec3(0.0f, -c.p.snap_distance, 0.0f));
-    if (down.hit) {
-      const Ground landed = ProbeGround(c, down.position);
-      if (landed.found) {
-        s->position = down.position;
-        g = landed;
-      }
-    }
-  }
+  glm::vec3 pos = s->position;
+  const Ground g = SnapDown(c, c.p.snap_distance, &pos);
+  s->position = pos;
   s->grounded = g.found;
   s->ground_normal = g.found ? g.normal : glm::vec3(0.0f, 1.0f, 0.0f);
 }
@@ -260,8 +272,10 @@ void AirStep(const Ctx& c, const glm::vec3& delta, StepState* s) {
   s->position = r.position;
   ClipVelocity(s, r);
   if (s->velocity.y <= 0.0f || r.landed) {
-    const Ground g = ProbeGround(c, s->position);
+    glm::vec3 pos = s->position;
+    const Ground g = SnapDown(c, kGroundProbe + kSkin, &pos);
     if (g.found) {
+      s->position = pos;
       s->grounded = true;
       s->ground_normal = g.normal;
       s->velocity.y = 0.0f;
@@ -311,9 +325,11 @@ void SimulateMove(const CollisionWorld& world, const MoveParams& params, const M
 
   StepState s{state->position, state->velocity, state->ground_normal, state->grounded};
   s.position = Depenetrate(c, s.position);
-  if (!s.grounded) {
-    const Ground g = ProbeGround(c, s.position);
-    if (g.found && s.velocity.y <= 0.0f) {
+  if (!s.grounded && s.velocity.y <= 0.0f) {
+    glm::vec3 pos = s.position;
+    const Ground g = SnapDown(c, kGroundProbe + kSkin, &pos);
+    if (g.found) {
+      s.position = pos;
       s.grounded = true;
       s.ground_normal = g.normal;
     }

@@ -7,8 +7,13 @@
 
 namespace howl::geometry {
 
-glm::vec3 ClosestPointTriangle(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
-                               const glm::vec3& c) {
+namespace {
+
+// Ericson's region test. In the face region the point is projected onto the plane with the unit
+// normal `n` when one is given: the barycentric reconstruction loses precision on large
+// triangles (products of squared edge lengths), the projection does not.
+glm::vec3 ClosestPointTriangleImpl(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
+                                   const glm::vec3& c, const glm::vec3* n) {
   const glm::vec3 ab = b - a, ac = c - a, ap = p - a;
   const float d1 = glm::dot(ab, ap), d2 = glm::dot(ac, ap);
   if (d1 <= 0.0f && d2 <= 0.0f) return a;
@@ -33,10 +38,18 @@ glm::vec3 ClosestPointTriangle(const glm::vec3& p, const glm::vec3& a, const glm
     const float den = (d4 - d3) + (d5 - d6);
     return den > 0.0f ? b + (c - b) * ((d4 - d3) / den) : b;
   }
+  if (n != nullptr) return p - *n * glm::dot(p - a, *n);
   const float sum = va + vb + vc;
   if (!(sum > 0.0f)) return a;  // degenerate triangle
   const float denom = 1.0f / sum;
   return a + ab * (vb * denom) + ac * (vc * denom);
+}
+
+}  // namespace
+
+glm::vec3 ClosestPointTriangle(const glm::vec3& p, const glm::vec3& a, const glm::vec3& b,
+                               const glm::vec3& c) {
+  return ClosestPointTriangleImpl(p, a, b, c, nullptr);
 }
 
 void ClosestSegmentSegment(const glm::vec3& p1, const glm::vec3& q1, const glm::vec3& p2,
@@ -108,8 +121,11 @@ SegmentTriangleResult ClosestSegmentTriangle(const glm::vec3& p, const glm::vec3
       best.on_triangle = on_tri;
     }
   };
-  consider(p, ClosestPointTriangle(p, a, b, c));
-  consider(q, ClosestPointTriangle(q, a, b, c));
+  const float nl = glm::length(n);
+  const glm::vec3 unit = nl > 0.0f ? n / nl : glm::vec3(0.0f);
+  const glm::vec3* un = nl > 0.0f ? &unit : nullptr;
+  consider(p, ClosestPointTriangleImpl(p, a, b, c, un));
+  consider(q, ClosestPointTriangleImpl(q, a, b, c, un));
   const glm::vec3* edges[3][2] = {{&a, &b}, {&b, &c}, {&c, &a}};
   for (const auto& e : edges) {
     glm::vec3 s, t;

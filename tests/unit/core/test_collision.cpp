@@ -1,0 +1,261 @@
+#include <cmath>
+#include <random>
+
+#include <gtest/gtest.h>
+#include <glm/geometric.hpp>
+
+#include "common/world/collision.hpp"
+#include "common/world/geometry.hpp"
+#include "common/world/level.hpp"
+#include "common/world/triangle_soup.hpp"
+
+namespace howl {
+namespace {
+
+constexpr float kTol = 1e-4f;
+
+CollisionWorld UnitBox() {
+  TriangleSoup s;
+  s.Box({-1, -1, -1}, {1, 1, 1});
+  return s.Build();
+}
+
+TEST(CollisionRaycast, HitsBoxFaceWithDistancePointAndNormal) {
+  const CollisionWorld w = UnitBox();
+  EXPECT_EQ(w.TriangleCount(), 12u);
+  RayHit hit;
+  ASSERT_TRUE(w.Raycast({0.25f, 0.5f, -5.0f}, {0, 0, 1}, 100.0f, &hit));
+  EXPECT_NEAR(hit.distance, 4.0f, kTol);
+  EXPECT_NEAR(hit.point.x, 0.25f, kTol);
+  EXPECT_NEAR(hit.point.y, 0.5f, kTol);
+  EXPECT_NEAR(hit.point.z, -1.0f, kTol);
+  EXPECT_NEAR(hit.normal.z, -1.0f, kTol);
+  // The triangle index is the input triangle: the -z face is quad 5 (triangles 10 and 11).
+  EXPECT_TRUE(hit.triangle == 10u || hit.triangle == 11u) << hit.triangle;
+}
+
+TEST(CollisionRaycast, NormalFacesTheRayFromInside) {
+  const CollisionWorld w = UnitBox();
+  RayHit hit;
+  ASSERT_TRUE(w.Raycast({0, 0, 0}, {0, 1, 0}, 10.0f, &hit));
+  EXPECT_NEAR(hit.distance, 1.0f, kTol);
+  EXPECT_NEAR(hit.normal.y, -1.0f, kTol);  // top face's front normal is +y, flipped to the ray
+}
+
+TEST(CollisionRaycast, MissesAndRespectsMaxDistance) {
+  const CollisionWorld w = UnitBox();
+  RayHit hit;
+  EXPECT_FALSE(w.Raycast({0, 5, 0}, {0, 1, 0}, 100.0f, &hit));   // pointing away
+  EXPECT_FALSE(w.Raycast({3, 0, -5}, {0, 0, 1}, 100.0f, &hit));  // passes beside
+  EXPECT_FALSE(w.Raycast({0, 0, -5}, {0, 0, 1}, 3.99f, &hit));   // too short
+  EXPECT_TRUE(w.Raycast({0, 0, -5}, {0, 0, 1}, 4.01f, &hit));
+  EXPECT_FALSE(CollisionWorld{}.Raycast({0, 0, 0}, {0, 0, 1}, 10.0f, &hit));  // empty world
+}
+
+TEST(CollisionRaycast, GrazingAlongAFaceAndAxisAlignedDirections) {
+  const CollisionWorld w = UnitBox();
+  RayHit hit;
+  // Parallel to the top face just above it: no hit.
+  EXPECT_FALSE(w.Raycast({-5, 1.001f, 0}, {1, 0, 0}, 100.0f, &hit));
+  // Just below it: hits the -x face.
+  ASSERT_TRUE(w.Raycast({-5, 0.999f, 0}, {1, 0, 0}, 100.0f, &hit));
+  EXPECT_NEAR(hit.distance, 4.0f, kTol);
+  EXPECT_NEAR(hit.normal.x, -1.0f, kTol);
+  // Oblique ray hits the corner region.
+  const glm::vec3 d = glm::normalize(glm::vec3(1, 1, 1));
+  ASSERT_TRUE(w.Raycast({-3, -3, -3}, d, 100.0f, &hit));
+  EXPECT_NEAR(hit.distance, std::sqrt(12.0f), 1e-3f);
+}
+
+TEST(CollisionRaycast, MatchesBruteForceOnManyBoxes) {
+  TriangleSoup s;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> pos(-20.0f, 20.0f), size(0.2f, 3.0f);
+  for (int i = 0; i < 200; ++i) {
+    const glm::vec3 lo(pos(rng), pos(rng) * 0.2f, pos(rng));
+    s.Box(lo, lo + glm::vec3(size(rng), size(rng), size(rng)));
+  }
+  const CollisionWorld w = s.Build();
+  std::uniform_real_distribution<float> dir(-1.0f, 1.0f);
+  int hits = 0;
+  for (int i = 0; i < 2000; ++i) {
+    const glm::vec3 o(pos(rng), pos(rng) * 0.3f, pos(rng));
+    glm::vec3 d(dir(rng), dir(rng), dir(rng));
+    if (glm::length(d) < 1e-3f) continue;
+    d = glm::normalize(d);
+    // Brute force: every triangle through a one-triangle world.
+    float best = 50.0f;
+    bool any = false;
+    for (size_t t = 0; t < s.indices.size(); t += 3) {
+      CollisionWorld one;
+      one.Build(
+          {s.positions[s.indices[t]], s.positions[s.indices[t + 1]], s.positions[s.indices[t + 2]]},
+          {0, 1, 2});
+      RayHit h;
+      if (one.Raycast(o, d, best, &h)) {
+        best = h.distance;
+        any = true;
+      }
+    }
+    RayHit h;
+    const bool got = w.Raycast(o, d, 50.0f, &h);
+    ASSERT_EQ(got, any) << i;
+    if (got) {
+      ++hits;
+      EXPECT_NEAR(h.distance, best, 1e-4f) << i;
+    }
+  }
+  EXPECT_GT(hits, 100);
+}
+
+TEST(Geometry, SegmentTriangleDistanceCases) {
+  const glm::vec3 a(0, 0, 0), b(2, 0, 0), c(0, 0, 2);
+  // Crossing the interior.
+  auto r = geometry::ClosestSegmentTriangle({0.5f, -1, 0.5f}, {0.5f, 1, 0.5f}, a, b, c);
+  EXPECT_NEAR(r.distance, 0.0f, 1e-6f);
+  // Above the interior, parallel.
+  r = geometry::ClosestSegmentTriangle({0.2f, 0.5f, 0.2f}, {0.6f, 0.5f, 0.6f}, a, b, c);
+  EXPECT_NEAR(r.distance, 0.5f, 1e-6f);
+  // Beside an edge, crossing over it: the edge x + z = 2 is at distance 1/sqrt(2) from (1.5,
+  // 0, 1.5).
+  r = geometry::ClosestSegmentTriangle({1.5f, -1, 1.5f}, {1.5f, 1, 1.5f}, a, b, c);
+  EXPECT_NEAR(r.distance, std::sqrt(0.5f), 1e-5f);
+  // Beyond a vertex.
+  r = geometry::ClosestSegmentTriangle({-1, 0, -1}, {-1, 3, -1}, a, b, c);
+  EXPECT_NEAR(r.distance, std::sqrt(2.0f), 1e-5f);
+  EXPECT_NEAR(glm::length(r.on_triangle - a), 0.0f, 1e-6f);
+}
+
+TEST(CollisionSweep, CapsuleHitsWallAtTheRightFraction) {
+  TriangleSoup s;
+  s.Box({-5, 0, 2}, {5, 3, 2.5f});  // wall face at z = 2
+  const CollisionWorld w = s.Build();
+  const Capsule cap{{0, 0.5f, 0}, {0, 1.5f, 0}, 0.5f};
+  SweepHit hit;
+  ASSERT_TRUE(w.SweepCapsule(cap, {0, 0, 4}, &hit));
+  // Contact when the capsule surface reaches z = 2: centre at z = 1.5, fraction 1.5 / 4.
+  EXPECT_NEAR(hit.fraction, 1.5f / 4.0f, 1e-3f);
+  EXPECT_NEAR(hit.normal.z, -1.0f, 1e-3f);
+  EXPECT_NEAR(hit.point.z, 2.0f, 1e-3f);
+  // Too short to reach it.
+  EXPECT_FALSE(w.SweepCapsule(cap, {0, 0, 1.4f}, &hit));
+  // Moving away or parallel: no hit.
+  EXPECT_FALSE(w.SweepCapsule(cap, {0, 0, -4}, &hit));
+  EXPECT_FALSE(w.SweepCapsule(cap, {4, 0, 0}, &hit));
+}
+
+TEST(CollisionSweep, CapsuleHitsEdgeWithRoundedNormal) {
+  TriangleSoup s;
+  s.Box({-5, -1, 0}, {5, 0, 5});  // step edge along x at (y = 0, z = 0)
+  const CollisionWorld w = s.Build();
+  // Sphere-like capsule (a = b) moving down just beyond the edge: touches the edge.
+  const float off = 0.3f;
+  const Capsule cap{{0, 2, -off}, {0, 2, -off}, 0.5f};
+  SweepHit hit;
+  ASSERT_TRUE(w.SweepCapsule(cap, {0, -3, 0}, &hit));
+  const float contact_y = std::sqrt(0.25f - off * off);  // centre height at contact
+  EXPECT_NEAR(hit.fraction, (2.0f - contact_y) / 3.0f, 1e-3f);
+  EXPECT_NEAR(hit.normal.z, -off / 0.5f, 1e-3f);
+  EXPECT_NEAR(hit.normal.y, contact_y / 0.5f, 1e-3f);
+}
+
+TEST(CollisionSweep, StartingInsideReportsZeroAndTouchingSlidesFree) {
+  TriangleSoup s;
+  s.Box({-5, -1, -5}, {5, 0, 5});
+  const CollisionWorld w = s.Build();
+  SweepHit hit;
+  // Overlapping by 0.1 m.
+  ASSERT_TRUE(w.SweepCapsule({{0, 0.4f, 0}, {0, 1.0f, 0}, 0.5f}, {1, 0, 0}, &hit));
+  EXPECT_EQ(hit.fraction, 0.0f);
+  // Resting 1 mm above and sliding sideways or lifting: no hit; pushing down: immediate hit.
+  const Capsule rest{{0, 0.501f, 0}, {0, 1.5f, 0}, 0.5f};
+  EXPECT_FALSE(w.SweepCapsule(rest, {2, 0, 0}, &hit));
+  EXPECT_FALSE(w.SweepCapsule(rest, {0, 1, 0}, &hit));
+  ASSERT_TRUE(w.SweepCapsule(rest, {0, -1, 0}, &hit));
+  EXPECT_NEAR(hit.fraction, 0.001f, 2e-4f);
+  EXPECT_NEAR(hit.normal.y, 1.0f, 1e-3f);
+}
+
+TEST(CollisionSweep, FastSweepNeverPassesThroughAThinWall) {
+  TriangleSoup s;
+  s.Box({-5, 0, 0}, {5, 3, 0.01f});  // 1 cm wall
+  const CollisionWorld w = s.Build();
+  SweepHit hit;
+  ASSERT_TRUE(w.SweepCapsule({{0, 0.5f, -1}, {0, 1.5f, -1}, 0.3f}, {0, 0, 100}, &hit));
+  EXPECT_NEAR(hit.fraction * 100.0f, 0.7f, 1e-3f);
+  // Sweep along the diagonal.
+  ASSERT_TRUE(w.SweepCapsule({{-1, 0.5f, -1}, {-1, 1.5f, -1}, 0.3f}, {50, 0, 50}, &hit));
+  EXPECT_LT(hit.fraction, 0.02f);
+}
+
+TEST(CollisionOverlap, ReportsDepthNormalAndPoint) {
+  TriangleSoup s;
+  s.Box({-5, -1, -5}, {5, 0, 5});  // floor top at 0
+  s.Box({1, 0, -5}, {2, 3, 5});    // wall face at x = 1
+  const CollisionWorld w = s.Build();
+  Contact c[8];
+  // Capsule bottom 0.1 m into the floor, 0.2 m into the wall.
+  const Capsule cap{{0.7f, 0.4f, 0}, {0.7f, 1.5f, 0}, 0.5f};
+  const int n = w.OverlapCapsule(cap, c, 8);
+  ASSERT_GE(n, 2);
+  bool floor = false, wall = false;
+  for (int i = 0; i < n; ++i) {
+    if (c[i].normal.y > 0.99f) {
+      floor = true;
+      EXPECT_NEAR(c[i].depth, 0.1f, 1e-4f);
+      EXPECT_NEAR(c[i].point.y, 0.0f, 1e-5f);
+    }
+    if (c[i].normal.x < -0.99f) {
+      wall = true;
+      EXPECT_NEAR(c[i].depth, 0.2f, 1e-4f);
+      EXPECT_NEAR(c[i].point.x, 1.0f, 1e-5f);
+    }
+  }
+  EXPECT_TRUE(floor);
+  EXPECT_TRUE(wall);
+  // Free space: nothing.
+  EXPECT_EQ(w.OverlapCapsule({{-2, 1, 0}, {-2, 2, 0}, 0.5f}, c, 8), 0);
+  // Limit respected.
+  EXPECT_EQ(w.OverlapCapsule(cap, c, 1), 1);
+}
+
+TEST(CollisionOverlap, SegmentThroughTrianglePushesOutAlongFrontNormal) {
+  TriangleSoup s;
+  s.Box({-5, -1, -5}, {5, 0, 5});
+  const CollisionWorld w = s.Build();
+  Contact c[8];
+  // Segment from y = -0.3 to y = 1 crosses the top face.
+  const int n = w.OverlapCapsule({{0, -0.3f, 0}, {0, 1, 0}, 0.3f}, c, 8);
+  ASSERT_GE(n, 1);
+  float deepest = 0.0f;
+  glm::vec3 normal(0.0f);
+  for (int i = 0; i < n; ++i)
+    if (c[i].depth > deepest) {
+      deepest = c[i].depth;
+      normal = c[i].normal;
+    }
+  EXPECT_NEAR(normal.y, 1.0f, 1e-4f);
+  EXPECT_NEAR(deepest, 0.6f, 1e-4f);
+}
+
+TEST(CollisionArena, RaysAgainstTheCommittedLevel) {
+  Level level;
+  std::string error;
+  ASSERT_TRUE(LoadLevel(HOWL_SOURCE_DIR "/assets/levels/arena.gltf", &level, &error)) << error;
+  CollisionWorld w;
+  w.Build(level.positions, level.indices);
+  EXPECT_EQ(w.TriangleCount(), level.indices.size() / 3);
+  RayHit hit;
+  ASSERT_TRUE(w.Raycast({3, 10, 3}, {0, -1, 0}, 100.0f, &hit));  // open ground
+  EXPECT_NEAR(hit.point.y, 0.0f, 1e-4f);
+  EXPECT_NEAR(hit.normal.y, 1.0f, 1e-4f);
+  ASSERT_TRUE(w.Raycast({12, 10, 12}, {0, -1, 0}, 100.0f, &hit));  // platform A
+  EXPECT_NEAR(hit.point.y, 1.2f, 1e-4f);
+  ASSERT_TRUE(w.Raycast({0, 1, 0}, {1, 0, 0}, 100.0f, &hit));  // east wall inner face
+  EXPECT_NEAR(hit.point.x, 19.5f, 1e-4f);
+  // Nothing above the arena.
+  EXPECT_FALSE(w.Raycast({0, 10, 0}, {0, 1, 0}, 100.0f, &hit));
+}
+
+}  // namespace
+}  // namespace howl
