@@ -12,7 +12,10 @@ namespace howl {
 namespace {
 
 constexpr uint32_t kLeafSize = 4;
-constexpr int kMaxStack = 64;
+// Traversal stack size. Build() switches to median splits below kSahDepth, so no tree is deeper
+// than kSahDepth + log2(triangles) < kMaxStack.
+constexpr int kMaxStack = 96;
+constexpr uint32_t kSahDepth = 32;
 
 struct Aabb {
   glm::vec3 min{std::numeric_limits<float>::max()};
@@ -96,9 +99,9 @@ void CollisionWorld::Build(const std::vector<glm::vec3>& positions,
   nodes_.reserve(tris_.size() * 2);
   nodes_.push_back(Node{});
   struct Job {
-    uint32_t node, first, count;
+    uint32_t node, first, count, depth;
   };
-  std::vector<Job> jobs{{0, 0, static_cast<uint32_t>(tris_.size())}};
+  std::vector<Job> jobs{{0, 0, static_cast<uint32_t>(tris_.size()), 0}};
   while (!jobs.empty()) {
     const Job job = jobs.back();
     jobs.pop_back();
@@ -121,7 +124,8 @@ void CollisionWorld::Build(const std::vector<glm::vec3>& positions,
     if (extent.y > extent.x) axis = 1;
     if (extent.z > extent[axis]) axis = 2;
     uint32_t mid = job.first + job.count / 2;
-    if (extent[axis] > 1e-9f) {
+    bool split_done = false;
+    if (extent[axis] > 1e-9f && job.depth < kSahDepth) {
       constexpr int kBins = 12;
       Aabb bin_box[kBins];
       uint32_t bin_count[kBins] = {};
@@ -162,19 +166,21 @@ void CollisionWorld::Build(const std::vector<glm::vec3>& positions,
         uint32_t* split =
             std::stable_partition(begin, end, [&](uint32_t t) { return bin_of(t) < best_split; });
         mid = static_cast<uint32_t>(split - order.data());
-      } else {
-        std::nth_element(
-            order.begin() + job.first, order.begin() + mid, order.begin() + job.first + job.count,
-            [&](uint32_t a, uint32_t b) { return centroid[a][axis] < centroid[b][axis]; });
+        split_done = true;
       }
+    }
+    if (!split_done) {
+      std::nth_element(
+          order.begin() + job.first, order.begin() + mid, order.begin() + job.first + job.count,
+          [&](uint32_t a, uint32_t b) { return centroid[a][axis] < centroid[b][axis]; });
     }
     const uint32_t left = static_cast<uint32_t>(nodes_.size());
     nodes_.push_back(Node{});
     nodes_.push_back(Node{});
     nodes_[job.node].first = left;
     nodes_[job.node].count = 0;
-    jobs.push_back({left + 1, mid, job.first + job.count - mid});
-    jobs.push_back({left, job.first, mid - job.first});
+    jobs.push_back({left + 1, mid, job.first + job.count - mid, job.depth + 1});
+    jobs.push_back({left, job.first, mid - job.first, job.depth + 1});
   }
   std::vector<Tri> sorted(tris_.size());
   for (size_t i = 0; i < order.size(); ++i)

@@ -1,14 +1,18 @@
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 #include <glm/geometric.hpp>
 
+#include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 
 namespace howl {
@@ -156,6 +160,164 @@ TEST(Level, TargetPositionPingPongsAlongTheRail) {
   TargetSpec still;
   still.position = {1, 2, 3};
   EXPECT_EQ(TargetPositionAt(still, 12.3), still.position);
+}
+
+// A hand-built model: a parent node (translated, turned 90 degrees about +Y, scaled by 2) holding
+// a one-triangle mesh, a target and a spawn; a second root uses a matrix.
+tinygltf::Model HierarchyModel() {
+  tinygltf::Model m;
+  m.asset.version = "2.0";
+  const float pos[] = {0, 0, 0, 1, 0, 0, 0, 0, 1};  // CCW seen from -Y... any winding is fine
+  const uint16_t idx[] = {0, 1, 2, 0};              // 4th entry pads to 4 bytes
+  tinygltf::Buffer buf;
+  buf.data.resize(sizeof pos + sizeof idx);
+  std::memcpy(buf.data.data(), pos, sizeof pos);
+  std::memcpy(buf.data.data() + sizeof pos, idx, sizeof idx);
+  m.buffers.push_back(buf);
+  tinygltf::BufferView vp, vi;
+  vp.buffer = 0;
+  vp.byteLength = sizeof pos;
+  vi.buffer = 0;
+  vi.byteOffset = sizeof pos;
+  vi.byteLength = 6;
+  m.bufferViews = {vp, vi};
+  tinygltf::Accessor ap, ai;
+  ap.bufferView = 0;
+  ap.componentType = TINYGLTF_COMPONENT_TYPE_FLOAT;
+  ap.type = TINYGLTF_TYPE_VEC3;
+  ap.count = 3;
+  ap.minValues = {0, 0, 0};
+  ap.maxValues = {1, 0, 1};
+  ai.bufferView = 1;
+  ai.componentType = TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT;
+  ai.type = TINYGLTF_TYPE_SCALAR;
+  ai.count = 3;
+  m.accessors = {ap, ai};
+  tinygltf::Primitive prim;
+  prim.attributes["POSITION"] = 0;
+  prim.indices = 1;
+  prim.mode = TINYGLTF_MODE_TRIANGLES;
+  tinygltf::Mesh mesh;
+  mesh.name = "tri";
+  mesh.primitives = {prim};
+  m.meshes = {mesh};
+  tinygltf::Node parent, child, target, spawn, matrix_node;
+  parent.name = "group";
+  parent.translation = {10, 0, 0};
+  parent.rotation = {0, 0.70710678118654752, 0, 0.70710678118654752};  // +90 deg about +Y
+  parent.scale = {2, 2, 2};
+  parent.children = {1, 2, 3};
+  child.name = "floor";
+  child.mesh = 0;
+  target.name = "target.00";
+  target.translation = {0, 1, 1};
+  spawn.name = "spawn.00";
+  spawn.translation = {0, 0, 1};
+  matrix_node.name = "moved";
+  matrix_node.mesh = 0;
+  matrix_node.matrix = {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 5, 0, 1};  // translate +5 in y
+  m.nodes = {parent, child, target, spawn, matrix_node};
+  tinygltf::Scene scene;
+  scene.nodes = {0, 4};
+  m.scenes = {scene};
+  m.defaultScene = 0;
+  return m;
+}
+
+TEST(Level, FlattensTheHierarchyFromGlb) {
+  TempDir dir;
+  tinygltf::Model model = HierarchyModel();
+  tinygltf::TinyGLTF gltf;
+  const fs::path p = dir.path() / "tiny.glb";
+  ASSERT_TRUE(gltf.WriteGltfSceneToFile(&model, p.string(), true, true, true, true));
+  Level level;
+  std::string error;
+  ASSERT_TRUE(LoadLevel(p.string(), &level, &error)) << error;
+  ASSERT_EQ(level.positions.size(), 6u);
+  // Local (1, 0, 0) scaled by 2 and turned +90 degrees about Y -> (0, 0, -2), then +10 in x.
+  EXPECT_NEAR(level.positions[1].x, 10.0f, 1e-5f);
+  EXPECT_NEAR(level.positions[1].z, -2.0f, 1e-5f);
+  // Local (0, 0, 1) -> (2, 0, 0) -> (12, 0, 0).
+  EXPECT_NEAR(level.positions[2].x, 12.0f, 1e-5f);
+  EXPECT_NEAR(level.positions[2].z, 0.0f, 1e-5f);
+  EXPECT_NEAR(level.positions[3].y, 5.0f, 1e-5f);  // matrix node
+  // Normals are computed when the file has none, and are unit length.
+  for (const glm::vec3& n : level.normals)
+    EXPECT_NEAR(glm::length(n), 1.0f, 1e-5f);
+  ASSERT_EQ(level.targets.size(), 1u);
+  EXPECT_NEAR(level.targets[0].position.x, 12.0f, 1e-5f);
+  EXPECT_NEAR(level.targets[0].position.y, 2.0f, 1e-5f);
+  EXPECT_FALSE(level.targets[0].OnRail());
+  EXPECT_EQ(level.targets[0].rail_end, level.targets[0].position);
+  ASSERT_EQ(level.spawns.size(), 1u);
+  EXPECT_NEAR(level.spawns[0].position.x, 12.0f, 1e-5f);
+  EXPECT_NEAR(level.spawns[0].yaw, 1.5707963f, 1e-5f);  // local +Z turned to +X
+  ASSERT_EQ(level.meshes.size(), 2u);
+  EXPECT_EQ(level.meshes[0].name, "floor");
+  EXPECT_EQ(level.meshes[0].base_color, glm::vec4(1.0f));  // no material
+}
+
+TEST(Level, CyclicNodesAndNonTrianglesAreRejected) {
+  TempDir dir;
+  tinygltf::TinyGLTF gltf;
+  {
+    tinygltf::Model model = HierarchyModel();
+    model.nodes[1].children = {0};  // floor -> group -> floor
+    const fs::path p = dir.path() / "cycle.gltf";
+    ASSERT_TRUE(gltf.WriteGltfSceneToFile(&model, p.string(), false, true, true, false));
+    Level level;
+    std::string error;
+    EXPECT_FALSE(LoadLevel(p.string(), &level, &error));
+    EXPECT_NE(error.find("twice"), std::string::npos) << error;
+  }
+  {
+    tinygltf::Model model = HierarchyModel();
+    model.meshes[0].primitives[0].mode = TINYGLTF_MODE_LINE;
+    const fs::path p = dir.path() / "lines.gltf";
+    ASSERT_TRUE(gltf.WriteGltfSceneToFile(&model, p.string(), false, true, true, false));
+    Level level;
+    std::string error;
+    EXPECT_FALSE(LoadLevel(p.string(), &level, &error));
+    EXPECT_NE(error.find("not a triangle list"), std::string::npos) << error;
+  }
+  {
+    tinygltf::Model model = HierarchyModel();
+    model.accessors[1].count = 2;  // not a multiple of 3
+    const fs::path p = dir.path() / "two.gltf";
+    ASSERT_TRUE(gltf.WriteGltfSceneToFile(&model, p.string(), false, true, true, false));
+    Level level;
+    std::string error;
+    EXPECT_FALSE(LoadLevel(p.string(), &level, &error));
+    EXPECT_NE(error.find("multiple of 3"), std::string::npos) << error;
+  }
+}
+
+// Every target can be seen from somewhere a player can stand: a point on walkable ground
+// (found by a downward ray) with a clear line from eye height to the target's centre.
+TEST(Level, EveryArenaTargetIsVisibleFromWalkableGround) {
+  Level level;
+  std::string error;
+  ASSERT_TRUE(LoadLevel(kArena, &level, &error)) << error;
+  CollisionWorld world;
+  world.Build(level.positions, level.indices);
+  std::vector<glm::vec3> eyes;
+  for (float x = -19.0f; x <= 19.0f; x += 1.0f)
+    for (float z = -19.0f; z <= 19.0f; z += 1.0f) {
+      RayHit down;
+      if (world.Raycast({x, 10.0f, z}, {0, -1, 0}, 20.0f, &down) && down.normal.y > 0.7f)
+        eyes.push_back(down.point + glm::vec3(0, 1.5f, 0));
+    }
+  ASSERT_GT(eyes.size(), 500u);
+  for (const TargetSpec& t : level.targets) {
+    int seen = 0;
+    for (const glm::vec3& eye : eyes) {
+      const glm::vec3 to = t.position - eye;
+      const float d = glm::length(to);
+      RayHit hit;
+      if (!world.Raycast(eye, to / d, d, &hit)) ++seen;
+    }
+    EXPECT_GE(seen, 20) << t.name;
+  }
 }
 
 TEST(Level, MissingFileNamesTheFile) {
