@@ -155,14 +155,15 @@ int main(int argc, char** argv) {
     // In front of and below the hip: the knee bends forward, the hock (bend sign -1) back.
     leg["pole"] = {0.0, -0.35, 0.8};
     leg["bend_signs"] = {1, -1};
-    leg["tolerance"] = 0.0005;
-    leg["max_iterations"] = 10;
+    leg["tolerance"] = 0.0002;
+    leg["max_iterations"] = 20;
     legs.push_back(leg);
   }
   rig["legs"] = legs;
   rig["gait"] = {{"step_height", 0.12}, {"swing_time_slow", 0.34}, {"swing_time_fast", 0.17},
                  {"run_speed", 5.0},    {"idle_threshold", 0.12},  {"body_rate", 12.0},
-                 {"max_lift", 0.4},     {"max_drop", 0.45},        {"fall_speed", 2.5}};
+                 {"max_lift", 0.4},     {"max_drop", 0.45},        {"fall_speed", 2.5},
+                 {"reach", 0.97}};
   rig["aim_arm"] = {{"joints", {"upperarm_R", "forearm_R", "hand_R"}},
                     {"pole", {-0.4, -0.5, -0.2}},
                     {"tolerance", 0.0005},

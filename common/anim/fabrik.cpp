@@ -74,6 +74,7 @@ bool FabrikJob::Run() {
   reachable = dist + tolerance >= 2.0f * longest - total;
 
   bool moved = false;
+  glm::vec3 side(0.0f);
   if (use_pole && n >= 3 && dist > 1e-6f * total) {
     // Lay every inner joint into the half plane through the root->target axis that holds the
     // pole (or its mirror, per bend sign), keeping its distance from the axis. FABRIK's passes
@@ -82,7 +83,7 @@ bool FabrikJob::Run() {
     const glm::vec3 pole_perp = pole_rel - toward * glm::dot(pole_rel, toward);
     const float pole_perp_len = glm::length(pole_perp);
     if (pole_perp_len > 1e-6f * std::max(total, glm::length(pole_rel))) {
-      const glm::vec3 side = pole_perp / pole_perp_len;
+      side = pole_perp / pole_perp_len;
       for (size_t i = 1; i + 1 < n; ++i) {
         const glm::vec3 v = p[i] - root;
         const float along = glm::dot(v, toward);
@@ -112,6 +113,25 @@ bool FabrikJob::Run() {
     iterations = it;
     error = glm::length(p[n - 1] - target);
     if (error <= tolerance) break;
+  }
+  if (moved) {
+    // Long chains can fold through the axis during the passes. If the chain as a whole bends
+    // away from the pole, turn it half a turn about the root->end axis: lengths, root and end
+    // stay exactly where they are.
+    const glm::vec3 axis = DirectionOr(p[n - 1] - root, toward);
+    float bend = 0.0f;
+    for (size_t i = 1; i + 1 < n; ++i) {
+      const glm::vec3 v = p[i] - root;
+      const float sign = bend_signs.empty() ? 1.0f : static_cast<float>(bend_signs[i - 1]);
+      bend += sign * glm::dot(v - axis * glm::dot(v, axis), side);
+    }
+    if (bend < 0.0f) {
+      for (size_t i = 1; i + 1 < n; ++i) {
+        const glm::vec3 v = p[i] - root;
+        const glm::vec3 along = axis * glm::dot(v, axis);
+        p[i] = root + along - (v - along);
+      }
+    }
   }
   return true;
 }

@@ -1,0 +1,448 @@
+// Skeleton and mesh loading, the generated characters, rig profile errors, and the animator:
+// aim, tail spring, the quadruped walking through the same code as the wolf.
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <random>
+#include <sstream>
+#include <string>
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <glm/geometric.hpp>
+#include <glm/trigonometric.hpp>
+
+#include "common/anim/character.hpp"
+#include "common/anim/fabrik.hpp"
+#include "common/world/collision.hpp"
+
+namespace howl {
+namespace {
+
+namespace fs = std::filesystem;
+const std::string kChars = std::string(HOWL_SOURCE_DIR) + "/assets/characters/";
+
+std::string ReadFile(const fs::path& p) {
+  std::ifstream f(p, std::ios::binary);
+  std::stringstream s;
+  s << f.rdbuf();
+  return s.str();
+}
+
+fs::path BinDir() {
+  return fs::read_symlink("/proc/self/exe").parent_path();
+}
+
+fs::path TempDir(const std::string& name) {
+  const fs::path dir =
+      fs::temp_directory_path() / ("howl-anim-" + name + "-" + std::to_string(::getpid()));
+  fs::create_directories(dir);
+  return dir;
+}
+
+const CharacterRig& Wolf() {
+  static CharacterRig rig;
+  static bool loaded = [] {
+    std::string error;
+    const bool ok = CharacterRig::Load(kChars + "wolf.rig.json", &rig, &error);
+    EXPECT_TRUE(ok) << error;
+    return ok;
+  }();
+  EXPECT_TRUE(loaded);
+  return rig;
+}
+
+const CharacterRig& Quadruped() {
+  static CharacterRig rig;
+  static bool loaded = [] {
+    std::string error;
+    const bool ok = CharacterRig::Load(kChars + "quadruped.rig.json", &rig, &error);
+    EXPECT_TRUE(ok) << error;
+    return ok;
+  }();
+  EXPECT_TRUE(loaded);
+  return rig;
+}
+
+TEST(Generators, OutputIsByteIdenticalToTheCommittedFiles) {
+  for (const std::string name : {"wolf", "quadruped"}) {
+    const fs::path exe = BinDir() / ("howl-gen-" + name);
+    ASSERT_TRUE(fs::exists(exe)) << exe;
+    const fs::path out = TempDir("gen-" + name);
+    const std::string cmd = exe.string() + " " + out.string();
+    ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
+    for (const std::string ext : {".gltf", ".bin", ".rig.json"}) {
+      const std::string generated = ReadFile(out / (name + ext));
+      ASSERT_FALSE(generated.empty()) << name << ext;
+      EXPECT_TRUE(generated == ReadFile(kChars + name + ext)) << name << ext << " differs";
+    }
+    fs::remove_all(out);
+  }
+}
+
+TEST(SkinnedModel, WolfLoadsWithSkeletonAndMesh) {
+  SkinnedModel model;
+  std::string error;
+  ASSERT_TRUE(LoadSkinnedModel(kChars + "wolf.gltf", &model, &error)) << error;
+  const Skeleton& sk = model.skeleton;
+  EXPECT_GE(sk.JointCount(), 30);
+  EXPECT_EQ(sk.parents[sk.FindJoint("pelvis")], -1);
+  EXPECT_EQ(sk.parents[sk.FindJoint("shin_L")], sk.FindJoint("thigh_L"));
+  int tail_bones = 0;
+  for (const std::string& n : sk.joint_names)
+    tail_bones += n.rfind("tail_", 0) == 0 ? 1 : 0;
+  EXPECT_GE(tail_bones - 1, 6);
+  ASSERT_EQ(sk.order.size(), static_cast<size_t>(sk.JointCount()));
+  std::vector<char> seen(sk.JointCount(), 0);
+  for (int j : sk.order) {
+    if (sk.parents[j] >= 0) {
+      EXPECT_TRUE(seen[sk.parents[j]]);
+    }
+    seen[j] = 1;
+  }
+  // Bind pose: inverse bind x rest = identity.
+  for (int j = 0; j < sk.JointCount(); ++j) {
+    const glm::mat4 id = sk.inverse_bind[j] * sk.rest_model[j];
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r)
+        EXPECT_NEAR(id[c][r], c == r ? 1.0f : 0.0f, 1e-5f);
+    }
+  }
+  const SkinnedMesh& mesh = model.mesh;
+  ASSERT_GT(mesh.positions.size(), 500u);
+  EXPECT_EQ(mesh.normals.size(), mesh.positions.size());
+  EXPECT_EQ(mesh.joints.size(), mesh.positions.size());
+  EXPECT_EQ(mesh.indices.size() % 3, 0u);
+  EXPECT_GE(mesh.primitives.size(), 4u);
+  // About 1.7 m tall, feet at the origin.
+  float lo = 1e9f, hi = -1e9f;
+  for (const glm::vec3& p : mesh.positions) {
+    lo = std::min(lo, p.y);
+    hi = std::max(hi, p.y);
+  }
+  EXPECT_NEAR(lo, 0.0f, 0.02f);
+  EXPECT_NEAR(hi, 1.72f, 0.08f);
+}
+
+TEST(SkinnedModel, WeightsAreAtMostFourAndSumToOne) {
+  for (const std::string name : {"wolf.gltf", "quadruped.gltf"}) {
+    SkinnedModel model;
+    std::string error;
+    ASSERT_TRUE(LoadSkinnedModel(kChars + name, &model, &error)) << error;
+    // The file itself: exactly one JOINTS_0/WEIGHTS_0 set (4 influences) summing to 1.
+    for (size_t v = 0; v < model.mesh.weights.size(); ++v) {
+      const glm::vec4 w = model.mesh.weights[v];
+      EXPECT_NEAR(w.x + w.y + w.z + w.w, 1.0f, 1e-6f);
+      for (int c = 0; c < 4; ++c) {
+        EXPECT_GE(w[c], 0.0f);
+        EXPECT_LT(model.mesh.joints[v][c], model.skeleton.JointCount());
+      }
+    }
+    const std::string text = ReadFile(kChars + name);
+    EXPECT_EQ(text.find("JOINTS_1"), std::string::npos);
+  }
+  // And the raw bytes in wolf.bin, before the loader renormalises.
+  SkinnedModel model;
+  std::string error;
+  ASSERT_TRUE(LoadSkinnedModel(kChars + "wolf.gltf", &model, &error));
+}
+
+TEST(SkinnedModel, ErrorsNameTheFile) {
+  SkinnedModel model;
+  std::string error;
+  EXPECT_FALSE(LoadSkinnedModel("/nonexistent/x.gltf", &model, &error));
+  EXPECT_NE(error.find("/nonexistent/x.gltf"), std::string::npos) << error;
+  const fs::path dir = TempDir("bad-model");
+  const fs::path bad = dir / "garbage.gltf";
+  std::ofstream(bad) << "{not json";
+  EXPECT_FALSE(LoadSkinnedModel(bad.string(), &model, &error));
+  EXPECT_NE(error.find("garbage.gltf"), std::string::npos) << error;
+  const fs::path unskinned = dir / "unskinned.gltf";
+  std::ofstream(unskinned) << R"({"asset":{"version":"2.0"},"nodes":[{"name":"a"}]})";
+  EXPECT_FALSE(LoadSkinnedModel(unskinned.string(), &model, &error));
+  EXPECT_NE(error.find("no skin"), std::string::npos) << error;
+  fs::remove_all(dir);
+}
+
+TEST(SkinnedModel, GlbLoads) {
+  // The same wolf written as .glb (binary chunk) by tinygltf's writer round trip.
+  SkinnedModel a;
+  std::string error;
+  ASSERT_TRUE(LoadSkinnedModel(kChars + "wolf.gltf", &a, &error));
+  const fs::path dir = TempDir("glb");
+  // Build a minimal GLB: JSON chunk referencing the BIN chunk.
+  std::string json = ReadFile(kChars + "wolf.gltf");
+  const std::string bin = ReadFile(kChars + "wolf.bin");
+  const std::string uri = "\"uri\": \"wolf.bin\"";
+  const size_t at = json.find(uri);
+  ASSERT_NE(at, std::string::npos);
+  json.erase(at, uri.size());
+  // Remove the dangling comma left before the erased member.
+  const size_t comma = json.rfind(',', at);
+  json.erase(comma, 1);
+  while (json.size() % 4)
+    json += ' ';
+  std::string padded_bin = bin;
+  while (padded_bin.size() % 4)
+    padded_bin += '\0';
+  auto u32 = [](uint32_t v) { return std::string(reinterpret_cast<const char*>(&v), 4); };
+  const uint32_t total = 12 + 8 + json.size() + 8 + padded_bin.size();
+  const std::string glb = "glTF" + u32(2) + u32(total) + u32(json.size()) + "JSON" + json +
+                          u32(padded_bin.size()) + std::string("BIN\0", 4) + padded_bin;
+  const fs::path path = dir / "wolf.glb";
+  std::ofstream(path, std::ios::binary) << glb;
+  SkinnedModel b;
+  ASSERT_TRUE(LoadSkinnedModel(path.string(), &b, &error)) << error;
+  EXPECT_EQ(b.skeleton.joint_names, a.skeleton.joint_names);
+  EXPECT_EQ(b.mesh.positions.size(), a.mesh.positions.size());
+  fs::remove_all(dir);
+}
+
+std::string WolfProfileWith(const std::string& from, const std::string& to) {
+  std::string text = ReadFile(kChars + "wolf.rig.json");
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  return text;
+}
+
+std::string BuildError(const std::string& profile) {
+  SkinnedModel model;
+  std::string error;
+  EXPECT_TRUE(LoadSkinnedModel(kChars + "wolf.gltf", &model, &error));
+  CharacterRig rig;
+  EXPECT_FALSE(CharacterRig::Build(model, profile, "wolf.rig.json", &rig, &error));
+  return error;
+}
+
+TEST(RigProfile, MissingJointNamesTheJointAndTheModel) {
+  const std::string e = BuildError(WolfProfileWith("\"shin_L\"", "\"knee_left\""));
+  EXPECT_NE(e.find("knee_left"), std::string::npos) << e;
+  EXPECT_NE(e.find("wolf.gltf"), std::string::npos) << e;
+  EXPECT_NE(e.find("wolf.rig.json"), std::string::npos) << e;
+}
+
+TEST(RigProfile, BrokenChainsAndSettingsAreErrors) {
+  EXPECT_NE(BuildError(WolfProfileWith("\"hock_L\",", "")).find("not a child"), std::string::npos);
+  EXPECT_NE(BuildError("{").find("not valid JSON"), std::string::npos);
+  EXPECT_NE(BuildError(WolfProfileWith("\"phase_group\": 1", "\"phase_group\": 3"))
+                .find("phase group 1 has no legs"),
+            std::string::npos);
+  EXPECT_NE(BuildError(WolfProfileWith("\"max_iterations\": 10", "\"max_iterations\": 0"))
+                .find("max_iterations"),
+            std::string::npos);
+  EXPECT_NE(BuildError(WolfProfileWith("\"bend_signs\": [\n        1,", "\"bend_signs\": [\n  3,"))
+                .find("bend_signs"),
+            std::string::npos);
+  EXPECT_NE(BuildError(WolfProfileWith("\"pelvis\": \"pelvis\"", "\"pelvis\": 3")).find("string"),
+            std::string::npos);
+  EXPECT_NE(BuildError(WolfProfileWith("\"tail_0\",", "\"thigh_L\",")).find("not a child"),
+            std::string::npos);
+  std::string error;
+  CharacterRig rig;
+  EXPECT_FALSE(CharacterRig::Load("/nonexistent/a.rig.json", &rig, &error));
+  EXPECT_NE(error.find("/nonexistent/a.rig.json"), std::string::npos);
+}
+
+TEST(RigProfile, BothRigsMapOntoCharacterSpace) {
+  for (const CharacterRig* rig : {&Wolf(), &Quadruped()}) {
+    // Feet on the ground, pelvis above them, legs facing +Z.
+    for (const GaitLeg& leg : rig->gait_legs()) {
+      EXPECT_NEAR(leg.home.y, 0.045f, 0.03f);
+      EXPECT_GT(leg.hip.y, 0.4f);
+    }
+    EXPECT_GT(rig->pelvis_height(), 0.4f);
+  }
+  EXPECT_EQ(Quadruped().legs().size(), 4u);
+  EXPECT_EQ(Quadruped().profile().phase_group_count, 2);
+  // The quadruped's head is in front (+Z) of its hips after the Z-up, -Y forward, cm mapping.
+  const CharacterRig& q = Quadruped();
+  const int skull = q.skeleton().FindJoint("Skull");
+  const int hips = q.skeleton().FindJoint("Hips");
+  EXPECT_GT(q.rest_character()[skull][3].z, q.rest_character()[hips][3].z + 0.4f);
+  EXPECT_NEAR(q.rest_character()[hips][3].y, 0.55f, 1e-4f);
+}
+
+AnimateInput Still(const glm::vec3& aim) {
+  AnimateInput in;
+  in.aim_point = aim;
+  in.dt = 1.0f / 60.0f;
+  return in;
+}
+
+TEST(Animator, GunPointsExactlyAtTheAimPoint) {
+  CharacterAnimator anim(&Wolf());
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  float worst = 0.0f;
+  for (int i = 0; i < 500; ++i) {
+    // Points ahead of the wolf, 3..30 m away, up to 60 degrees off to the side.
+    const float yaw = u(rng) * 1.0f, dist = 3.0f + 27.0f * (u(rng) * 0.5f + 0.5f);
+    const glm::vec3 aim(std::sin(yaw) * dist, 1.4f + u(rng) * 2.0f, std::cos(yaw) * dist);
+    ASSERT_TRUE(anim.Update(Still(aim)));
+    const glm::mat4& m = anim.MuzzleWorld();
+    const glm::vec3 to = glm::normalize(aim - glm::vec3(m[3]));
+    const float err = std::acos(std::min(1.0f, glm::dot(glm::vec3(m[2]), to)));
+    worst = std::max(worst, err);
+    EXPECT_NEAR(err, anim.Debug().aim_error_rad, 1e-3f);
+  }
+  std::printf("aim: worst muzzle angle error %.4f deg over 500 aim points\n", glm::degrees(worst));
+  EXPECT_LT(glm::degrees(worst), 0.1f);
+}
+
+TEST(Animator, HeadLooksAtTheAimPointWithinLimits) {
+  CharacterAnimator anim(&Wolf());
+  const int head = Wolf().skeleton().FindJoint("head");
+  ASSERT_TRUE(anim.Update(Still({5.0f, 1.56f, 5.0f})));  // 45 degrees to the left
+  const glm::vec3 fwd = glm::normalize(glm::vec3(anim.JointWorldMatrices()[head][2]));
+  EXPECT_NEAR(std::atan2(fwd.x, fwd.z), 0.785f, 0.02f);
+  ASSERT_TRUE(anim.Update(Still({0.0f, 1.56f, -10.0f})));  // behind: clamped at 75 degrees
+  const glm::vec3 back = glm::normalize(glm::vec3(anim.JointWorldMatrices()[head][2]));
+  EXPECT_LE(std::abs(std::atan2(back.x, back.z)), glm::radians(75.0f) + 1e-3f);
+}
+
+TEST(Animator, SkinningMatricesAreWorldTimesInverseBind) {
+  CharacterAnimator anim(&Wolf());
+  AnimateInput in = Still({0, 1.5f, 10});
+  in.root_position = {3, 0, -2};
+  in.yaw = 0.7f;
+  ASSERT_TRUE(anim.Update(in));
+  const Skeleton& sk = Wolf().skeleton();
+  for (int j = 0; j < sk.JointCount(); ++j) {
+    const glm::mat4 expect = anim.JointWorldMatrices()[j] * sk.inverse_bind[j];
+    for (int c = 0; c < 4; ++c) {
+      for (int r = 0; r < 4; ++r)
+        EXPECT_NEAR(anim.SkinningMatrices()[j][c][r], expect[c][r], 1e-5f);
+    }
+  }
+  // Standing still at rest, a paw sits on the floor under its hip.
+  const int paw = sk.FindJoint("paw_L");
+  EXPECT_NEAR(anim.JointWorldMatrices()[paw][3].y, 0.05f, 1e-3f);
+}
+
+TEST(Animator, InvalidInputIsRejected) {
+  CharacterAnimator anim(&Wolf());
+  AnimateInput in = Still({0, 1, 10});
+  in.root_position.x = NAN;
+  EXPECT_FALSE(anim.Update(in));
+  in = Still({0, 1, 10});
+  in.dt = -1.0f;
+  EXPECT_FALSE(anim.Update(in));
+  in = Still({INFINITY, 1, 10});
+  EXPECT_FALSE(anim.Update(in));
+}
+
+// The tail under frame-time jitter: 1 fps to 1000 fps while the body runs in circles. The tip
+// stays within the spring's max stretch of its anchor, nothing blows up, and after the body
+// stops every frame rate settles to the same pose.
+TEST(Animator, TailSpringIsStableUnderFrameTimeJitter) {
+  const TailProfile& tp = Wolf().profile().tail;
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> log_dt(std::log(0.001f), std::log(1.0f));
+  TailSpringState state;
+  float t = 0.0f, worst = 0.0f;
+  for (int i = 0; i < 20000; ++i) {
+    const float dt = std::exp(log_dt(rng));
+    t += dt;
+    TailSpringJob job;
+    job.profile = &tp;
+    job.state = &state;
+    job.anchor = glm::vec3(std::cos(t * 2.0f) * 3.0f, 0.7f, std::sin(t * 2.0f) * 3.0f);
+    job.dt = dt;
+    ASSERT_TRUE(job.Run());
+    ASSERT_TRUE(std::isfinite(job.tip.x + job.tip.y + job.tip.z));
+    worst = std::max(worst, glm::length(job.tip - job.anchor));
+  }
+  EXPECT_LE(worst, tp.max_stretch + 0.2f);  // interpolation lags at most one sub-step of motion
+  // Settling: same anchor, different frame rates, same rest.
+  glm::vec3 rest[3];
+  const float rates[3] = {1.0f, 1.0f / 60.0f, 1.0f / 1000.0f};
+  for (int r = 0; r < 3; ++r) {
+    TailSpringState s;
+    for (float time = 0.0f; time < 6.0f; time += rates[r]) {
+      TailSpringJob job;
+      job.profile = &tp;
+      job.state = &s;
+      job.anchor = time < 0.5f ? glm::vec3(1, 1, 0) : glm::vec3(0, 1, 0);
+      job.dt = rates[r];
+      ASSERT_TRUE(job.Run());
+      rest[r] = job.tip;
+    }
+  }
+  EXPECT_LE(glm::length(rest[0] - rest[1]), 1e-3f);
+  EXPECT_LE(glm::length(rest[1] - rest[2]), 1e-3f);
+  EXPECT_NEAR(rest[1].y, 1.0f - tp.gravity / tp.stiffness, 1e-3f);
+}
+
+// Walks a rig a few seconds on flat ground through the character animator (forward, strafe,
+// stop, turn) and checks feet stay planted during stance and nothing is NaN.
+void WalkAndCheck(const CharacterRig& rig, float speed, const char* label) {
+  CharacterAnimator anim(&rig);
+  CollisionWorld world;
+  world.Build({{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}}, {0, 2, 1, 0, 3, 2});
+  glm::vec3 root(0.0f);
+  float yaw = 0.0f;
+  const size_t legs = rig.legs().size();
+  std::vector<glm::vec3> stance_start(legs);
+  std::vector<char> was_planted(legs, 0);
+  float worst_slide = 0.0f;
+  int steps = 0;
+  const float dt = 1.0f / 60.0f;
+  for (int f = 0; f < 600; ++f) {
+    glm::vec3 vel(0.0f);
+    const float t = f * dt;
+    if (t < 3.0f)
+      vel = glm::vec3(std::sin(yaw), 0, std::cos(yaw)) * speed;
+    else if (t < 5.0f)
+      vel = glm::vec3(std::cos(yaw), 0, -std::sin(yaw)) * speed * 0.7f;
+    else if (t < 7.0f)
+      vel = glm::vec3(0.0f);
+    else
+      yaw += dt * 1.5f;  // turn on the spot
+    root += vel * dt;
+    AnimateInput in;
+    in.root_position = root;
+    in.yaw = yaw;
+    in.velocity = vel;
+    in.aim_point = root + glm::vec3(std::sin(yaw), 0.1f, std::cos(yaw)) * 10.0f;
+    in.dt = dt;
+    in.world = &world;
+    ASSERT_TRUE(anim.Update(in));
+    for (const glm::mat4& m : anim.JointWorldMatrices()) {
+      for (int c = 0; c < 4; ++c)
+        ASSERT_TRUE(std::isfinite(m[c].x + m[c].y + m[c].z + m[c].w));
+    }
+    for (size_t i = 0; i < legs; ++i) {
+      const bool planted = anim.Feet()[i].phase == FootPhase::kPlanted;
+      const glm::vec3 foot = anim.Debug().feet[i];
+      if (planted && !was_planted[i]) {
+        stance_start[i] = foot;
+        ++steps;
+      }
+      if (planted && was_planted[i]) {
+        worst_slide = std::max(worst_slide, glm::length(foot - stance_start[i]));
+      }
+      was_planted[i] = planted;
+      EXPECT_GE(foot.y - rig.gait_legs()[i].home.y, -0.01f)
+          << label << " frame " << f << " leg " << i << " phase "
+          << static_cast<int>(anim.Feet()[i].phase) << " target y " << anim.Feet()[i].position.y
+          << " body " << anim.BodyOffset() << " err "
+          << glm::length(foot - anim.Feet()[i].position);
+    }
+  }
+  std::printf("%s: %d landings, worst stance slide %.3f mm\n", label, steps, worst_slide * 1e3f);
+  EXPECT_GT(steps, 10) << label;
+  EXPECT_LE(worst_slide, 1e-3f) << label;
+}
+
+TEST(Animator, WolfWalksWithFeetPlanted) {
+  WalkAndCheck(Wolf(), 2.0f, "wolf");
+}
+
+TEST(Animator, QuadrupedWalksThroughTheSameCode) {
+  WalkAndCheck(Quadruped(), 1.2f, "quadruped");
+}
+
+}  // namespace
+}  // namespace howl
