@@ -25,4 +25,5 @@ if(bench_sources)
   set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
 endif()
 
+add_subdirectory(netsim)
 add_subdirectory(integration)

@@ -1,0 +1,4 @@
+# howl-netsim: a UDP proxy that adds latency, jitter, loss, duplication and reordering between
+# real clients and a real server, for integration tests and manual play over a bad network.
+add_executable(howl-netsim main.cpp)
+target_link_libraries(howl-netsim PRIVATE CLI11::CLI11)

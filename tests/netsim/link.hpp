@@ -1,0 +1,150 @@
+// One direction of a simulated network link: decides each datagram's fate (lost, duplicated,
+// held back) and keeps the copies in a delay line until they are due. No sockets and no clock:
+// the caller passes the time in, so the model is deterministic for a given seed and input.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cstddef>
+#include <cstdint>
+#include <random>
+#include <vector>
+
+namespace howl::netsim {
+
+using Clock = std::chrono::steady_clock;
+
+// What one direction does to the datagrams crossing it.
+struct Impairment {
+  double latency_ms = 0.0;   // one-way base delay, milliseconds
+  double jitter_ms = 0.0;    // each delay is latency +- uniform(jitter), milliseconds
+  double loss_pct = 0.0;     // share of datagrams dropped, percent
+  double dup_pct = 0.0;      // share of datagrams sent twice, percent
+  double reorder_pct = 0.0;  // share of datagrams held back behind their successors, percent
+  size_t max_queue = 10000;  // datagrams in flight at most; beyond that they are dropped
+};
+
+// Counters for one direction; every datagram received ends up in exactly one bucket:
+// received + duplicated == forwarded + dropped_loss + dropped_queue + dropped_error + in_flight.
+struct LinkStats {
+  uint64_t received = 0;
+  uint64_t forwarded = 0;
+  uint64_t dropped_loss = 0;
+  uint64_t duplicated = 0;
+  uint64_t reordered = 0;
+  uint64_t dropped_queue = 0;
+  uint64_t dropped_error = 0;    // no upstream socket, or the send failed
+  uint64_t bytes = 0;            // payload bytes received
+  uint64_t bytes_forwarded = 0;  // payload bytes sent, duplicates included
+  double delay_ms_sum = 0.0;     // measured receive-to-send time of forwarded copies, milliseconds
+
+  double MeanDelayMs() const {
+    return forwarded > 0 ? delay_ms_sum / static_cast<double>(forwarded) : 0.0;
+  }
+};
+
+// A datagram waiting in the delay line.
+struct Pending {
+  Clock::time_point due;
+  Clock::time_point received;
+  uint64_t seq = 0;        // tie-break, so equal due times leave in arrival order
+  uint64_t client_id = 0;  // which client mapping the datagram belongs to
+  std::vector<uint8_t> data;
+};
+
+class Link {
+ public:
+  Link(const Impairment& impairment, uint32_t seed) : impairment_(impairment), rng_(seed) {}
+
+  // Takes one received datagram; returns how many copies were queued (0, 1 or 2).
+  int Push(Clock::time_point now, uint64_t client_id, const uint8_t* data, size_t size) {
+    stats_.received++;
+    stats_.bytes += size;
+    // Every roll is drawn for every datagram, so one setting never shifts another's sequence.
+    const bool lost = Roll() < impairment_.loss_pct;
+    const bool dup = Roll() < impairment_.dup_pct;
+    if (lost) {
+      stats_.dropped_loss++;
+      return 0;
+    }
+    int queued = 0;
+    const int copies = dup ? 2 : 1;
+    if (dup) stats_.duplicated++;
+    for (int i = 0; i < copies; ++i) {
+      double delay_ms = impairment_.latency_ms;
+      if (impairment_.jitter_ms > 0.0) {
+        delay_ms += std::uniform_real_distribution<double>(-impairment_.jitter_ms,
+                                                           impairment_.jitter_ms)(rng_);
+      }
+      delay_ms = std::max(delay_ms, 0.0);
+      if (Roll() < impairment_.reorder_pct) {
+        // 10-40 ms is longer than the gap between a game's packets; with more jitter than that,
+        // hold back by the jitter instead so the extra delay is not lost in the jitter's noise.
+        const double extra_ms = std::uniform_real_distribution<double>(10.0, 40.0)(rng_);
+        delay_ms += std::max(extra_ms, impairment_.jitter_ms);
+        stats_.reordered++;
+      }
+      if (queue_.size() >= impairment_.max_queue) {
+        stats_.dropped_queue++;
+        continue;
+      }
+      Pending p;
+      p.due = now + std::chrono::duration_cast<Clock::duration>(
+                        std::chrono::duration<double, std::milli>(delay_ms));
+      p.received = now;
+      p.seq = next_seq_++;
+      p.client_id = client_id;
+      p.data.assign(data, data + size);
+      queue_.push_back(std::move(p));
+      std::push_heap(queue_.begin(), queue_.end(), Later{});
+      queued++;
+    }
+    return queued;
+  }
+
+  bool Empty() const { return queue_.empty(); }
+  size_t InFlight() const { return queue_.size(); }
+  Clock::time_point NextDue() const { return queue_.front().due; }
+
+  // Removes the earliest datagram; only call when !Empty() and NextDue() <= now.
+  Pending PopDue() {
+    std::pop_heap(queue_.begin(), queue_.end(), Later{});
+    Pending p = std::move(queue_.back());
+    queue_.pop_back();
+    return p;
+  }
+
+  void RecordSent(Clock::time_point now, const Pending& p) {
+    stats_.forwarded++;
+    stats_.bytes_forwarded += p.data.size();
+    stats_.delay_ms_sum += std::chrono::duration<double, std::milli>(now - p.received).count();
+  }
+  void RecordError() { stats_.dropped_error++; }
+  // A datagram that could not even be handed to Push() (no upstream socket for its client).
+  void RecordRefused(size_t size) {
+    stats_.received++;
+    stats_.bytes += size;
+    stats_.dropped_error++;
+  }
+
+  const LinkStats& Stats() const { return stats_; }
+
+ private:
+  // Heap order: the top is the earliest due, then the earliest received.
+  struct Later {
+    bool operator()(const Pending& a, const Pending& b) const {
+      return a.due != b.due ? a.due > b.due : a.seq > b.seq;
+    }
+  };
+
+  // Uniform in [0, 100), compared against a percent.
+  double Roll() { return std::uniform_real_distribution<double>(0.0, 100.0)(rng_); }
+
+  Impairment impairment_;
+  std::mt19937 rng_;
+  std::vector<Pending> queue_;  // a min-heap on (due, seq)
+  uint64_t next_seq_ = 0;
+  LinkStats stats_;
+};
+
+}  // namespace howl::netsim
