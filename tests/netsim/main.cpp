@@ -273,13 +273,16 @@ int main(int argc, char** argv) {
     if (ready == 0) continue;
     now = Clock::now();
 
-    if (fds[0].revents & POLLIN) {
+    if (fds[0].revents & (POLLIN | POLLERR)) {
       for (int i = 0; i < kMaxReadsPerWake; ++i) {
         sockaddr_storage from{};
         socklen_t from_len = sizeof from;
         const ssize_t n = recvfrom(listen_fd, buffer.data(), buffer.size(), 0,
                                    reinterpret_cast<sockaddr*>(&from), &from_len);
-        if (n < 0) break;  // EAGAIN, or an ICMP error from an earlier send: nothing to relay
+        if (n < 0) {
+          if (errno == EAGAIN || errno == EWOULDBLOCK) break;
+          continue;  // an ICMP error reported for an earlier send; keep reading
+        }
         const std::string key = AddressKey(from);
         auto found = client_by_key.find(key);
         if (found == client_by_key.end()) {
