@@ -87,8 +87,11 @@ bool FabrikJob::Run() {
       for (size_t i = 1; i + 1 < n; ++i) {
         const glm::vec3 v = p[i] - root;
         const float along = glm::dot(v, toward);
-        // A joint on the axis gets a small offset so a straight chain can start to bend.
-        const float radius = std::max(glm::length(v - toward * along), 1e-2f * total);
+        // FABRIK crawls when it starts from a joint near the axis (a nearly straight chain),
+        // so every inner joint starts at least a third of its shorter bone off the axis.
+        const float radius =
+            std::max(glm::length(v - toward * along),
+                     0.33f * std::max(std::min(len[i - 1], len[i]), 1e-3f * total));
         const float sign = bend_signs.empty() ? 1.0f : static_cast<float>(bend_signs[i - 1]);
         p[i] = root + toward * along + side * (sign * radius);
       }

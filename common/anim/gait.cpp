@@ -214,6 +214,20 @@ bool GaitJob::Run() {
     sink = std::max(sink, needed);
   }
   *body_offset = std::max(*body_offset - sink, -g.max_drop);
+
+  // A foot the sunk body still cannot reach (the body fell off a ledge, or was moved far) lets
+  // go: it hangs at the end of its reach and falls to whatever ground is below.
+  for (size_t i = 0; i < n; ++i) {
+    FootState& f = feet[i];
+    if (f.phase == FootPhase::kSwing) continue;
+    const glm::vec3 hip = root + glm::vec3(0.0f, *body_offset, 0.0f) + RotateYaw(yaw, legs[i].hip);
+    const glm::vec3 d = f.position - hip;
+    const float reach = g.reach * legs[i].length;
+    const float dist = glm::length(d);
+    if (dist <= reach * 1.001f) continue;
+    f.position = hip + d * (reach / dist);
+    f.phase = FootPhase::kReaching;
+  }
   return true;
 }
 

@@ -421,7 +421,8 @@ void WalkAndCheck(const CharacterRig& rig, float speed, const char* label) {
         ++steps;
       }
       if (planted && was_planted[i]) {
-        worst_slide = std::max(worst_slide, glm::length(foot - stance_start[i]));
+        const float slide = glm::length(foot - stance_start[i]);
+        worst_slide = std::max(worst_slide, slide);
       }
       was_planted[i] = planted;
       EXPECT_GE(foot.y - rig.gait_legs()[i].home.y, -0.01f)
