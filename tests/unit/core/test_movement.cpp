@@ -383,16 +383,25 @@ TEST_F(ArenaMovement, DeterministicOver10000Ticks) {
   }
   ASSERT_EQ(run[0].size(), run[1].size());
   EXPECT_EQ(std::memcmp(run[0].data(), run[1].data(), run[0].size() * sizeof(MoveState)), 0);
-  // And the walk stayed inside the arena and on or above the ground.
+  // And the walk stayed inside the arena, on or above the ground, and never sank into anything
+  // by more than a millimetre.
   float travelled = 0.0f;
+  int grounded = 0;
   for (size_t i = 0; i < run[0].size(); ++i) {
     const glm::vec3& q = run[0][i].position;
     ASSERT_GE(q.y, -0.01f) << i;
     ASSERT_LT(std::abs(q.x), 19.5f) << i;
     ASSERT_LT(std::abs(q.z), 19.5f) << i;
+    Contact contacts[4];
+    const Capsule inner{q + glm::vec3(0, p.radius, 0), q + glm::vec3(0, p.height - p.radius, 0),
+                        p.radius - 0.001f};
+    ASSERT_EQ(world_->OverlapCapsule(inner, contacts, 4), 0)
+        << "tick " << i << " at " << q.x << ", " << q.y << ", " << q.z;
+    grounded += run[0][i].grounded ? 1 : 0;
     if (i > 0) travelled += glm::length(q - run[0][i - 1].position);
   }
   EXPECT_GT(travelled, 100.0f);
+  EXPECT_GT(grounded, 9000);
 }
 
 }  // namespace
