@@ -5,6 +5,10 @@
 
 #include <glm/geometric.hpp>
 
+#if defined(__SSE__) || defined(__x86_64__)
+#include <xmmintrin.h>
+#endif
+
 namespace howl {
 namespace {
 
@@ -12,12 +16,23 @@ bool Finite(const glm::vec3& v) {
   return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
+// 1 / sqrt(x) to about 1e-7 relative: the hardware estimate refined by one Newton step,
+// about half the latency of sqrt + divide on the passes' dependency chain.
+inline float InverseSqrt(float x) {
+#if defined(__SSE__) || defined(__x86_64__)
+  const float y = _mm_cvtss_f32(_mm_rsqrt_ss(_mm_set_ss(x)));
+  return y * (1.5f - 0.5f * x * y * y);
+#else
+  return 1.0f / std::sqrt(x);
+#endif
+}
+
 // Unit vector along v, or `fallback` (unit) when v is too short to have a direction: a zero
 // length bone or two joints on top of each other.
 inline glm::vec3 DirectionOr(const glm::vec3& v, const glm::vec3& fallback) {
   const float len2 = glm::dot(v, v);
   if (len2 < 1e-24f) return fallback;
-  return v * (1.0f / std::sqrt(len2));
+  return v * InverseSqrt(len2);
 }
 
 }  // namespace
@@ -84,7 +99,18 @@ bool FabrikJob::Run() {
     const float pole_perp_len = glm::length(pole_perp);
     if (pole_perp_len > 1e-6f * std::max(total, glm::length(pole_rel))) {
       side = pole_perp / pole_perp_len;
-      for (size_t i = 1; i + 1 < n; ++i) {
+      bool placed = false;
+      if (n == 3 && dist <= total && dist >= std::abs(len[0] - len[1]) && dist > 0.0f) {
+        // One inner joint: start from the triangle's own bend in the pole plane (law of
+        // cosines), so the passes only confirm it.
+        const float along = (dist * dist + len[0] * len[0] - len[1] * len[1]) / (2.0f * dist);
+        const float height = std::sqrt(std::max(len[0] * len[0] - along * along, 0.0f));
+        const float sign = bend_signs.empty() ? 1.0f : static_cast<float>(bend_signs[0]);
+        p[1] = root + toward * along + side * (sign * height);
+        p[2] = target;
+        placed = true;
+      }
+      for (size_t i = 1; i + 1 < n && !placed; ++i) {
         const glm::vec3 v = p[i] - root;
         const float along = glm::dot(v, toward);
         // FABRIK crawls when it starts from a joint near the axis (a nearly straight chain),
