@@ -38,13 +38,15 @@ float MsSince(Clock::time_point t0) {
   return std::chrono::duration<float, std::milli>(Clock::now() - t0).count();
 }
 
-// Distinct, saturated-but-not-garish fur tints per player id; white for the local player.
+// Fur tints (multiplying the model's colours). The local player is a saturated fox orange that
+// nothing in the arena shares, so you find yourself at a glance (and the screenshot test finds
+// wolves); the others wear natural wolf coats.
 glm::vec3 PlayerTint(const GamePlayer& p) {
-  static const glm::vec3 kTints[] = {{1.0f, 0.80f, 0.62f},  {0.70f, 0.85f, 1.0f},
-                                     {0.85f, 1.0f, 0.75f},  {1.0f, 0.75f, 0.90f},
-                                     {0.95f, 0.95f, 0.70f}, {0.75f, 1.0f, 1.0f}};
-  if (p.is_local) return glm::vec3(1.0f);
-  return kTints[p.id % std::size(kTints)];
+  static const glm::vec3 kCoats[] = {{1.0f, 1.0f, 1.0f},   {1.7f, 1.62f, 1.5f},
+                                     {0.55f, 0.55f, 0.6f}, {1.45f, 1.05f, 0.75f},
+                                     {1.2f, 1.25f, 1.45f}, {1.3f, 1.15f, 1.0f}};
+  if (p.is_local) return glm::vec3(2.3f, 1.0f, 0.3f);
+  return kCoats[p.id % std::size(kCoats)];
 }
 
 bool WritePng(const std::string& path, int width, int height, std::string* error) {
@@ -91,6 +93,7 @@ int RunApp(const AppOptions& opt) {
   window.height = opt.height;
   window.fullscreen = settings.fullscreen && !check_mode;
   window.vsync = settings.vsync && !check_mode;  // the check mode runs as fast as it can
+  window.samples = check_mode ? 0 : 4;  // software GL in the check mode pays dearly for MSAA
   if (!platform.Open(window, &error)) {
     std::fprintf(stderr, "howl: %s\n", error.c_str());
     return 1;
@@ -128,6 +131,7 @@ int RunApp(const AppOptions& opt) {
     net.connect = opt.connect;
     net.name = opt.name;
     net.bots = opt.bots;
+    net.bot_fire_interval_s = opt.bot_fire_interval_s;
     net.level_path = opt.level_path;
     auto network = std::make_unique<NetworkGame>(level, world);
     if (network->Start(net, &error)) {
@@ -255,7 +259,8 @@ int RunApp(const AppOptions& opt) {
         }
         camera_placed = true;
       }
-      camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight, &world);
+      camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight,
+                    settings.camera.fov_deg, &world);
     }
 
     // ---- Draw ----
@@ -276,7 +281,7 @@ int RunApp(const AppOptions& opt) {
     for (const GameTarget& t : view.targets) {
       if (t.active) {
         frame.spheres.push_back({t.position, t.radius, glm::vec4(0.25f, 1.0f, 0.4f, 1.0f), 0.9f});
-        frame.glows.push_back({t.position, t.radius * 2.6f, glm::vec4(0.2f, 1.0f, 0.35f, 0.55f)});
+        frame.glows.push_back({t.position, t.radius * 1.8f, glm::vec4(0.2f, 1.0f, 0.35f, 0.3f)});
       } else {
         frame.spheres.push_back({t.position, t.radius, glm::vec4(0.9f, 0.06f, 0.04f, 1.0f), 0.3f});
       }
@@ -288,7 +293,7 @@ int RunApp(const AppOptions& opt) {
       for (size_t i = 0; i < view.players.size(); ++i) {
         if (view.players[i].id == l.shooter_id) from = poses[i].muzzle;
       }
-      frame.beams.push_back({from, l.to, glm::vec4(0.2f, 0.9f, 1.0f, fade), 0.06f});
+      frame.beams.push_back({from, l.to, glm::vec4(0.0f, 0.75f, 1.0f, fade), 0.07f});
       frame.glows.push_back({from, 0.25f * fade, glm::vec4(0.4f, 0.95f, 1.0f, fade)});
       if (l.hit) {
         frame.glows.push_back({l.to, 0.2f + 0.5f * fade, glm::vec4(1.0f, 0.85f, 0.4f, fade)});
@@ -328,6 +333,7 @@ int RunApp(const AppOptions& opt) {
     hud_in.debug_view = debug_view;
     hud_in.times = times;
     for (size_t i = 0; i < view.players.size(); ++i) {
+      if (view.players[i].is_local) continue;  // the orange wolf in the middle is you
       NameTag tag;
       if (!camera.WorldToScreen(poses[i].head + glm::vec3(0.0f, 0.35f, 0.0f), window_px,
                                 settings.camera.fov_deg, &tag.pixel)) {

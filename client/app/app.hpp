@@ -10,6 +10,7 @@ struct AppOptions {
   std::string connect;  // HOST:PORT; empty starts a local match
   std::string name = "player";
   int bots = 3;
+  double bot_fire_interval_s = 2.5;  // seconds between an embedded bot's shots
   std::string level_path;
   std::string character_path;
   std::string shader_dir;

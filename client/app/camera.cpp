@@ -64,25 +64,28 @@ void OrbitCamera::Update(const InputState& input, const CameraSettings& s, glm::
   distance_ = std::clamp(distance_ * std::pow(0.88f, input.scroll), kMinDistance, kMaxDistance);
 }
 
-void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, const CollisionWorld* world) {
+void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, float fov_deg,
+                         const CollisionWorld* world) {
   focus_ = focus;
   const glm::vec3 back = -Forward(yaw_, pitch_);
   float distance = distance_;
   if (world) {
-    const glm::vec3 eye = focus + back * distance_;
-    // Keep both the chest and the feet in view: pull in before whatever hides either.
+    // Keep the chest and the feet in sight, and no wall filling the lower view right in front
+    // of the lens: step the eye in until all three rays are clear.
     const glm::vec3 feet = focus - glm::vec3(0.0f, focus_height * 0.75f, 0.0f);
+    const glm::vec3 low_view = Forward(yaw_, pitch_ + glm::radians(fov_deg) * 0.4f);
+    constexpr float kClearance = 2.5f;  // metres the lower view must see before any geometry
     RayHit hit;
-    if (world->Raycast(focus, back, distance_, &hit)) {
-      distance = std::min(distance, hit.distance - 0.25f);
+    for (; distance > kMinDistance * 0.25f; distance -= 0.25f) {
+      const glm::vec3 eye = focus + back * distance;
+      const glm::vec3 to_feet = feet - eye;
+      const float feet_len = glm::length(to_feet);
+      if (world->Raycast(focus, back, distance + 0.25f, &hit)) continue;
+      if (feet_len > 1e-3f && world->Raycast(eye, to_feet / feet_len, feet_len, &hit)) continue;
+      if (world->Raycast(eye, low_view, std::min(kClearance, distance), &hit)) continue;
+      break;
     }
-    const glm::vec3 to_eye = eye - feet;
-    const float len = glm::length(to_eye);
-    if (len > 1e-3f && world->Raycast(feet, to_eye / len, len, &hit)) {
-      // Where the feet-to-eye line is blocked, move the eye along `back` to the same fraction.
-      distance = std::min(distance, distance_ * hit.distance / len - 0.25f);
-    }
-    distance = std::max(distance, 0.4f);
+    distance = std::max(distance, kMinDistance * 0.25f);
   }
   eye_ = focus + back * distance;
 }

@@ -31,7 +31,8 @@ class OrbitCamera {
               bool allow_mouse, float dt_s);
   // Places the eye behind `focus` (world, the local player's chest, `focus_height` metres above
   // the feet), pulled in front of walls so the player stays visible.
-  void Follow(const glm::vec3& focus, float focus_height, const CollisionWorld* world);
+  void Follow(const glm::vec3& focus, float focus_height, float fov_deg,
+              const CollisionWorld* world);
 
   glm::mat4 View() const;
   glm::mat4 Projection(float aspect, float fov_deg) const;

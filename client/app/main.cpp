@@ -6,7 +6,7 @@
 int main(int argc, char** argv) {
   howl::AppOptions opt;
   opt.level_path = std::string(HOWL_ASSET_DIR) + "/levels/arena.gltf";
-  opt.character_path = std::string(HOWL_ASSET_DIR) + "/characters/wolf.gltf";
+  opt.character_path = std::string(HOWL_ASSET_DIR) + "/characters/wolf.rig.json";
   opt.shader_dir = HOWL_SHADER_DIR;
 
   CLI::App cli{"howl: third-person wolf shooter"};
@@ -16,8 +16,11 @@ int main(int argc, char** argv) {
     return s.empty() || s.size() > 16 ? std::string("names are 1 to 16 bytes") : std::string();
   });
   cli.add_option("--bots", opt.bots, "bots in the local match")->check(CLI::Range(0, 63));
+  cli.add_option("--bot-fire-interval", opt.bot_fire_interval_s,
+                 "seconds between an embedded bot's shots")
+      ->check(CLI::Range(0.0, 3600.0));
   cli.add_option("--level", opt.level_path, "level glTF file")->check(CLI::ExistingFile);
-  cli.add_option("--character", opt.character_path, "character glTF file");
+  cli.add_option("--character", opt.character_path, "character rig profile (JSON beside its glTF)");
   cli.add_option("--shaders", opt.shader_dir, "folder with the GLSL shaders")
       ->check(CLI::ExistingDirectory);
   cli.add_option("--frames", opt.frames, "render N frames (fixed 1/60 s steps), then exit")

@@ -29,6 +29,7 @@ struct NetworkGame::Bot {
   std::unique_ptr<ClientSession> session;
   BotBrain brain;
   WorldView view;
+  double next_fire_s = 0.0;
 };
 
 NetworkGame::NetworkGame(const Level& level, const CollisionWorld& world)
@@ -48,6 +49,7 @@ double NetworkGame::Now() const {
 
 bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
   address_ = config.connect;
+  bot_fire_interval_s_ = config.bot_fire_interval_s;
   if (address_.empty()) {
     server_ = std::make_unique<Server>();
     ServerConfig sc;
@@ -119,8 +121,12 @@ void NetworkGame::Tick(const PlayerCommand& command, double now) {
     b.TakeScores();
     b.TakeRounds();
     b.Sample(now, &bot->view);
-    const BotCommand cmd =
+    BotCommand cmd =
         bot->brain.Think(bot->view, b.Predicted(), b.CanFire(), static_cast<float>(kTick_s));
+    // Embedded bots are sparring partners: they shoot less often than the server allows so a
+    // human still finds targets to hit.
+    if (cmd.fire && now < bot->next_fire_s) cmd.fire = false;
+    if (cmd.fire) bot->next_fire_s = now + bot_fire_interval_s_;
     b.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now);
   }
   simulation_ms_ += MsSince(t0);

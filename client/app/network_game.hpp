@@ -23,6 +23,9 @@ struct NetworkGameConfig {
   std::string name = "player";
   int bots = 3;  // headless bots joining the embedded server
   std::string level_path;
+  // Seconds between an embedded bot's shots: sparring partners shoot less often than the server
+  // allows, so a human still finds targets to hit.
+  double bot_fire_interval_s = 2.5;
 };
 
 class NetworkGame : public Game {
@@ -54,6 +57,7 @@ class NetworkGame : public Game {
   std::string address_;
   GameView view_;
   double start_s_ = 0.0;
+  double bot_fire_interval_s_ = 2.5;
   double next_tick_s_ = 0.0;
   bool pending_fire_ = false;
   double net_ms_ = 0.0, simulation_ms_ = 0.0;

@@ -33,7 +33,7 @@ bool Platform::Open(const WindowConfig& config, std::string* error) {
   glfwWindowHint(GLFW_CONTEXT_VERSION_MINOR, 3);
   glfwWindowHint(GLFW_OPENGL_PROFILE, GLFW_OPENGL_CORE_PROFILE);
   glfwWindowHint(GLFW_OPENGL_FORWARD_COMPAT, GLFW_TRUE);
-  glfwWindowHint(GLFW_SAMPLES, 4);
+  glfwWindowHint(GLFW_SAMPLES, config.samples);
   windowed_w_ = config.width;
   windowed_h_ = config.height;
   GLFWmonitor* monitor = nullptr;

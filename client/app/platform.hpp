@@ -54,6 +54,7 @@ struct WindowConfig {
   std::string title = "howl";
   bool fullscreen = false;
   bool vsync = true;
+  int samples = 4;  // MSAA samples; 0 for none
 };
 
 class Platform {

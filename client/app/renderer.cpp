@@ -309,7 +309,7 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
   r.beam_vertices.clear();
   for (const BeamDraw& b : f.beams) {
     const glm::vec4 glow = b.color;
-    const glm::vec4 core(glm::mix(glm::vec3(b.color), glm::vec3(1.0f), 0.7f), b.color.w);
+    const glm::vec4 core(glm::mix(glm::vec3(b.color), glm::vec3(1.0f), 0.35f), b.color.w);
     r.AddRibbon(b.from, b.to, glow, glow, b.width * 3.0f, f.eye);
     r.AddRibbon(b.from, b.to, core, core, b.width, f.eye);
   }

@@ -1,12 +1,102 @@
-// The animation library's skinned wolf behind the CharacterSet interface.
+// The animation library's skinned wolf behind the CharacterSet interface: one shared rig, one
+// CharacterAnimator per player, GPU skinning from its world-space skinning matrices.
+#include <map>
+
+#include <glm/geometric.hpp>
+#include <glm/gtc/matrix_transform.hpp>
+
 #include "client/app/character.hpp"
+#include "common/anim/character.hpp"
 
 namespace howl {
 
-std::unique_ptr<CharacterSet> LoadWolf(const std::string& model_path, const CollisionWorld*,
+namespace {
+
+class AnimWolf : public CharacterSet {
+ public:
+  AnimWolf(std::unique_ptr<CharacterRig> rig, const CollisionWorld* world)
+      : rig_(std::move(rig)), world_(world) {
+    const SkinnedMesh& m = rig_->model().mesh;
+    mesh_.positions = m.positions;
+    mesh_.normals = m.normals;
+    mesh_.joints = m.joints;
+    mesh_.weights = m.weights;
+    mesh_.indices = m.indices;
+    // Materials become vertex colours so the whole wolf is one draw call.
+    mesh_.colors.assign(m.positions.size(), glm::vec3(0.6f));
+    for (const SkinnedPrimitive& p : m.primitives) {
+      for (uint32_t i = p.first_index; i < p.first_index + p.index_count && i < m.indices.size();
+           ++i) {
+        mesh_.colors[m.indices[i]] = glm::vec3(p.base_color);
+      }
+    }
+  }
+
+  const SkinnedMeshData& mesh() const override { return mesh_; }
+
+  void Animate(const GamePlayer& p, float dt_s, CharacterPose* pose) override {
+    auto it = animators_.find(p.id);
+    if (it == animators_.end()) {
+      it = animators_.emplace(p.id, std::make_unique<CharacterAnimator>(rig_.get())).first;
+    }
+    CharacterAnimator& anim = *it->second;
+    AnimateInput in;
+    in.root_position = p.feet;
+    in.yaw = p.yaw;
+    in.velocity = p.velocity;
+    in.aim_point = p.aim_point;
+    in.dt = dt_s;
+    in.world = world_;
+    // A teleport (respawn, first snapshot) would drag the planted feet across the arena.
+    if (glm::length(p.feet - glm::vec3(anim.CharacterToWorld()[3])) > 3.0f) anim.Reset();
+    anim.Update(in);
+    pose->model = glm::mat4(1.0f);  // skinning matrices are already in world space
+    const auto skin = anim.SkinningMatrices();
+    pose->joints.assign(skin.begin(), skin.end());
+    pose->muzzle = glm::vec3(anim.MuzzleWorld()[3]);
+    pose->head = glm::vec3(anim.CharacterToWorld() * glm::vec4(0.0f, 1.75f, 0.0f, 1.0f));
+    const AnimDebug& d = anim.Debug();
+    pose->ik_targets.clear();
+    pose->poles.clear();
+    pose->chain_segments.clear();
+    for (const ChainDebug& c : d.chains) {
+      pose->ik_targets.push_back(c.target);
+      if (c.has_pole) pose->poles.push_back(c.pole);
+      for (uint32_t k = 1; k < c.point_count; ++k) {
+        const uint32_t i = c.first_point + k;
+        if (i < d.points.size()) pose->chain_segments.push_back({d.points[i - 1], d.points[i]});
+      }
+    }
+  }
+
+  void Retain(const std::vector<GamePlayer>& players) override {
+    std::erase_if(animators_, [&](const auto& entry) {
+      for (const GamePlayer& p : players) {
+        if (p.id == entry.first) return false;
+      }
+      return true;
+    });
+  }
+
+ private:
+  std::unique_ptr<CharacterRig> rig_;
+  const CollisionWorld* world_;
+  SkinnedMeshData mesh_;
+  std::map<uint32_t, std::unique_ptr<CharacterAnimator>> animators_;
+};
+
+}  // namespace
+
+std::unique_ptr<CharacterSet> LoadWolf(const std::string& profile_path, const CollisionWorld* world,
                                        std::string* error) {
-  *error = model_path + ": the character animator is not in this build yet";
-  return nullptr;
+  auto rig = std::make_unique<CharacterRig>();
+  if (!CharacterRig::Load(profile_path, rig.get(), error)) return nullptr;
+  if (rig->skeleton().JointCount() > kMaxJoints) {
+    *error = profile_path + ": " + std::to_string(rig->skeleton().JointCount()) +
+             " joints, the renderer skins at most " + std::to_string(kMaxJoints);
+    return nullptr;
+  }
+  return std::make_unique<AnimWolf>(std::move(rig), world);
 }
 
 }  // namespace howl

@@ -1,0 +1,145 @@
+"""The real client in a real X server (Xvfb, Mesa's software GL): `howl --frames 120 --screenshot`
+with the embedded loopback server and bots, then the picture is checked with the standard
+library only: not blank, red (inactive) targets, the local player's orange wolf and a laser from
+the scripted shot. The bots shoot rarely (every 15 s), so no round ends during the run and the
+red targets are there to find."""
+
+import os
+import shutil
+import struct
+import subprocess
+import sys
+import tempfile
+import zlib
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import howl_testlib as lib  # noqa: E402
+
+
+def expect(condition, failure):
+    if not condition:
+        print("FAIL:", failure)
+        sys.exit(1)
+
+
+def read_png(path):
+    """Returns (width, height, rows) with rows as lists of (r, g, b) for 8-bit RGB/RGBA PNGs."""
+    with open(path, "rb") as f:
+        data = f.read()
+    expect(data[:8] == b"\x89PNG\r\n\x1a\n", f"{path}: not a PNG file")
+    pos, idat, width, height, channels = 8, b"", 0, 0, 0
+    while pos < len(data):
+        length, kind = struct.unpack(">I4s", data[pos:pos + 8])
+        body = data[pos + 8:pos + 8 + length]
+        pos += 12 + length
+        if kind == b"IHDR":
+            width, height, depth, colour, _, _, interlace = struct.unpack(">IIBBBBB", body)
+            expect(depth == 8 and colour in (2, 6) and interlace == 0,
+                      f"{path}: unsupported PNG (depth {depth}, colour type {colour})")
+            channels = 3 if colour == 2 else 4
+        elif kind == b"IDAT":
+            idat += body
+        elif kind == b"IEND":
+            break
+    raw = zlib.decompress(idat)
+    stride = width * channels
+    rows, prev = [], bytearray(stride)
+    for y in range(height):
+        filt = raw[y * (stride + 1)]
+        line = bytearray(raw[y * (stride + 1) + 1:(y + 1) * (stride + 1)])
+        for i in range(stride):
+            a = line[i - channels] if i >= channels else 0
+            b = prev[i]
+            c = prev[i - channels] if i >= channels else 0
+            if filt == 1:
+                line[i] = (line[i] + a) & 255
+            elif filt == 2:
+                line[i] = (line[i] + b) & 255
+            elif filt == 3:
+                line[i] = (line[i] + (a + b) // 2) & 255
+            elif filt == 4:
+                p = a + b - c
+                pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                line[i] = (line[i] + pred) & 255
+        rows.append([tuple(line[x * channels:x * channels + 3]) for x in range(width)])
+        prev = line
+    return width, height, rows
+
+
+def is_target_red(r, g, b):
+    return r > 140 and r > 1.8 * g and r > 1.8 * b
+
+
+def is_wolf_orange(r, g, b):
+    # The local player's fur: hue 12..45 degrees, clearly saturated, not dark. The arena's
+    # browns stay below 0.3 saturation.
+    hi, lo = max(r, g, b), min(r, g, b)
+    if hi < 90 or hi != r or (hi - lo) / hi < 0.38:
+        return False
+    hue = 60.0 * (g - b) / (hi - lo)
+    return 12.0 <= hue <= 45.0
+
+
+def is_laser_cyan(r, g, b):
+    # Cyan glow: blue and green high together, red well below both (the sky's blue has low green,
+    # active targets' green has low blue).
+    return b > 150 and g > 150 and b >= g - 15 and r < g - 40 and r < b - 40
+
+
+def main():
+    args = lib.parse_args()
+    howl = os.path.join(args.bin_dir, "howl")
+    expect(os.path.exists(howl), f"{howl} not built")
+    xvfb = shutil.which("xvfb-run")
+    expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
+    with tempfile.TemporaryDirectory() as tmp:
+        shot = os.path.join(tmp, "shot.png")
+        env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
+        cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", howl, "--frames", "120", "--screenshot",
+               shot, "--script-fire", "--bots", "2", "--bot-fire-interval", "15", "--stats", "--width", "1280", "--height",
+               "720"]
+        proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=280)
+        sys.stdout.write(proc.stdout)
+        sys.stderr.write(proc.stderr)
+        expect(proc.returncode == 0, f"howl exited with {proc.returncode}")
+        expect("howl stats:" in proc.stdout, "--stats printed no figures")
+        expect(os.path.exists(shot), "no screenshot written")
+        keep = os.environ.get("HOWL_KEEP_SCREENSHOT")  # a path to keep the picture for a look
+        if keep:
+            shutil.copyfile(shot, keep)
+        width, height, rows = read_png(shot)
+    expect((width, height) == (1280, 720), f"screenshot is {width}x{height}, expected 1280x720")
+
+    counts = {"red": 0, "wolf": 0, "laser": 0}
+    lum_sum = lum_sq = 0.0
+    colours = set()
+    n = 0
+    for y in range(0, height, 2):  # every other row and column is plenty and 4x faster
+        row = rows[y]
+        for x in range(0, width, 2):
+            r, g, b = row[x]
+            lum = 0.299 * r + 0.587 * g + 0.114 * b
+            lum_sum += lum
+            lum_sq += lum * lum
+            n += 1
+            colours.add((r >> 3, g >> 3, b >> 3))
+            if is_target_red(r, g, b):
+                counts["red"] += 1
+            elif is_wolf_orange(r, g, b):
+                counts["wolf"] += 1
+            elif is_laser_cyan(r, g, b):
+                counts["laser"] += 1
+    mean = lum_sum / n
+    stddev = max(lum_sq / n - mean * mean, 0.0) ** 0.5
+    print(f"screenshot: mean luminance {mean:.1f}, stddev {stddev:.1f}, {len(colours)} colours, "
+          f"sampled pixels red {counts['red']}, wolf {counts['wolf']}, laser {counts['laser']}")
+    expect(stddev > 12.0 and len(colours) > 200, "the screenshot is blank or nearly so")
+    expect(counts["red"] >= 30, "no red target pixels in the screenshot")
+    expect(counts["wolf"] >= 60, "no orange wolf (local player) pixels in the screenshot")
+    expect(counts["laser"] >= 12, "no laser pixels in the screenshot")
+    print("client screenshot: ok")
+
+
+if __name__ == "__main__":
+    main()
