@@ -270,13 +270,11 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
 
 void CharacterAnimator::PoseLook(const glm::vec3& aim) {
   const LookProfile& look = rig_->profile().look;
-  const int last = look.joints.back();
   // Look from the head's rest position under the current body.
   const int first_parent = rig_->skeleton().parents[look.joints.front()];
   glm::mat4 g = first_parent >= 0 ? Global(first_parent) : rig_->profile().model_to_character;
   for (int j : look.joints)
     g = g * rig_->skeleton().rest_local[j];
-  (void)last;
   const glm::vec3 eye = Translation(g);
   const glm::vec3 to = aim - eye;
   const float horizontal = std::sqrt(to.x * to.x + to.z * to.z);
@@ -288,7 +286,6 @@ void CharacterAnimator::PoseLook(const glm::vec3& aim) {
   const glm::quat total =
       glm::angleAxis(yaw, glm::vec3(0, 1, 0)) * glm::angleAxis(-pitch, glm::vec3(1, 0, 0));
   float share = 0.0f;
-  const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
   for (size_t k = 0; k < look.joints.size(); ++k) {
     const int j = look.joints[k];
     share += look.weights[k];
@@ -296,7 +293,6 @@ void CharacterAnimator::PoseLook(const glm::vec3& aim) {
     const glm::mat4 parent_g = parent >= 0 ? Global(parent) : rig_->profile().model_to_character;
     const glm::vec3 pos = Translation(parent_g * rig_->skeleton().rest_local[j]);
     // The joint keeps its rest orientation relative to the body, turned by its share.
-    (void)rest_inv;
     const glm::mat3 linear = glm::mat3_cast(glm::slerp(glm::quat(1, 0, 0, 0), total, share)) *
                              glm::mat3(rig_->rest_character()[j]);
     glm::mat4& out = joint_character_[j];
@@ -354,8 +350,7 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
       const glm::vec3 rest_offset =
           glm::vec3(rest_mz * glm::vec4(mz.offset, 1.0f)) - Translation(rest_hand);
       const glm::vec3 up(0, 1, 0);
-      const glm::vec3 rest_up = ReferenceNormal(rest_forward) * 0.0f +
-                                glm::normalize(up - rest_forward * glm::dot(up, rest_forward));
+      const glm::vec3 rest_up = glm::normalize(up - rest_forward * glm::dot(up, rest_forward));
       // Hand rotation pointing the muzzle at the aim point from where the muzzle is, gun
       // upright (its rest up kept in the vertical plane of the aim line).
       auto orient = [&](const glm::vec3& hand_pos, const glm::mat3& current) {

@@ -1,6 +1,7 @@
 // Skeleton and mesh loading, the generated characters, rig profile errors, and the animator:
 // aim, tail spring, the quadruped walking through the same code as the wolf.
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -8,6 +9,7 @@
 #include <string>
 
 #include <gtest/gtest.h>
+#include <tiny_gltf.h>
 #include <unistd.h>
 
 #include <glm/geometric.hpp>
@@ -142,10 +144,35 @@ TEST(SkinnedModel, WeightsAreAtMostFourAndSumToOne) {
     const std::string text = ReadFile(kChars + name);
     EXPECT_EQ(text.find("JOINTS_1"), std::string::npos);
   }
-  // And the raw bytes in wolf.bin, before the loader renormalises.
-  SkinnedModel model;
-  std::string error;
-  ASSERT_TRUE(LoadSkinnedModel(kChars + "wolf.gltf", &model, &error));
+  // And the raw WEIGHTS_0 floats in the files, before the loader renormalises anything.
+  for (const std::string name : {"wolf.gltf", "quadruped.gltf"}) {
+    tinygltf::Model model;
+    tinygltf::TinyGLTF loader;
+    std::string err, warn;
+    ASSERT_TRUE(loader.LoadASCIIFromFile(&model, &err, &warn, kChars + name)) << err;
+    int checked = 0;
+    for (const tinygltf::Mesh& mesh : model.meshes) {
+      for (const tinygltf::Primitive& prim : mesh.primitives) {
+        const tinygltf::Accessor& acc = model.accessors[prim.attributes.at("WEIGHTS_0")];
+        ASSERT_EQ(acc.componentType, TINYGLTF_COMPONENT_TYPE_FLOAT);
+        ASSERT_EQ(acc.type, TINYGLTF_TYPE_VEC4);
+        const tinygltf::BufferView& view = model.bufferViews[acc.bufferView];
+        const unsigned char* data =
+            model.buffers[view.buffer].data.data() + view.byteOffset + acc.byteOffset;
+        for (size_t v = 0; v < acc.count; ++v) {
+          float w[4];
+          std::memcpy(w, data + v * 16, 16);
+          int nonzero = 0;
+          for (float x : w)
+            nonzero += x > 0.0f ? 1 : 0;
+          ASSERT_GE(nonzero, 1);
+          ASSERT_NEAR(w[0] + w[1] + w[2] + w[3], 1.0f, 1e-6f) << name << " vertex " << v;
+          ++checked;
+        }
+      }
+    }
+    EXPECT_GT(checked, 100) << name;
+  }
 }
 
 TEST(SkinnedModel, ErrorsNameTheFile) {
@@ -166,7 +193,8 @@ TEST(SkinnedModel, ErrorsNameTheFile) {
 }
 
 TEST(SkinnedModel, GlbLoads) {
-  // The same wolf written as .glb (binary chunk) by tinygltf's writer round trip.
+  // The committed wolf repacked as a .glb: its JSON with the buffer's uri removed, then the
+  // .bin as the binary chunk.
   SkinnedModel a;
   std::string error;
   ASSERT_TRUE(LoadSkinnedModel(kChars + "wolf.gltf", &a, &error));
