@@ -155,14 +155,49 @@ bool CharacterRig::Build(SkinnedModel model, const std::string& profile_json,
   }
   rig.pelvis_height_ = Translation(rig.rest_character_[rig.profile_.pelvis]).y;
   *out = std::move(rig);
-  // Pointers into *out, taken after the move.
-  out->chains_.clear();
-  for (const ChainRuntime& c : out->legs_)
-    out->chains_.push_back(&c);
-  if (out->profile_.has_aim_arm) out->chains_.push_back(&out->aim_arm_);
-  if (out->profile_.has_support_arm) out->chains_.push_back(&out->support_arm_);
-  if (out->profile_.has_tail) out->chains_.push_back(&out->tail_);
   return true;
+}
+
+void CharacterRig::LinkChains() {
+  chains_.clear();
+  for (const ChainRuntime& c : legs_)
+    chains_.push_back(&c);
+  if (profile_.has_aim_arm) chains_.push_back(&aim_arm_);
+  if (profile_.has_support_arm) chains_.push_back(&support_arm_);
+  if (profile_.has_tail) chains_.push_back(&tail_);
+}
+
+CharacterRig& CharacterRig::operator=(const CharacterRig& o) {
+  if (this == &o) return *this;
+  model_ = o.model_;
+  profile_ = o.profile_;
+  rest_character_ = o.rest_character_;
+  rest_linear_inverse_ = o.rest_linear_inverse_;
+  legs_ = o.legs_;
+  gait_legs_ = o.gait_legs_;
+  aim_arm_ = o.aim_arm_;
+  support_arm_ = o.support_arm_;
+  tail_ = o.tail_;
+  pelvis_height_ = o.pelvis_height_;
+  LinkChains();
+  return *this;
+}
+
+CharacterRig& CharacterRig::operator=(CharacterRig&& o) noexcept {
+  if (this == &o) return *this;
+  model_ = std::move(o.model_);
+  profile_ = std::move(o.profile_);
+  rest_character_ = std::move(o.rest_character_);
+  rest_linear_inverse_ = std::move(o.rest_linear_inverse_);
+  legs_ = std::move(o.legs_);
+  gait_legs_ = std::move(o.gait_legs_);
+  aim_arm_ = std::move(o.aim_arm_);
+  support_arm_ = std::move(o.support_arm_);
+  tail_ = std::move(o.tail_);
+  pelvis_height_ = o.pelvis_height_;
+  LinkChains();
+  o.LinkChains();
+  return *this;
 }
 
 CharacterAnimator::CharacterAnimator(const CharacterRig* rig) : rig_(rig) {

@@ -54,6 +54,13 @@ struct ChainRuntime {
 
 class CharacterRig {
  public:
+  CharacterRig() = default;
+  // Copies and moves re-point chains() at the new object's own chain data.
+  CharacterRig(const CharacterRig& other) { *this = other; }
+  CharacterRig(CharacterRig&& other) noexcept { *this = std::move(other); }
+  CharacterRig& operator=(const CharacterRig& other);
+  CharacterRig& operator=(CharacterRig&& other) noexcept;
+
   // Loads the rig profile at `profile_path` and the skinned model it names. Errors name the
   // file and the problem (a joint missing from the model names the joint and the model).
   static bool Load(const std::string& profile_path, CharacterRig* out, std::string* error);
@@ -81,6 +88,8 @@ class CharacterRig {
   float pelvis_height() const { return pelvis_height_; }
 
  private:
+  void LinkChains();
+
   SkinnedModel model_;
   RigProfile profile_;
   std::vector<glm::mat4> rest_character_;

@@ -349,6 +349,21 @@ TEST(Animator, SkinningMatricesAreWorldTimesInverseBind) {
   EXPECT_NEAR(anim.JointWorldMatrices()[paw][3].y, 0.05f, 1e-3f);
 }
 
+TEST(Animator, CopiedRigAnimatesLikeTheOriginal) {
+  const CharacterRig copy = Wolf();
+  std::vector<CharacterRig> moved;
+  moved.push_back(copy);
+  moved.push_back(copy);  // reallocates: chains must follow their rig
+  CharacterAnimator a(&Wolf()), b(&moved[0]);
+  AnimateInput in = Still({1, 1.5f, 8});
+  ASSERT_TRUE(a.Update(in));
+  ASSERT_TRUE(b.Update(in));
+  ASSERT_EQ(moved[0].chains().size(), Wolf().chains().size());
+  for (size_t j = 0; j < a.SkinningMatrices().size(); ++j) {
+    EXPECT_EQ(a.SkinningMatrices()[j], b.SkinningMatrices()[j]);
+  }
+}
+
 TEST(Animator, InvalidInputIsRejected) {
   CharacterAnimator anim(&Wolf());
   AnimateInput in = Still({0, 1, 10});
