@@ -33,7 +33,11 @@ int main(int argc, char** argv) {
   app.add_option("--hello-timeout", config.hello_timeout_s,
                  "seconds a new connection has to send its hello")
       ->check(CLI::Range(0.1, 60.0));
+  bool no_lag_compensation = false;
+  app.add_flag("--no-lag-compensation", no_lag_compensation,
+               "resolve shots against the present instead of the shooter's view (for comparison)");
   CLI11_PARSE(app, argc, argv);
+  config.lag_compensation = !no_lag_compensation;
   config.port = static_cast<uint16_t>(port);
   config.max_players = static_cast<size_t>(max_players);
 

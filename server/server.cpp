@@ -23,8 +23,8 @@ constexpr size_t kExtraPeerSlots = 8;
 // simulates faster than the tick rate over any window longer than this.
 constexpr int kMaxInputCredit = 4;
 constexpr size_t kMaxQueuedInputs = 16;
-// Aim points farther than this from the origin are treated as invalid (metres).
-constexpr float kMaxAimCoord = 1000.0f;
+// Snapshots kept per client as possible delta baselines (as Quake 3's PACKET_BACKUP).
+constexpr size_t kSnapshotHistory = 32;
 
 std::string SanitizeName(const std::string& raw, uint8_t id) {
   std::string name;
@@ -35,11 +35,6 @@ std::string SanitizeName(const std::string& raw, uint8_t id) {
   }
   if (name.empty()) name = "player-" + std::to_string(id);
   return name;
-}
-
-bool FiniteVec(const glm::vec3& v, float limit) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z) && std::fabs(v.x) < limit &&
-         std::fabs(v.y) < limit && std::fabs(v.z) < limit;
 }
 
 double CpuSeconds() {
@@ -88,6 +83,13 @@ bool Server::Start(const ServerConfig& config, std::string* error) {
   if (level_.spawns.empty()) {
     *error = config.level_path + ": level has no spawn points";
     return false;
+  }
+  for (int i = 0; i < 3; ++i) {
+    // Snapshots quantize coordinates to int16 steps of 1/256 m.
+    if (std::fabs(level_.bounds_min[i]) > 127.0f || std::fabs(level_.bounds_max[i]) > 127.0f) {
+      *error = config.level_path + ": level extends past +-127 m, the snapshot grid";
+      return false;
+    }
   }
   world_.Build(level_.positions, level_.indices);
   move_params_.tick_dt = 1.0f / static_cast<float>(config.tick_rate);
@@ -151,10 +153,12 @@ void Server::Run(const std::atomic<bool>& stop) {
   const double cpu = CpuSeconds() - cpu_start;
   char stats[256];
   std::snprintf(stats, sizeof(stats),
-                "stats ticks=%llu snapshots=%llu shots=%llu malformed=%llu refused=%llu "
-                "wall_s=%.2f cpu_s=%.3f cpu_pct=%.2f",
+                "stats ticks=%llu snapshots=%llu full_snapshots=%llu snapshot_payload_bytes=%llu "
+                "shots=%llu malformed=%llu refused=%llu wall_s=%.2f cpu_s=%.3f cpu_pct=%.2f",
                 static_cast<unsigned long long>(stats_.ticks),
                 static_cast<unsigned long long>(stats_.snapshots_sent),
+                static_cast<unsigned long long>(stats_.full_snapshots),
+                static_cast<unsigned long long>(stats_.snapshot_bytes),
                 static_cast<unsigned long long>(stats_.shots),
                 static_cast<unsigned long long>(stats_.malformed_packets),
                 static_cast<unsigned long long>(stats_.refused), wall, cpu,
@@ -327,8 +331,19 @@ void Server::HandleHello(Client& client, const Hello& hello) {
 }
 
 void Server::HandleInput(Client& client, const InputPacket& packet) {
+  std::vector<InputCmd> inputs;
+  const char* error = nullptr;
+  if (!DecodeInputs(packet.payload, &inputs, &error)) {
+    ++stats_.malformed_packets;
+    Drop(client, DisconnectReason::kMalformedPacket, error);
+    return;
+  }
+  // An ack can only name a snapshot that was sent.
+  if (packet.ack_tick <= tick_ && packet.ack_tick > client.acked_tick) {
+    client.acked_tick = packet.ack_tick;
+  }
   uint32_t newest = client.queue.empty() ? client.last_input : client.queue.back().sequence;
-  for (const InputCmd& cmd : packet.inputs) {
+  for (const InputCmd& cmd : inputs) {
     if (cmd.sequence <= newest) continue;  // redundant copy of one we already have
     client.queue.push_back(cmd);
     newest = cmd.sequence;
@@ -339,10 +354,9 @@ void Server::HandleInput(Client& client, const InputPacket& packet) {
 }
 
 void Server::SimulateInput(Client& client, const InputCmd& cmd) {
-  const MoveInput in = ToMoveInput(cmd);
-  SimulateMove(world_, move_params_, in, &client.move);
-  client.yaw = in.yaw;
-  if (FiniteVec(cmd.aim_point, kMaxAimCoord)) client.aim_point = cmd.aim_point;
+  StepPlayer(world_, move_params_, cmd, &client.move);
+  client.yaw = DequantizeYaw(cmd.yaw);
+  client.aim_point = AimPoint(cmd);
   client.last_input = cmd.sequence;
   ++client.input_ticks;
   if ((cmd.buttons & kButtonFire) != 0) Fire(client, cmd);
@@ -355,19 +369,24 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
   if (client.has_fired && client.input_ticks - client.last_fire_input < fire_cooldown_ticks_) {
     return;
   }
-  if (!FiniteVec(cmd.aim_point, kMaxAimCoord)) return;
   const glm::vec3 origin = MuzzlePosition(client.move.position, client.yaw);
+  // Lag compensation: moving targets and other players as the shooter saw them, at the view
+  // time it reported, never further back than max_rewind_s. Static geometry is not rewound.
+  double view_tick = static_cast<double>(tick_);
+  if (config_.lag_compensation) {
+    const double reported = static_cast<double>(cmd.view_time) / kViewTimeScale;
+    const double earliest = static_cast<double>(tick_) - config_.max_rewind_s * config_.tick_rate;
+    view_tick = std::clamp(reported, std::max(earliest, 0.0), static_cast<double>(tick_));
+  }
   std::vector<ShotTarget> targets;
   targets.reserve(level_.targets.size());
   for (const TargetSpec& t : level_.targets) {
-    targets.push_back({TargetPositionAt(t, Now()), t.radius});
+    targets.push_back({TargetPositionAt(t, view_tick / config_.tick_rate), t.radius});
   }
   std::vector<ShotPlayer> players;
-  for (const Client& other : clients_) {
-    if (other.joined && other.id != client.id) players.push_back({other.id, other.move.position});
-  }
+  RewoundPlayers(view_tick, client.id, &players);
   ShotResult result;
-  if (!ResolveShot(world_, move_params_, origin, cmd.aim_point, targets, players, &result)) return;
+  if (!ResolveShot(world_, move_params_, origin, AimPoint(cmd), targets, players, &result)) return;
   client.has_fired = true;
   client.last_fire_input = client.input_ticks;
   ++stats_.shots;
@@ -450,6 +469,7 @@ void Server::Tick() {
   }
   match_->Update(Now(), &events_);
   ApplyMatchEvents();
+  RecordHistory();
   snapshot_accumulator_ +=
       static_cast<double>(config_.snapshot_rate) / static_cast<double>(config_.tick_rate);
   if (snapshot_accumulator_ >= 1.0) {
@@ -461,45 +481,106 @@ void Server::Tick() {
   ++stats_.ticks;
 }
 
+void Server::RecordHistory() {
+  HistoryEntry entry;
+  entry.tick = tick_;
+  for (const Client& c : clients_) {
+    if (c.joined) entry.feet.emplace_back(c.id, c.move.position);
+  }
+  history_.push_back(std::move(entry));
+  while (history_.size() > static_cast<size_t>(config_.tick_rate) + 1)
+    history_.pop_front();
+}
+
+void Server::RewoundPlayers(double tick, uint8_t shooter, std::vector<ShotPlayer>* out) const {
+  out->clear();
+  // Entries bracketing `tick`; players present in both are interpolated, others taken as they
+  // were in the later one. Without history (or at the present), current positions.
+  const HistoryEntry* a = nullptr;
+  const HistoryEntry* b = nullptr;
+  for (const HistoryEntry& e : history_) {
+    if (static_cast<double>(e.tick) <= tick) a = &e;
+    if (static_cast<double>(e.tick) >= tick) {
+      b = &e;
+      break;
+    }
+  }
+  if (a == nullptr || b == nullptr || static_cast<double>(tick_) <= tick) {
+    for (const Client& c : clients_) {
+      if (c.joined && c.id != shooter) out->push_back({c.id, c.move.position});
+    }
+    return;
+  }
+  const float t = b->tick == a->tick ? 0.0f
+                                     : static_cast<float>((tick - static_cast<double>(a->tick)) /
+                                                          static_cast<double>(b->tick - a->tick));
+  for (const auto& [id, feet_b] : b->feet) {
+    if (id == shooter || !clients_[id].joined) continue;
+    glm::vec3 feet = feet_b;
+    for (const auto& [id_a, feet_a] : a->feet) {
+      if (id_a == id) feet = feet_a + (feet_b - feet_a) * t;
+    }
+    out->push_back({id, feet});
+  }
+}
+
 void Server::SendSnapshots() {
-  Snapshot snap;
-  snap.server_tick = static_cast<uint32_t>(tick_);
-  snap.round = match_->Round();
-  snap.phase = match_->Phase();
-  snap.phase_ms_left = static_cast<uint16_t>(match_->PhaseTimeLeft(Now()) * 1000.0);
-  snap.active_targets = match_->ActiveMask();
+  SnapshotFrame frame;
+  frame.tick = static_cast<uint32_t>(tick_);
+  frame.round = match_->Round();
+  frame.phase = match_->Phase();
+  frame.phase_ms_left = static_cast<uint16_t>(match_->PhaseTimeLeft(Now()) * 1000.0);
+  frame.active_targets = match_->ActiveMask();
   for (const Client& c : clients_) {
     if (!c.joined) continue;
-    PlayerSnap p;
-    p.id = c.id;
+    EntityState e;
+    e.id = c.id;
     for (int i = 0; i < 3; ++i) {
-      p.pos[i] = QuantizeCoord(c.move.position[i]);
-      p.vel[i] = QuantizeCoord(c.move.velocity[i]);
-      p.aim[i] = QuantizeCoord(c.aim_point[i]);
+      e.pos[i] = QuantizeCoord(c.move.position[i]);
+      e.vel[i] = QuantizeCoord(c.move.velocity[i]);
+      e.aim[i] = QuantizeAim(c.aim_point[i]);
     }
-    p.yaw = QuantizeYaw(c.yaw);
-    p.flags = c.move.grounded ? kSnapGrounded : 0;
+    e.yaw = QuantizeYaw(c.yaw);
+    e.flags = c.move.grounded ? kSnapGrounded : 0;
     const PlayerScore score = match_->ScoreOf(c.id);
-    p.score = score.total;
-    p.round_score = score.round;
-    snap.players.push_back(p);
+    e.score = score.total;
+    e.round_score = score.round;
+    frame.entities.push_back(e);
   }
   for (const TargetSpec& t : level_.targets) {
     const glm::vec3 pos = TargetPositionAt(t, Now());
     TargetSnap ts;
     for (int i = 0; i < 3; ++i)
       ts.pos[i] = QuantizeCoord(pos[i]);
-    snap.targets.push_back(ts);
+    frame.targets.push_back(ts);
   }
-  for (const Client& c : clients_) {
+  const EntityState default_entity{};
+  for (Client& c : clients_) {
     if (!c.joined) continue;
-    snap.last_input = c.last_input;
-    snap.own_position = c.move.position;
-    snap.own_velocity = c.move.velocity;
-    snap.own_ground_normal = c.move.ground_normal;
-    snap.own_grounded = c.move.grounded ? 1 : 0;
-    Send(c.peer, snap);
+    SnapshotFrame own = frame;
+    own.last_input = c.last_input;
+    for (EntityState& e : own.entities) {
+      for (int i = 0; i < 3; ++i) {
+        e.normal[i] =
+            e.id == c.id ? QuantizeNormal(c.move.ground_normal[i]) : default_entity.normal[i];
+      }
+    }
+    // The newest snapshot the client acknowledged is the baseline, if it is still kept.
+    const SnapshotFrame* baseline = nullptr;
+    for (const SnapshotFrame& sent : c.sent) {
+      if (sent.tick == c.acked_tick) baseline = &sent;
+    }
+    Snapshot msg;
+    msg.server_tick = own.tick;
+    msg.baseline_tick = baseline != nullptr ? baseline->tick : 0;
+    EncodeSnapshotFrame(own, baseline, c.id, config_.tick_rate, &msg.payload);
+    if (baseline == nullptr) ++stats_.full_snapshots;
+    stats_.snapshot_bytes += msg.payload.size();
+    Send(c.peer, msg);
     ++stats_.snapshots_sent;
+    c.sent.push_back(std::move(own));
+    while (c.sent.size() > kSnapshotHistory)
+      c.sent.pop_front();
   }
 }
 

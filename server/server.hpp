@@ -14,6 +14,8 @@
 #include <enet/enet.h>
 
 #include "common/net/protocol.hpp"
+#include "common/net/snapshot_codec.hpp"
+#include "common/sim/hitscan.hpp"
 #include "common/sim/movement.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
@@ -32,6 +34,10 @@ struct ServerConfig {
   double hello_timeout_s = 2.0;  // a connected peer must send Hello within this
   double intermission_s = 5.0;   // scores stay on show this long after a round
   bool log_to_stdout = true;
+  // Resolve shots against the world as the shooter saw it (rewound by its latency plus
+  // interpolation delay, at most max_rewind_s). Off only to measure what it buys.
+  bool lag_compensation = true;
+  double max_rewind_s = 0.25;
 };
 
 // Checks the ranges of every field; returns false with a message naming the bad flag.
@@ -43,6 +49,8 @@ struct ServerStats {
   uint64_t shots = 0;
   uint64_t malformed_packets = 0;
   uint64_t refused = 0;
+  uint64_t snapshot_bytes = 0;  // payload bytes of every snapshot sent
+  uint64_t full_snapshots = 0;  // sent without a baseline
 };
 
 class Server {
@@ -82,11 +90,13 @@ class Server {
     MoveState move;
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};
-    uint32_t last_input = 0;       // last simulated input sequence
-    std::deque<InputCmd> queue;    // received, not yet simulated; ascending sequence
-    int input_credit = 0;          // ticks' worth of inputs it may still simulate
-    uint64_t input_ticks = 0;      // inputs simulated: the client's own clock, in ticks
-    uint64_t last_fire_input = 0;  // input_ticks when it last fired
+    uint32_t last_input = 0;         // last simulated input sequence
+    std::deque<InputCmd> queue;      // received, not yet simulated; ascending sequence
+    int input_credit = 0;            // ticks' worth of inputs it may still simulate
+    uint32_t acked_tick = 0;         // newest snapshot the client says it received
+    std::deque<SnapshotFrame> sent;  // the last snapshots sent to it, for delta baselines
+    uint64_t input_ticks = 0;        // inputs simulated: the client's own clock, in ticks
+    uint64_t last_fire_input = 0;    // input_ticks when it last fired
     bool has_fired = false;
   };
 
@@ -100,6 +110,9 @@ class Server {
   void Fire(Client& client, const InputCmd& cmd);
   void ApplyMatchEvents();
   void SendSnapshots();
+  void RecordHistory();
+  // Player feet positions at server time `tick` (fractional), from the lag-compensation history.
+  void RewoundPlayers(double tick, uint8_t shooter, std::vector<ShotPlayer>* out) const;
   void Broadcast(const std::vector<uint8_t>& bytes, int channel);
   void Log(const std::string& text) const;
   double Now() const;  // simulation time, seconds since start
@@ -113,6 +126,11 @@ class Server {
   ENetHost* host_ = nullptr;
   std::vector<Client> clients_;  // slot i holds player id i; peer == nullptr when free
   std::vector<MatchEvent> events_;
+  struct HistoryEntry {
+    uint64_t tick = 0;
+    std::vector<std::pair<uint8_t, glm::vec3>> feet;  // id, feet position after that tick
+  };
+  std::deque<HistoryEntry> history_;  // about one second of ticks, oldest first
   uint64_t tick_ = 0;
   uint64_t fire_cooldown_ticks_ = 15;
   double snapshot_accumulator_ = 0.0;

@@ -89,13 +89,10 @@ BotCommand BotBrain::Think(const WorldView& view, const MoveState& self, bool ca
   }
   if (best >= 0) {
     const glm::vec3 target_pos = view.targets[static_cast<size_t>(best)].position;
-    // Lead moving targets by their motion over the interpolation delay plus a network leg.
-    glm::vec3 velocity(0.0f);
-    if (best == target_ && dt > 0.0f) velocity = (target_pos - last_target_pos_) / dt;
-    if (glm::length(velocity) > 10.0f) velocity = glm::vec3(0.0f);
+    // Aim at the target where this client shows it: the server rewinds the world to that view
+    // (lag compensation), so no lead is needed.
     target_ = best;
-    last_target_pos_ = target_pos;
-    cmd.aim_point = target_pos + velocity * 0.12f;
+    cmd.aim_point = target_pos;
     const glm::vec3 look = cmd.aim_point - pos;
     yaw_ = YawTowards(look);
     // Fire only once the muzzle, which swings with yaw, is known to see the target.

@@ -44,7 +44,6 @@ class BotBrain {
   float wander_time_ = 0.0f;  // seconds left walking in a random direction after being stuck
   float wander_yaw_ = 0.0f;
   int target_ = -1;  // target index being shot at
-  glm::vec3 last_target_pos_{0.0f};
   float yaw_ = 0.0f;
 };
 

@@ -1,5 +1,6 @@
 // howl-bot: headless bot clients (many in one process, each its own ENet host) for tests, load
 // and soak. They walk the arena, pick an inactive target in line of sight, aim and fire.
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   std::vector<Bot> bots(static_cast<size_t>(count));
   for (size_t i = 0; i < bots.size(); ++i) {
     Bot& bot = bots[i];
-    bot.session = std::make_unique<howl::ClientSession>(&world);
+    bot.session = std::make_unique<howl::ClientSession>(&world, &level);
     bot.brain = howl::BotBrain(&world, &level, seed * 7919u + static_cast<uint32_t>(i));
     const std::string name = name_prefix + "-" + std::to_string(i);
     if (!bot.session->Connect(connect, name, options, NowSeconds(), &error)) {
@@ -154,7 +155,9 @@ int main(int argc, char** argv) {
   out["bots"] = nlohmann::json::array();
   bool all_ok = true;
   uint64_t total_score = 0, total_shots = 0, total_hits = 0, total_snapshots = 0;
-  double total_in = 0, total_out = 0;
+  double total_in = 0, total_out = 0, total_payload = 0;
+  uint64_t view_hits = 0, view_confirmed = 0, underruns = 0, reconciliations = 0;
+  double error_sum = 0.0, error_max = 0.0;
   for (Bot& bot : bots) {
     howl::ClientSession& s = *bot.session;
     s.Poll(NowSeconds());
@@ -175,6 +178,10 @@ int main(int argc, char** argv) {
     b["bytes_out_per_s"] = static_cast<double>(st.bytes_out) / elapsed;
     b["snapshots"] = st.snapshots;
     b["interpolation_underruns"] = st.interpolation_underruns;
+    b["snapshot_payload_bytes_per_s"] = static_cast<double>(st.snapshot_payload_bytes) / elapsed;
+    b["snapshots_without_baseline"] = st.snapshots_without_baseline;
+    b["client_view_hits"] = st.client_view_hits;
+    b["client_view_hits_confirmed"] = st.client_view_hits_confirmed;
     b["prediction_error_mean_m"] =
         st.reconciliations > 0 ? st.prediction_error_sum / st.reconciliations : 0.0;
     b["prediction_error_max_m"] = st.prediction_error_max;
@@ -185,17 +192,34 @@ int main(int argc, char** argv) {
     total_snapshots += st.snapshots;
     total_in += static_cast<double>(st.bytes_in) / elapsed;
     total_out += static_cast<double>(st.bytes_out) / elapsed;
+    total_payload += static_cast<double>(st.snapshot_payload_bytes) / elapsed;
+    view_hits += st.client_view_hits;
+    view_confirmed += st.client_view_hits_confirmed;
+    underruns += st.interpolation_underruns;
+    reconciliations += st.reconciliations;
+    error_sum += st.prediction_error_sum;
+    error_max = std::max(error_max, st.prediction_error_max);
   }
   const double n = static_cast<double>(bots.size());
-  out["totals"] = {{"bots", bots.size()},
-                   {"connected", all_ok},
-                   {"score", total_score},
-                   {"shots", total_shots},
-                   {"hits", total_hits},
-                   {"snapshots", total_snapshots},
-                   {"bytes_in_per_s_mean", total_in / n},
-                   {"bytes_out_per_s_mean", total_out / n},
-                   {"duration_s", elapsed}};
+  out["totals"] = {
+      {"bots", bots.size()},
+      {"connected", all_ok},
+      {"score", total_score},
+      {"shots", total_shots},
+      {"hits", total_hits},
+      {"snapshots", total_snapshots},
+      {"bytes_in_per_s_mean", total_in / n},
+      {"bytes_out_per_s_mean", total_out / n},
+      {"snapshot_payload_bytes_per_s_mean", total_payload / n},
+      {"client_view_hits", view_hits},
+      {"client_view_hits_confirmed", view_confirmed},
+      {"hit_agreement",
+       view_hits > 0 ? static_cast<double>(view_confirmed) / static_cast<double>(view_hits) : 1.0},
+      {"interpolation_underruns_per_min", static_cast<double>(underruns) / n / (elapsed / 60.0)},
+      {"prediction_error_mean_m",
+       reconciliations > 0 ? error_sum / static_cast<double>(reconciliations) : 0.0},
+      {"prediction_error_max_m", error_max},
+      {"duration_s", elapsed}};
   for (Bot& bot : bots)
     bot.session->Disconnect();
   // Let the disconnects be acknowledged together rather than one bot at a time.

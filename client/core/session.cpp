@@ -11,12 +11,17 @@
 #include "common/net/transport.hpp"
 #include "common/sim/hitscan.hpp"
 #include "common/sim/player_input.hpp"
+#include "common/world/collision.hpp"
+#include "common/world/level.hpp"
 
 namespace howl {
 namespace {
 
-constexpr size_t kMaxHistory = 128;   // unacknowledged inputs kept (about 2 s at 60 Hz)
-constexpr size_t kMaxSnapshots = 32;  // interpolation buffer
+constexpr size_t kMaxHistory = 128;     // unacknowledged inputs kept (about 2 s at 60 Hz)
+constexpr size_t kMaxSnapshots = 32;    // interpolation buffer
+constexpr size_t kRedundantInputs = 6;  // inputs repeated in each packet
+// Targets' hit radius for the client-side hit-scan when no level was given.
+constexpr float kDefaultTargetRadius = 0.4f;
 // Clock offset smoothing: small steps absorb jitter; a jump larger than kClockSnap_s resyncs.
 constexpr double kClockSmoothing = 0.05;
 constexpr double kClockSnap_s = 0.25;
@@ -55,8 +60,8 @@ const char* StateText(ConnectionState state) {
   return "unknown";
 }
 
-ClientSession::ClientSession(const CollisionWorld* world, MoveParams params)
-    : world_(world), params_(params) {}
+ClientSession::ClientSession(const CollisionWorld* world, const Level* level, MoveParams params)
+    : world_(world), level_(level), params_(params) {}
 
 ClientSession::~ClientSession() {
   if (host_ == nullptr) return;
@@ -173,6 +178,12 @@ void ClientSession::HandlePacket(const ENetPacket* packet, double now_s) {
     if (shot->shooter == player_id_) {
       ++stats_.shots_server;
       if (shot->hit == HitKind::kTarget || shot->hit == HitKind::kPlayer) ++stats_.hits_server;
+      for (const ViewShot& v : view_shots_) {
+        if (v.sequence == shot->input_sequence && v.hit == shot->hit &&
+            v.index == shot->hit_index) {
+          ++stats_.client_view_hits_confirmed;
+        }
+      }
     }
     shots_.push_back(*shot);
   } else if (auto* score = std::get_if<ScoreEvent>(&message)) {
@@ -193,9 +204,29 @@ void ClientSession::HandlePacket(const ENetPacket* packet, double now_s) {
 
 void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   if (state_ != ConnectionState::kConnected) return;
-  if (!snapshots_.empty() && snap.server_tick <= snapshots_.back().server_tick) return;
+  if (!frames_.empty() && snap.server_tick <= frames_.back().tick) return;
+  const SnapshotFrame* baseline = nullptr;
+  if (snap.baseline_tick != 0) {
+    for (const SnapshotFrame& f : frames_) {
+      if (f.tick == snap.baseline_tick) baseline = &f;
+    }
+    if (baseline == nullptr) {
+      // Acks race with the server; the next snapshot will use a baseline we still have.
+      ++stats_.snapshots_without_baseline;
+      return;
+    }
+  }
+  const int tick_rate = std::max<int>(welcome_.tick_rate, 1);
+  SnapshotFrame frame;
+  const char* error = nullptr;
+  if (!DecodeSnapshotFrame(snap.payload, snap.server_tick, baseline, player_id_, tick_rate, &frame,
+                           &error)) {
+    enet_peer_disconnect(peer_, static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
+    Fail(ConnectionState::kRefused, DisconnectReason::kMalformedPacket);
+    return;
+  }
   ++stats_.snapshots;
-  const double tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
+  stats_.snapshot_payload_bytes += snap.payload.size();
   const double sample = static_cast<double>(snap.server_tick) / tick_rate - now_s;
   if (!clock_synced_ || std::fabs(sample - clock_offset_s_) > kClockSnap_s) {
     clock_offset_s_ = sample;
@@ -203,37 +234,41 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   } else {
     clock_offset_s_ += (sample - clock_offset_s_) * kClockSmoothing;
   }
-  snapshots_.push_back(snap);
-  while (snapshots_.size() > kMaxSnapshots)
-    snapshots_.pop_front();
-  latest_ = snap;
-  for (const PlayerSnap& p : snap.players) {
-    if (p.id == player_id_) {
-      score_ = p.score;
-      round_score_ = p.round_score;
-    }
+  frames_.push_back(std::move(frame));
+  while (frames_.size() > kMaxSnapshots)
+    frames_.pop_front();
+  latest_ = frames_.back();
+
+  const EntityState* own = nullptr;
+  for (const EntityState& e : latest_.entities) {
+    if (e.id == player_id_) own = &e;
   }
+  if (own == nullptr) return;
+  score_ = own->score;
+  round_score_ = own->round_score;
 
   // Reconcile: restart from the server's state after last_input and replay what it has not
-  // simulated yet.
+  // simulated yet. The server's state lies on the snapshot grid, so this is exact.
   MoveState server_state;
-  server_state.position = snap.own_position;
-  server_state.velocity = snap.own_velocity;
-  server_state.ground_normal = snap.own_ground_normal;
-  server_state.grounded = snap.own_grounded != 0;
-  while (!history_.empty() && history_.front().cmd.sequence < snap.last_input) {
-    history_.pop_front();
+  for (int i = 0; i < 3; ++i) {
+    server_state.position[i] = DequantizeCoord(own->pos[i]);
+    server_state.velocity[i] = DequantizeCoord(own->vel[i]);
+    server_state.ground_normal[i] = DequantizeNormal(own->normal[i]);
   }
-  if (!history_.empty() && history_.front().cmd.sequence == snap.last_input) {
-    const float error = glm::length(history_.front().after.position - server_state.position);
+  server_state.grounded = (own->flags & kSnapGrounded) != 0;
+  const uint32_t last_input = latest_.last_input;
+  while (!history_.empty() && history_.front().cmd.sequence < last_input)
+    history_.pop_front();
+  if (!history_.empty() && history_.front().cmd.sequence == last_input) {
+    const float error_m = glm::length(history_.front().after.position - server_state.position);
     ++stats_.reconciliations;
-    stats_.prediction_error_sum += error;
-    stats_.prediction_error_max = std::max<double>(stats_.prediction_error_max, error);
+    stats_.prediction_error_sum += error_m;
+    stats_.prediction_error_max = std::max<double>(stats_.prediction_error_max, error_m);
     history_.pop_front();
   }
   predicted_ = server_state;
   for (PendingInput& pending : history_) {
-    SimulateMove(*world_, params_, ToMoveInput(pending.cmd), &predicted_);
+    StepPlayer(*world_, params_, pending.cmd, &predicted_);
     pending.after = predicted_;
   }
   have_baseline_ = true;
@@ -241,6 +276,29 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
 
 bool ClientSession::CanFire() const {
   return ticks_since_fire_ >= fire_cooldown_ticks_;
+}
+
+void ClientSession::CheckShotAgainstView(const InputCmd& cmd) {
+  // The same hit-scan the server runs, against what this client shows: remote players and
+  // targets at the interpolated view time.
+  std::vector<ShotTarget> targets;
+  for (size_t i = 0; i < last_view_.targets.size(); ++i) {
+    const bool known = level_ != nullptr && i < level_->targets.size();
+    targets.push_back(
+        {last_view_.targets[i].position, known ? level_->targets[i].radius : kDefaultTargetRadius});
+  }
+  std::vector<ShotPlayer> players;
+  for (const PlayerView& p : last_view_.players) {
+    if (!p.is_local) players.push_back({p.id, p.position});
+  }
+  ShotResult result;
+  const glm::vec3 origin = MuzzlePosition(predicted_.position, DequantizeYaw(cmd.yaw));
+  if (!ResolveShot(*world_, params_, origin, AimPoint(cmd), targets, players, &result)) return;
+  if (result.hit != HitKind::kTarget && result.hit != HitKind::kPlayer) return;
+  ++stats_.client_view_hits;
+  view_shots_.push_back({cmd.sequence, result.hit, result.index});
+  while (view_shots_.size() > 64)
+    view_shots_.pop_front();
 }
 
 void ClientSession::SendInput(float forward, float right, float yaw, const glm::vec3& aim_point,
@@ -251,27 +309,34 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   cmd.forward = QuantizeAxis(forward);
   cmd.right = QuantizeAxis(right);
   cmd.yaw = QuantizeYaw(yaw);
-  cmd.aim_point = aim_point;
-  cmd.view_tick = static_cast<uint32_t>(std::max(0.0, last_render_tick_));
+  for (int i = 0; i < 3; ++i)
+    cmd.aim[i] = QuantizeCoord(aim_point[i]);
+  cmd.view_time = static_cast<uint32_t>(std::max(0.0, last_render_tick_) * kViewTimeScale);
   ++ticks_since_fire_;
-  if (fire && CanFire()) {
+  const bool firing = fire && CanFire();
+  if (firing) {
     cmd.buttons |= kButtonFire;
     ticks_since_fire_ = 0;
     ++stats_.shots_fired;
   }
-  if (have_baseline_) {
-    SimulateMove(*world_, params_, ToMoveInput(cmd), &predicted_);
-  }
+  if (have_baseline_) StepPlayer(*world_, params_, cmd, &predicted_);
   predicted_yaw_ = DequantizeYaw(cmd.yaw);
+  if (firing && have_baseline_) CheckShotAgainstView(cmd);
   history_.push_back({cmd, predicted_});
   while (history_.size() > kMaxHistory)
     history_.pop_front();
 
+  // Inputs go out every input_send_interval ticks, each packet repeating the newest few so a
+  // lost packet costs nothing.
+  if (cmd.sequence % static_cast<uint32_t>(std::max(options_.input_send_interval, 1)) != 0) return;
   InputPacket packet;
-  const size_t count = std::min(history_.size(), kMaxInputsPerPacket);
+  packet.ack_tick = frames_.empty() ? 0 : frames_.back().tick;
+  const size_t count = std::min(history_.size(), kRedundantInputs);
+  std::vector<InputCmd> recent;
   for (size_t i = history_.size() - count; i < history_.size(); ++i) {
-    packet.inputs.push_back(history_[i].cmd);
+    recent.push_back(history_[i].cmd);
   }
+  EncodeInputs(recent, &packet.payload);
   Send(peer_, packet);
   enet_host_flush(host_);
   ++stats_.inputs_sent;
@@ -304,13 +369,16 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   local.position = predicted_.position;
   local.velocity = predicted_.velocity;
   local.yaw = predicted_yaw_;
-  local.aim_point = history_.empty() ? predicted_.position : history_.back().cmd.aim_point;
+  local.aim_point = history_.empty() ? predicted_.position : AimPoint(history_.back().cmd);
   local.grounded = predicted_.grounded;
   local.is_local = true;
   local.score = score_;
   local.round_score = round_score_;
   view->players.push_back(local);
-  if (snapshots_.empty()) return;
+  if (frames_.empty()) {
+    last_view_ = *view;
+    return;
+  }
 
   const double render_tick =
       EstimatedServerTick(now_s) - options_.interpolation_delay_s * tick_rate;
@@ -321,51 +389,53 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   view->phase_time_left_s = latest_.phase_ms_left / 1000.0;
 
   // Bracketing snapshots a <= render_tick <= b.
-  const Snapshot* a = &snapshots_.front();
-  const Snapshot* b = &snapshots_.front();
+  const SnapshotFrame* a = &frames_.front();
+  const SnapshotFrame* b = &frames_.front();
   double t = 0.0;
   double extrapolate_s = 0.0;
-  if (render_tick >= snapshots_.back().server_tick) {
-    a = b = &snapshots_.back();
-    extrapolate_s =
-        std::min((render_tick - a->server_tick) / tick_rate, options_.max_extrapolation_s);
+  if (render_tick >= frames_.back().tick) {
+    a = b = &frames_.back();
+    extrapolate_s = std::min((render_tick - a->tick) / tick_rate, options_.max_extrapolation_s);
     // One underrun per episode of running past the newest snapshot.
-    const bool underrun = render_tick > a->server_tick + 1e-6;
+    const bool underrun = render_tick > a->tick + 1e-6;
     if (underrun && !in_underrun_) ++stats_.interpolation_underruns;
     in_underrun_ = underrun;
-  } else if (render_tick > snapshots_.front().server_tick) {
-    for (size_t i = 1; i < snapshots_.size(); ++i) {
-      if (snapshots_[i].server_tick >= render_tick) {
-        a = &snapshots_[i - 1];
-        b = &snapshots_[i];
+  } else if (render_tick > frames_.front().tick) {
+    for (size_t i = 1; i < frames_.size(); ++i) {
+      if (frames_[i].tick >= render_tick) {
+        a = &frames_[i - 1];
+        b = &frames_[i];
         break;
       }
     }
-    t = (render_tick - a->server_tick) / static_cast<double>(b->server_tick - a->server_tick);
+    t = (render_tick - a->tick) / static_cast<double>(b->tick - a->tick);
     in_underrun_ = false;
   }
   const float tf = static_cast<float>(t);
 
-  for (const PlayerSnap& pb : b->players) {
-    if (pb.id == player_id_) continue;
-    const PlayerSnap* pa = &pb;
-    for (const PlayerSnap& candidate : a->players) {
-      if (candidate.id == pb.id) pa = &candidate;
+  for (const EntityState& eb : b->entities) {
+    if (eb.id == player_id_) continue;
+    const EntityState* ea = &eb;
+    for (const EntityState& candidate : a->entities) {
+      if (candidate.id == eb.id) ea = &candidate;
     }
     PlayerView p;
-    p.id = pb.id;
-    const auto name = names_.find(pb.id);
+    p.id = eb.id;
+    const auto name = names_.find(eb.id);
     p.name = name != names_.end() ? name->second : "?";
-    const glm::vec3 vel_a = Dequantize(pa->vel);
-    const glm::vec3 vel_b = Dequantize(pb.vel);
-    p.position = glm::mix(Dequantize(pa->pos), Dequantize(pb.pos), tf) +
+    const glm::vec3 vel_b = Dequantize(eb.vel);
+    p.position = glm::mix(Dequantize(ea->pos), Dequantize(eb.pos), tf) +
                  vel_b * static_cast<float>(extrapolate_s);
-    p.velocity = glm::mix(vel_a, vel_b, tf);
-    p.yaw = LerpAngle(DequantizeYaw(pa->yaw), DequantizeYaw(pb.yaw), tf);
-    p.aim_point = glm::mix(Dequantize(pa->aim), Dequantize(pb.aim), tf);
-    p.grounded = (pb.flags & kSnapGrounded) != 0;
-    p.score = pb.score;
-    p.round_score = pb.round_score;
+    p.velocity = glm::mix(Dequantize(ea->vel), vel_b, tf);
+    p.yaw = LerpAngle(DequantizeYaw(ea->yaw), DequantizeYaw(eb.yaw), tf);
+    const glm::vec3 aim_a(DequantizeAim(ea->aim[0]), DequantizeAim(ea->aim[1]),
+                          DequantizeAim(ea->aim[2]));
+    const glm::vec3 aim_b(DequantizeAim(eb.aim[0]), DequantizeAim(eb.aim[1]),
+                          DequantizeAim(eb.aim[2]));
+    p.aim_point = glm::mix(aim_a, aim_b, tf);
+    p.grounded = (eb.flags & kSnapGrounded) != 0;
+    p.score = eb.score;
+    p.round_score = eb.round_score;
     view->players.push_back(p);
   }
   const size_t target_count = std::min(a->targets.size(), b->targets.size());
@@ -375,6 +445,7 @@ void ClientSession::Sample(double now_s, WorldView* view) {
     tv.active = ((latest_.active_targets >> i) & 1u) != 0;
     view->targets.push_back(tv);
   }
+  last_view_ = *view;
 }
 
 std::vector<ShotEvent> ClientSession::TakeShots() {

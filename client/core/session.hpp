@@ -17,11 +17,13 @@
 #include <glm/vec3.hpp>
 
 #include "common/net/protocol.hpp"
+#include "common/net/snapshot_codec.hpp"
 #include "common/sim/movement.hpp"
 
 namespace howl {
 
 class CollisionWorld;
+struct Level;
 
 enum class ConnectionState {
   kIdle,          // Connect() not called yet
@@ -40,6 +42,7 @@ struct ConnectOptions {
   double connect_timeout_s = 5.0;
   double interpolation_delay_s = 0.1;  // remote players are shown this far behind
   double max_extrapolation_s = 0.1;    // past the newest snapshot, then they stop
+  int input_send_interval = 2;         // ticks per input packet (each carries several inputs)
 };
 
 // A player as the client shows it this frame.
@@ -77,6 +80,12 @@ struct SessionStats {
   uint64_t shots_server = 0;  // our shots the server resolved
   uint64_t hits_server = 0;   // of those, hits on a target or a player
   uint64_t interpolation_underruns = 0;
+  uint64_t snapshots_without_baseline = 0;  // delta against a snapshot we no longer had
+  uint64_t snapshot_payload_bytes = 0;
+  // Hit agreement: shots whose hit-scan on this client's own view hit a target or player, and
+  // how many of those the server also resolved as a hit on the same thing.
+  uint64_t client_view_hits = 0;
+  uint64_t client_view_hits_confirmed = 0;
   uint64_t reconciliations = 0;
   double prediction_error_sum = 0.0;  // metres, summed over reconciliations
   double prediction_error_max = 0.0;
@@ -86,7 +95,10 @@ struct SessionStats {
 
 class ClientSession {
  public:
-  explicit ClientSession(const CollisionWorld* world, MoveParams params = MoveParams{});
+  // `world` is the level's collision, for prediction and the client-side hit-scan; `level`
+  // (optional) gives the targets' hit radii.
+  explicit ClientSession(const CollisionWorld* world, const Level* level = nullptr,
+                         MoveParams params = MoveParams{});
   ~ClientSession();
   ClientSession(const ClientSession&) = delete;
   ClientSession& operator=(const ClientSession&) = delete;
@@ -122,8 +134,8 @@ class ClientSession {
   std::vector<ShotEvent> TakeShots();
   std::vector<ScoreEvent> TakeScores();
   std::vector<RoundEvent> TakeRounds();
-  // Latest snapshot received (for target activity and scores).
-  const Snapshot& LatestSnapshot() const { return latest_; }
+  // Latest snapshot received, decoded (for target activity and scores).
+  const SnapshotFrame& LatestFrame() const { return latest_; }
   // Estimated current server time in ticks.
   double EstimatedServerTick(double now_s) const;
 
@@ -134,9 +146,11 @@ class ClientSession {
   };
   void HandlePacket(const ENetPacket* packet, double now_s);
   void HandleSnapshot(const Snapshot& snap, double now_s);
+  void CheckShotAgainstView(const InputCmd& cmd);
   void Fail(ConnectionState state, DisconnectReason reason);
 
   const CollisionWorld* world_;
+  const Level* level_;
   MoveParams params_;
   ConnectOptions options_;
   ENetHost* host_ = nullptr;
@@ -157,8 +171,16 @@ class ClientSession {
   uint32_t ticks_since_fire_ = 1000;
   uint32_t fire_cooldown_ticks_ = 15;
 
-  std::deque<Snapshot> snapshots_;  // for interpolation, ascending server_tick
-  Snapshot latest_;
+  std::deque<SnapshotFrame> frames_;  // baselines and interpolation, ascending tick
+  SnapshotFrame latest_;
+  // What this client's own hit-scan said when it fired, by input sequence.
+  struct ViewShot {
+    uint32_t sequence = 0;
+    HitKind hit = HitKind::kNothing;
+    uint8_t index = 0;
+  };
+  std::deque<ViewShot> view_shots_;
+  WorldView last_view_;  // the last Sample(), for the client-side hit-scan
   bool clock_synced_ = false;
   double clock_offset_s_ = 0.0;  // server time - local time, smoothed
   double last_render_tick_ = 0.0;

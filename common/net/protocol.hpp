@@ -37,6 +37,7 @@ constexpr size_t kMaxServerNameBytes = 32;
 constexpr size_t kMaxLevelNameBytes = 64;
 constexpr size_t kMaxTargets = 32;
 constexpr size_t kMaxInputsPerPacket = 8;  // redundancy: the newest inputs, newest last
+constexpr size_t kMaxInputPayloadBytes = 256;
 
 // Sent as ENet's disconnect data; the client shows ReasonText().
 enum class DisconnectReason : uint32_t {
@@ -125,85 +126,60 @@ struct Welcome {
   }
 };
 
-// One tick of a player's intent. Axes and angles are quantized here, on the client, before it
-// predicts, so the server and the client simulate bit-identical inputs.
+// One tick of a player's intent. Axes, angles and the aim point are quantized here, on the
+// client, before it predicts, so the server and the client simulate bit-identical inputs.
 struct InputCmd {
   uint32_t sequence = 0;
-  int8_t forward = 0;         // [-127, 127] -> [-1, 1]
-  int8_t right = 0;           // [-127, 127] -> [-1, 1]
-  uint16_t yaw = 0;           // [0, 65536) -> [0, 2 pi)
-  glm::vec3 aim_point{0.0f};  // world metres; where the mouse ray hit
-  uint8_t buttons = 0;        // kButtonFire, ...
-  // The server tick the client was showing remote players and targets at when it fired
-  // (interpolated time); used to rewind the world for lag compensation.
-  uint32_t view_tick = 0;
-  template <class Ar>
-  void serialize(Ar& ar) {
-    ar(sequence, forward, right, yaw, aim_point.x, aim_point.y, aim_point.z, buttons, view_tick);
-  }
+  int8_t forward = 0;          // [-127, 127] -> [-1, 1]
+  int8_t right = 0;            // [-127, 127] -> [-1, 1]
+  uint16_t yaw = 0;            // [0, 65536) -> [0, 2 pi)
+  int16_t aim[3] = {0, 0, 0};  // aim point, world metres in 1/256 m steps (QuantizeCoord)
+  uint8_t buttons = 0;         // kButtonFire, ...
+  // The server time the client was showing remote players and targets at, in 1/256 ticks; the
+  // server rewinds the world to it for lag compensation.
+  uint32_t view_time = 0;
+  bool operator==(const InputCmd&) const = default;
 };
 constexpr uint8_t kButtonFire = 1;
+constexpr uint32_t kViewTimeScale = 256;  // view_time units per tick
+glm::vec3 AimPoint(const InputCmd& cmd);
 
+// Inputs travel bit-packed: the first in full, each next one as the fields that changed.
 struct InputPacket {
   static constexpr MsgType kType = MsgType::kInput;
-  std::vector<InputCmd> inputs;  // oldest first, consecutive sequences
+  uint32_t ack_tick = 0;         // newest snapshot tick received: the delta baseline
+  std::vector<uint8_t> payload;  // EncodeInputs()
   template <class Ar>
   void serialize(Ar& ar) {
-    BoundedVector(ar, inputs, kMaxInputsPerPacket);
+    ar(ack_tick);
+    BoundedVector(ar, payload, kMaxInputPayloadBytes);
   }
 };
+// Consecutive sequences, oldest first, at most kMaxInputsPerPacket.
+void EncodeInputs(std::span<const InputCmd> inputs, std::vector<uint8_t>* payload);
+bool DecodeInputs(std::span<const uint8_t> payload, std::vector<InputCmd>* inputs,
+                  const char** error);
 
-// A player as seen in a snapshot. Positions are world metres quantized to 1/256 m (covering
-// +-128 m), velocities to 1/256 m/s, yaw to 16 bits.
-struct PlayerSnap {
-  uint8_t id = 0;
-  int16_t pos[3] = {0, 0, 0};
-  int16_t vel[3] = {0, 0, 0};
-  uint16_t yaw = 0;
-  int16_t aim[3] = {0, 0, 0};
-  uint8_t flags = 0;  // kSnapGrounded
-  uint16_t score = 0;
-  uint16_t round_score = 0;
-  template <class Ar>
-  void serialize(Ar& ar) {
-    ar(id, pos[0], pos[1], pos[2], vel[0], vel[1], vel[2], yaw, aim[0], aim[1], aim[2], flags,
-       score, round_score);
-  }
-};
 constexpr uint8_t kSnapGrounded = 1;
 
 struct TargetSnap {
-  int16_t pos[3] = {0, 0, 0};
-  template <class Ar>
-  void serialize(Ar& ar) {
-    ar(pos[0], pos[1], pos[2]);
-  }
+  int16_t pos[3] = {0, 0, 0};  // centre, QuantizeCoord units
+  bool operator==(const TargetSnap&) const = default;
 };
 
 enum class RoundPhase : uint8_t { kPlaying = 0, kIntermission = 1 };
 
+// The world as one client sees it, delta-compressed against `baseline_tick` (a snapshot that
+// client acknowledged; 0 = no baseline, a full snapshot). See snapshot_codec.hpp.
 struct Snapshot {
   static constexpr MsgType kType = MsgType::kSnapshot;
   uint32_t server_tick = 0;
-  uint32_t last_input = 0;  // last input sequence the server simulated for the recipient
-  uint16_t round = 0;
-  RoundPhase phase = RoundPhase::kPlaying;
-  uint16_t phase_ms_left = 0;   // intermission countdown, milliseconds
-  uint32_t active_targets = 0;  // bit i set: target i is active
-  // The recipient's own movement state at last_input, unquantized, for reconciliation.
-  glm::vec3 own_position{0.0f};
-  glm::vec3 own_velocity{0.0f};
-  glm::vec3 own_ground_normal{0.0f, 1.0f, 0.0f};
-  uint8_t own_grounded = 0;
-  std::vector<PlayerSnap> players;
-  std::vector<TargetSnap> targets;
+  uint32_t baseline_tick = 0;
+  std::vector<uint8_t> payload;
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(server_tick, last_input, round, phase, phase_ms_left, active_targets);
-    ar(own_position.x, own_position.y, own_position.z, own_velocity.x, own_velocity.y,
-       own_velocity.z, own_ground_normal.x, own_ground_normal.y, own_ground_normal.z, own_grounded);
-    BoundedVector(ar, players, kMaxPlayers);
-    BoundedVector(ar, targets, kMaxTargets);
+    ar(server_tick, baseline_tick);
+    BoundedVector(ar, payload, kMaxPacketBytes);
   }
 };
 
@@ -283,7 +259,8 @@ std::vector<uint8_t> Encode(const M& message);
 // a length over its limit, truncated data, trailing bytes or a packet over kMaxPacketBytes.
 bool Decode(std::span<const uint8_t> bytes, Message* out, const char** error);
 
-// Quantization used by inputs and snapshots.
+// Quantization used by inputs and snapshots. Coordinates are world metres in 1/256 m steps,
+// covering +-128 m; levels must fit (LoadLevel's bounds are checked by the server).
 int16_t QuantizeCoord(float metres);
 float DequantizeCoord(int16_t q);
 uint16_t QuantizeYaw(float radians);

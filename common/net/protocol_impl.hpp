@@ -27,20 +27,43 @@ void BoundedString(Archive& ar, std::string& s, size_t max_bytes) {
   }
 }
 
+// The count is one byte when max_count < 256, two bytes otherwise. Byte vectors are copied as
+// one block.
 template <class Archive, class T>
 void BoundedVector(Archive& ar, std::vector<T>& v, size_t max_count) {
+  const bool wide = max_count > 255;
   if constexpr (Archive::is_loading::value) {
-    uint8_t count = 0;
-    ar(count);
+    size_t count = 0;
+    if (wide) {
+      uint16_t c = 0;
+      ar(c);
+      count = c;
+    } else {
+      uint8_t c = 0;
+      ar(c);
+      count = c;
+    }
     if (count > max_count) throw DecodeError{"array too long"};
     v.resize(count);
-    for (T& item : v)
-      ar(item);
+    if constexpr (std::is_same_v<T, uint8_t>) {
+      if (count > 0) ar(cereal::binary_data(v.data(), count));
+    } else {
+      for (T& item : v)
+        ar(item);
+    }
   } else {
     const size_t count = v.size() < max_count ? v.size() : max_count;
-    ar(static_cast<uint8_t>(count));
-    for (size_t i = 0; i < count; ++i)
-      ar(v[i]);
+    if (wide) {
+      ar(static_cast<uint16_t>(count));
+    } else {
+      ar(static_cast<uint8_t>(count));
+    }
+    if constexpr (std::is_same_v<T, uint8_t>) {
+      if (count > 0) ar(cereal::binary_data(v.data(), count));
+    } else {
+      for (size_t i = 0; i < count; ++i)
+        ar(v[i]);
+    }
   }
 }
 

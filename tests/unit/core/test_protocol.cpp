@@ -8,27 +8,12 @@
 namespace howl {
 namespace {
 
-Snapshot MakeSnapshot(size_t players) {
+Snapshot MakeSnapshot(size_t payload_bytes) {
   Snapshot s;
   s.server_tick = 1234;
-  s.last_input = 77;
-  s.round = 3;
-  s.phase = RoundPhase::kIntermission;
-  s.phase_ms_left = 4200;
-  s.active_targets = 0x2A5;
-  s.own_position = {1.5f, 0.25f, -3.0f};
-  s.own_velocity = {0.1f, -2.0f, 4.0f};
-  s.own_grounded = 1;
-  for (size_t i = 0; i < players; ++i) {
-    PlayerSnap p;
-    p.id = static_cast<uint8_t>(i);
-    p.pos[0] = static_cast<int16_t>(i * 100);
-    p.yaw = static_cast<uint16_t>(i * 999);
-    p.score = static_cast<uint16_t>(i);
-    s.players.push_back(p);
-  }
-  s.targets.resize(10);
-  s.targets[4].pos[1] = 512;
+  s.baseline_tick = 1230;
+  for (size_t i = 0; i < payload_bytes; ++i)
+    s.payload.push_back(static_cast<uint8_t>(i * 7));
   return s;
 }
 
@@ -52,18 +37,11 @@ TEST(Protocol, HelloRoundTrip) {
 }
 
 TEST(Protocol, SnapshotRoundTrip) {
-  const Snapshot in = MakeSnapshot(16);
+  const Snapshot in = MakeSnapshot(300);  // over 255: a two-byte length
   const Snapshot out = RoundTrip(in);
   EXPECT_EQ(out.server_tick, 1234u);
-  EXPECT_EQ(out.last_input, 77u);
-  EXPECT_EQ(out.phase, RoundPhase::kIntermission);
-  EXPECT_EQ(out.active_targets, 0x2A5u);
-  EXPECT_EQ(out.own_position, in.own_position);
-  ASSERT_EQ(out.players.size(), 16u);
-  EXPECT_EQ(out.players[7].pos[0], 700);
-  EXPECT_EQ(out.players[7].yaw, 7 * 999);
-  ASSERT_EQ(out.targets.size(), 10u);
-  EXPECT_EQ(out.targets[4].pos[1], 512);
+  EXPECT_EQ(out.baseline_tick, 1230u);
+  EXPECT_EQ(out.payload, in.payload);
 }
 
 TEST(Protocol, WelcomeAndEventsRoundTrip) {
@@ -88,22 +66,15 @@ TEST(Protocol, WelcomeAndEventsRoundTrip) {
   EXPECT_EQ(so.hit, HitKind::kTarget);
 
   InputPacket ip;
-  for (uint32_t i = 0; i < kMaxInputsPerPacket; ++i) {
-    InputCmd c;
-    c.sequence = 10 + i;
-    c.forward = -127;
-    c.aim_point = {0.5f, 1.0f, 2.0f};
-    c.buttons = kButtonFire;
-    ip.inputs.push_back(c);
-  }
+  ip.ack_tick = 99;
+  ip.payload = {1, 2, 3, 4};
   const InputPacket io = RoundTrip(ip);
-  ASSERT_EQ(io.inputs.size(), kMaxInputsPerPacket);
-  EXPECT_EQ(io.inputs.back().sequence, 10 + kMaxInputsPerPacket - 1);
-  EXPECT_EQ(io.inputs[3].forward, -127);
+  EXPECT_EQ(io.ack_tick, 99u);
+  EXPECT_EQ(io.payload, ip.payload);
 }
 
 TEST(Protocol, RejectsEveryTruncation) {
-  const std::vector<uint8_t> bytes = Encode(MakeSnapshot(8));
+  const std::vector<uint8_t> bytes = Encode(MakeSnapshot(40));
   for (size_t len = 0; len < bytes.size(); ++len) {
     Message out;
     const char* error = nullptr;
@@ -141,10 +112,12 @@ TEST(Protocol, RejectsLengthsOverTheirLimitBeforeAllocating) {
   EXPECT_FALSE(Decode(bytes, &out, &error));
   EXPECT_STREQ(error, "string too long");
 
-  // An input packet claiming more inputs than allowed.
-  std::vector<uint8_t> input = {static_cast<uint8_t>(MsgType::kInput),
-                                static_cast<uint8_t>(kMaxInputsPerPacket + 1)};
-  input.resize(2 + (kMaxInputsPerPacket + 1) * 26, 0);
+  // An input packet claiming a payload longer than allowed (two-byte length, little endian).
+  std::vector<uint8_t> input = {static_cast<uint8_t>(MsgType::kInput), 0, 0, 0, 0};
+  const uint16_t claimed = static_cast<uint16_t>(kMaxInputPayloadBytes + 1);
+  input.push_back(static_cast<uint8_t>(claimed & 0xFF));
+  input.push_back(static_cast<uint8_t>(claimed >> 8));
+  input.resize(input.size() + claimed, 0);
   EXPECT_FALSE(Decode(input, &out, &error));
   EXPECT_STREQ(error, "array too long");
 }

@@ -1,0 +1,61 @@
+// Snapshot compression: quantized world state, delta-encoded against the last snapshot the client
+// acknowledged (as Quake 3 does), sending only fields that changed. Positions are predicted from
+// the baseline's velocity, so a player walking straight costs a few bits.
+//
+// The decoder is bounded and rejects garbage: counts are capped, ids must ascend, every value
+// must fit its field, and the payload must end exactly (up to byte padding).
+#pragma once
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "common/net/protocol.hpp"
+
+namespace howl {
+
+// One player, quantized: positions and velocities in 1/256 m (m/s) steps (QuantizeCoord), aim in
+// 1/32 m steps (QuantizeAim), yaw in 1/65536 turns, ground normal in 1/32767 steps.
+struct EntityState {
+  uint8_t id = 0;
+  int16_t pos[3] = {0, 0, 0};
+  int16_t vel[3] = {0, 0, 0};
+  int16_t normal[3] = {0, 32767, 0};  // only sent for the recipient's own player
+  uint16_t yaw = 0;
+  int16_t aim[3] = {0, 0, 0};
+  uint8_t flags = 0;  // kSnapGrounded
+  uint16_t score = 0;
+  uint16_t round_score = 0;
+  bool operator==(const EntityState&) const = default;
+};
+
+struct SnapshotFrame {
+  uint32_t tick = 0;
+  uint32_t last_input = 0;  // the recipient's last simulated input sequence
+  uint16_t round = 0;
+  RoundPhase phase = RoundPhase::kPlaying;
+  uint16_t phase_ms_left = 0;
+  uint32_t active_targets = 0;
+  std::vector<EntityState> entities;  // ascending id
+  std::vector<TargetSnap> targets;
+  bool operator==(const SnapshotFrame&) const = default;
+};
+
+constexpr uint8_t kMaxEntityId = 127;
+
+// Encodes `frame` for the client whose player is `own_id`, against `baseline` (nullptr: full).
+// `tick_rate` converts the baseline's velocity into the predicted position.
+void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseline, uint8_t own_id,
+                         int tick_rate, std::vector<uint8_t>* payload);
+
+// Inverse of EncodeSnapshotFrame; `tick` is the snapshot's tick from the message header.
+bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
+                         const SnapshotFrame* baseline, uint8_t own_id, int tick_rate,
+                         SnapshotFrame* out, const char** error);
+
+int16_t QuantizeAim(float metres);
+float DequantizeAim(int16_t q);
+int16_t QuantizeNormal(float component);
+float DequantizeNormal(int16_t q);
+
+}  // namespace howl

@@ -1,0 +1,176 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "common/net/bitstream.hpp"
+#include "common/net/snapshot_codec.hpp"
+
+namespace howl {
+namespace {
+
+SnapshotFrame MakeFrame(uint32_t tick, size_t players, uint32_t seed) {
+  std::mt19937 rng(seed);
+  SnapshotFrame f;
+  f.tick = tick;
+  f.last_input = tick * 2 + 5;
+  f.round = 2;
+  f.active_targets = 0x15;
+  for (size_t i = 0; i < players; ++i) {
+    EntityState e;
+    e.id = static_cast<uint8_t>(i * 2 + 1);
+    for (int k = 0; k < 3; ++k) {
+      e.pos[k] = static_cast<int16_t>(rng() % 20000) - 10000;
+      e.vel[k] = static_cast<int16_t>(rng() % 2000) - 1000;
+      e.aim[k] = static_cast<int16_t>(rng() % 4000) - 2000;
+    }
+    e.yaw = static_cast<uint16_t>(rng());
+    e.flags = rng() % 2;
+    e.score = static_cast<uint16_t>(rng() % 50);
+    f.entities.push_back(e);
+  }
+  for (int t = 0; t < 10; ++t) {
+    TargetSnap ts;
+    ts.pos[0] = static_cast<int16_t>(t * 300);
+    ts.pos[1] = 400;
+    f.targets.push_back(ts);
+  }
+  return f;
+}
+
+// Moves every entity along its velocity for `ticks`, as the server's simulation would.
+SnapshotFrame Advance(const SnapshotFrame& base, uint32_t ticks, int tick_rate) {
+  SnapshotFrame f = base;
+  f.tick += ticks;
+  f.last_input += ticks;
+  for (EntityState& e : f.entities) {
+    for (int k = 0; k < 3; ++k) {
+      e.pos[k] = static_cast<int16_t>(e.pos[k] + e.vel[k] * static_cast<int>(ticks) / tick_rate);
+    }
+  }
+  f.targets[3].pos[0] += 40;
+  return f;
+}
+
+SnapshotFrame RoundTrip(const SnapshotFrame& f, const SnapshotFrame* base, uint8_t own,
+                        size_t* bytes = nullptr) {
+  std::vector<uint8_t> payload;
+  EncodeSnapshotFrame(f, base, own, 60, &payload);
+  if (bytes) *bytes = payload.size();
+  SnapshotFrame out;
+  const char* error = nullptr;
+  EXPECT_TRUE(DecodeSnapshotFrame(payload, f.tick, base, own, 60, &out, &error)) << error;
+  return out;
+}
+
+TEST(BitStream, DeltaClassesRoundTrip) {
+  std::vector<uint8_t> bytes;
+  BitWriter w(&bytes);
+  const int32_t values[] = {0, 1, -1, 31, -32, 32, 1023, -1024, 1024, 40000, -2147483647, 7};
+  for (int32_t v : values)
+    w.WriteDelta(v);
+  w.Write(0x5, 3);
+  BitReader r(bytes);
+  for (int32_t v : values) {
+    int32_t got = 0;
+    ASSERT_TRUE(r.ReadDelta(&got));
+    EXPECT_EQ(got, v);
+  }
+  uint32_t tail = 0;
+  ASSERT_TRUE(r.Read(3, &tail));
+  EXPECT_EQ(tail, 5u);
+  EXPECT_TRUE(r.AtEnd());
+  EXPECT_FALSE(r.Read(9, &tail));
+}
+
+TEST(SnapshotCodec, FullRoundTrip) {
+  const SnapshotFrame f = MakeFrame(100, 16, 1);
+  EXPECT_EQ(RoundTrip(f, nullptr, 3), f);
+}
+
+TEST(SnapshotCodec, DeltaRoundTripAndSize) {
+  const SnapshotFrame base = MakeFrame(100, 16, 2);
+  const SnapshotFrame next = Advance(base, 6, 60);
+  size_t full_bytes = 0, delta_bytes = 0;
+  RoundTrip(next, nullptr, 5, &full_bytes);
+  EXPECT_EQ(RoundTrip(next, &base, 5, &delta_bytes), next);
+  // Players moving at constant velocity cost a few bits each against a baseline.
+  EXPECT_LT(delta_bytes * 4, full_bytes);
+  EXPECT_LT(delta_bytes, 40u);
+}
+
+TEST(SnapshotCodec, JoinLeaveAndChangedFields) {
+  const SnapshotFrame base = MakeFrame(100, 8, 3);
+  SnapshotFrame next = Advance(base, 2, 60);
+  next.entities.erase(next.entities.begin() + 2);
+  EntityState joined;
+  joined.id = 100;
+  joined.pos[1] = 77;
+  next.entities.push_back(joined);
+  next.entities[0].yaw += 30000;
+  next.entities[1].score += 1;
+  next.entities[3].normal[0] = 1200;  // sent only for the own player (id 7)
+  next.phase = RoundPhase::kIntermission;
+  next.phase_ms_left = 4321;
+  next.active_targets = 0x3FF;
+  const SnapshotFrame out = RoundTrip(next, &base, next.entities[3].id);
+  EXPECT_EQ(out, next);
+}
+
+TEST(SnapshotCodec, RejectsTruncationAndGarbage) {
+  const SnapshotFrame base = MakeFrame(100, 8, 4);
+  const SnapshotFrame next = Advance(base, 2, 60);
+  std::vector<uint8_t> payload;
+  EncodeSnapshotFrame(next, &base, 1, 60, &payload);
+  SnapshotFrame out;
+  const char* error = nullptr;
+  for (size_t len = 0; len < payload.size(); ++len) {
+    EXPECT_FALSE(DecodeSnapshotFrame(std::span<const uint8_t>(payload.data(), len), next.tick,
+                                     &base, 1, 60, &out, &error));
+  }
+  std::vector<uint8_t> longer = payload;
+  longer.push_back(0xFF);
+  EXPECT_FALSE(DecodeSnapshotFrame(longer, next.tick, &base, 1, 60, &out, &error));
+  // A delta that leaves the active-target mask unchanged needs its baseline.
+  EXPECT_FALSE(DecodeSnapshotFrame(payload, next.tick, nullptr, 1, 60, &out, &error));
+
+  std::mt19937 rng(9);
+  for (int i = 0; i < 20000; ++i) {
+    std::vector<uint8_t> junk(rng() % 300);
+    for (auto& b : junk)
+      b = static_cast<uint8_t>(rng());
+    SnapshotFrame o;
+    if (DecodeSnapshotFrame(junk, 5, &base, 1, 60, &o, &error)) {
+      EXPECT_LE(o.entities.size(), kMaxPlayers);
+      EXPECT_LE(o.targets.size(), kMaxTargets);
+    }
+  }
+}
+
+TEST(InputCodec, RoundTripAndRejects) {
+  std::vector<InputCmd> in(6);
+  for (size_t i = 0; i < in.size(); ++i) {
+    in[i].sequence = 1000 + static_cast<uint32_t>(i);
+    in[i].forward = 127;
+    in[i].right = static_cast<int8_t>(i == 3 ? -40 : 0);
+    in[i].yaw = static_cast<uint16_t>(65500 + i * 20);
+    in[i].aim[0] = static_cast<int16_t>(-300 + static_cast<int>(i) * 7);
+    in[i].buttons = i == 4 ? kButtonFire : 0;
+    in[i].view_time =
+        5000u * kViewTimeScale + static_cast<uint32_t>(i) * kViewTimeScale + (i == 2 ? 77u : 0u);
+  }
+  std::vector<uint8_t> payload;
+  EncodeInputs(in, &payload);
+  std::vector<InputCmd> out;
+  const char* error = nullptr;
+  ASSERT_TRUE(DecodeInputs(payload, &out, &error)) << error;
+  EXPECT_EQ(out, in);
+  EXPECT_LT(payload.size(), 48u);  // six inputs; the first alone takes 17 bytes
+  for (size_t len = 0; len < payload.size(); ++len) {
+    EXPECT_FALSE(DecodeInputs(std::span<const uint8_t>(payload.data(), len), &out, &error));
+  }
+  const std::vector<uint8_t> zero_count = {0x00};
+  EXPECT_FALSE(DecodeInputs(zero_count, &out, &error));
+}
+
+}  // namespace
+}  // namespace howl
