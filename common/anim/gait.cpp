@@ -62,6 +62,11 @@ glm::vec3 RotateYaw(float yaw, const glm::vec3& v) {
 bool GaitJob::Validate() const {
   if (!profile || !body_offset || !initialized) return false;
   if (legs.empty() || feet.size() != legs.size()) return false;
+  for (const GaitLeg& leg : legs) {
+    if (leg.phase_group < 0 || leg.phase_group >= kMaxPhaseGroups || !(leg.length > 0.0f)) {
+      return false;
+    }
+  }
   if (!Finite(root) || !Finite(velocity) || !std::isfinite(yaw) || !std::isfinite(dt)) {
     return false;
   }
@@ -150,7 +155,7 @@ bool GaitJob::Run() {
 
   // Start the next step: the planted group that is furthest off, once no other group is in the
   // air. Error is measured from the ideal landing spot, so it grows with speed and turning.
-  bool in_air[16] = {};
+  bool in_air[kMaxPhaseGroups] = {};
   for (size_t i = 0; i < n; ++i) {
     if (feet[i].phase != FootPhase::kPlanted) in_air[legs[i].phase_group] = true;
   }
@@ -160,7 +165,7 @@ bool GaitJob::Run() {
   if (airborne_groups == 0) {
     const float threshold = std::max(g.idle_threshold * (speed < g.stop_speed ? 1.0f : 0.5f),
                                      0.5f * speed * swing_time);
-    float group_error[16] = {};
+    float group_error[kMaxPhaseGroups] = {};
     for (size_t i = 0; i < n; ++i) {
       const glm::vec3 ideal = home_world(i) + flat_velocity * (swing_time * 0.5f);
       const glm::vec3 d = feet[i].position - ideal;
@@ -168,7 +173,7 @@ bool GaitJob::Run() {
       group_error[legs[i].phase_group] = std::max(group_error[legs[i].phase_group], e);
     }
     int best = -1;
-    for (int grp = 0; grp < 16; ++grp) {
+    for (int grp = 0; grp < kMaxPhaseGroups; ++grp) {
       if (group_error[grp] > threshold && (best < 0 || group_error[grp] > group_error[best])) {
         best = grp;
       }

@@ -42,6 +42,8 @@ struct GaitLeg {
 };
 
 struct GaitJob {
+  static constexpr int kMaxPhaseGroups = 16;
+
   const GaitProfile* profile = nullptr;
   std::span<const GaitLeg> legs;
   // In/out: one per leg.
@@ -59,7 +61,8 @@ struct GaitJob {
   const CollisionWorld* world = nullptr;
 
   // False when: profile, body_offset or initialized is null; legs is empty or feet.size() !=
-  // legs.size(); root, velocity, yaw or dt is not finite; dt is negative.
+  // legs.size(); a leg's phase group is outside 0..kMaxPhaseGroups-1 or its length is not
+  // positive; root, velocity, yaw or dt is not finite; dt is negative.
   bool Validate() const;
   bool Run();
 };
