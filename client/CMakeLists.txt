@@ -3,9 +3,11 @@ file(GLOB HOWL_CLIENT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 if(HOWL_CLIENT_CORE_SOURCES)
   add_library(howl_client_core STATIC ${HOWL_CLIENT_CORE_SOURCES})
   target_link_libraries(howl_client_core PUBLIC howl_common)
-  file(GLOB HOWL_BOT_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bot/*.cpp)
-  add_executable(howl-bot ${HOWL_BOT_SOURCES})
-  target_link_libraries(howl-bot PRIVATE howl_client_core CLI11::CLI11)
+  # The bots' decisions, shared by howl-bot and the graphical client's embedded bots.
+  add_library(howl_bot_brain STATIC ${CMAKE_CURRENT_SOURCE_DIR}/bot/brain.cpp)
+  target_link_libraries(howl_bot_brain PUBLIC howl_client_core)
+  add_executable(howl-bot ${CMAKE_CURRENT_SOURCE_DIR}/bot/main.cpp)
+  target_link_libraries(howl-bot PRIVATE howl_bot_brain CLI11::CLI11)
 endif()
 
 if(HOWL_BUILD_CLIENT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)

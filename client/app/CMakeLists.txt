@@ -14,8 +14,6 @@ if(TARGET howl_anim)
     target_compile_definitions(howl PRIVATE HOWL_HAVE_ANIM=1)
   endif()
 endif()
-# The network game needs the client session, the embedded server and the bots' brain (compiled
-# in from client/bot, which has no library of its own).
-target_sources(howl PRIVATE ${CMAKE_SOURCE_DIR}/client/bot/brain.cpp)
-target_link_libraries(howl PRIVATE howl_client_core howl_server)
+# The network game needs the client session, the embedded server and the bots' brain.
+target_link_libraries(howl PRIVATE howl_bot_brain howl_client_core howl_server)
 target_compile_definitions(howl PRIVATE HOWL_SHADER_DIR="${HOWL_ASSET_DIR}/shaders")
