@@ -26,4 +26,6 @@ if(bench_sources)
 endif()
 
 add_subdirectory(netsim)
+add_subdirectory(fuzz)
+add_subdirectory(hostile)
 add_subdirectory(integration)

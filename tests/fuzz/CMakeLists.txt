@@ -1,0 +1,49 @@
+# libFuzzer harnesses, one per parser that reads untrusted bytes: the wire protocol (network), the
+# level loader (glTF/GLB files) and the rig profile loader (JSON). Built only in a clang build
+# configured with -DHOWL_BUILD_FUZZERS=ON -DHOWL_SANITIZE=ON; see tests/fuzz/README.md.
+if(NOT HOWL_BUILD_FUZZERS)
+  return()
+endif()
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(WARNING "HOWL_BUILD_FUZZERS needs clang (CXX=clang++); the fuzz harnesses are skipped")
+  return()
+endif()
+if(NOT HOWL_SANITIZE)
+  # The libraries below get coverage instrumentation; its runtime hooks come with the ASan
+  # runtime, so without HOWL_SANITIZE every other program in this tree would fail to link.
+  message(FATAL_ERROR "HOWL_BUILD_FUZZERS needs HOWL_SANITIZE=ON")
+endif()
+
+# libFuzzer steers by the coverage of the code under test, and nearly all of it (Decode, the
+# Cereal and tinygltf templates, nlohmann::json) is compiled into these two libraries, not into
+# the harnesses. In this build tree they carry the coverage instrumentation; other programs that
+# link them still work because the ASan runtime supplies no-op coverage hooks.
+foreach(lib howl_common howl_anim)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+endforeach()
+
+# Adds harness `fuzz_<name>` from fuzz_<name>.cpp and its CTest test `fuzz.<name>`: a bounded
+# run over a scratch copy of corpus/fuzz_<name>/, so CI never writes into the source tree.
+function(howl_add_fuzzer name)
+  set(target fuzz_${name})
+  add_executable(${target} ${target}.cpp fuzz_frames.hpp)
+  target_link_libraries(${target} PRIVATE ${ARGN})
+  target_compile_definitions(${target} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  add_test(NAME fuzz.${name}
+    COMMAND ${CMAKE_COMMAND} -DHARNESS=$<TARGET_FILE:${target}>
+      -DCORPUS=${CMAKE_CURRENT_SOURCE_DIR}/corpus/${target}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/work/${target} -DRUNS=100000
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/run_fuzzer.cmake)
+  set_tests_properties(fuzz.${name} PROPERTIES LABELS "fuzz" TIMEOUT 900)
+endfunction()
+
+howl_add_fuzzer(protocol howl_common)
+howl_add_fuzzer(level howl_common)
+howl_add_fuzzer(rig_profile howl_anim)
+
+# Writes the seed corpora (valid messages of every type, self-contained levels, rig profiles).
+add_executable(howl-fuzz-seeds seeds.cpp)
+target_link_libraries(howl-fuzz-seeds PRIVATE howl_common)
+target_compile_definitions(howl-fuzz-seeds PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

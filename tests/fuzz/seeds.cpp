@@ -1,0 +1,369 @@
+// howl-fuzz-seeds: writes the seed corpora of the fuzz harnesses into OUT_DIR/<harness>/.
+//   fuzz_protocol:    one valid encoding of every message type, plus edge cases (empty and
+//                     full-length strings and arrays, NaN floats the decoder must carry).
+//   fuzz_level:       a minimal level and the arena, each as a self-contained .glb and .gltf
+//                     (buffers embedded, so the fuzzer mutates them too).
+//   fuzz_rig_profile: the committed rig profiles, minified, and a minimal one.
+// Usage: howl-fuzz-seeds OUT_DIR   (the committed corpus is tests/fuzz/corpus)
+#include <cstdint>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "common/net/protocol.hpp"
+#include "common/net/snapshot_codec.hpp"
+#include "tests/fuzz/fuzz_frames.hpp"
+
+namespace {
+
+using json = nlohmann::json;
+namespace fs = std::filesystem;
+
+bool WriteBytes(const fs::path& path, const void* data, size_t size) {
+  std::ofstream file(path, std::ios::binary | std::ios::trunc);
+  file.write(static_cast<const char*>(data), static_cast<std::streamsize>(size));
+  if (!file) {
+    std::fprintf(stderr, "howl-fuzz-seeds: cannot write %s\n", path.c_str());
+    return false;
+  }
+  return true;
+}
+
+bool WriteText(const fs::path& path, const std::string& text) {
+  return WriteBytes(path, text.data(), text.size());
+}
+
+bool ReadFile(const fs::path& path, std::string* out) {
+  std::ifstream file(path, std::ios::binary);
+  if (!file) {
+    std::fprintf(stderr, "howl-fuzz-seeds: cannot read %s\n", path.c_str());
+    return false;
+  }
+  std::stringstream text;
+  text << file.rdbuf();
+  *out = text.str();
+  return true;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Protocol
+
+howl::InputCmd SampleInput(uint32_t sequence, bool fire) {
+  howl::InputCmd cmd;
+  cmd.sequence = sequence;
+  cmd.forward = 127;
+  cmd.right = -64;
+  cmd.yaw = static_cast<uint16_t>(12345 + 300 * sequence);
+  cmd.aim[0] = howl::QuantizeCoord(3.5f);
+  cmd.aim[1] = howl::QuantizeCoord(1.25f);
+  cmd.aim[2] = howl::QuantizeCoord(-7.0f + 0.1f * static_cast<float>(sequence));
+  cmd.buttons = fire ? howl::kButtonFire : 0;
+  cmd.view_time = (sequence + 600) * howl::kViewTimeScale + 17;
+  return cmd;
+}
+
+howl::InputPacket MakeInputPacket(const std::vector<howl::InputCmd>& inputs) {
+  howl::InputPacket packet;
+  packet.ack_tick = 1234;
+  howl::EncodeInputs(inputs, &packet.payload);
+  return packet;
+}
+
+// The frame a snapshot after howl::fuzz::BaselineFrame() might carry: everyone moved, one player
+// left, one joined, a target was hit.
+howl::SnapshotFrame NextFrame(uint32_t tick) {
+  howl::SnapshotFrame f = howl::fuzz::BaselineFrame();
+  f.tick = tick;
+  f.last_input += 6;
+  f.active_targets = 0x4;
+  for (howl::EntityState& e : f.entities) {
+    e.pos[0] = static_cast<int16_t>(e.pos[0] + 21);
+    e.aim[1] = 40;
+  }
+  f.entities.erase(f.entities.begin());
+  howl::EntityState late;
+  late.id = 9;
+  late.pos[1] = 100;
+  f.entities.push_back(late);
+  f.entities.back().score = 3;
+  f.targets[2].pos[2] = 77;
+  return f;
+}
+
+howl::Snapshot MakeSnapshot(const howl::SnapshotFrame& frame, const howl::SnapshotFrame* baseline) {
+  howl::Snapshot snap;
+  snap.server_tick = frame.tick;
+  snap.baseline_tick = baseline != nullptr ? baseline->tick : 0;
+  howl::EncodeSnapshotFrame(frame, baseline, howl::fuzz::kOwnId, howl::fuzz::kTickRate,
+                            &snap.payload);
+  return snap;
+}
+
+template <class M>
+bool WriteMessage(const fs::path& dir, const std::string& name, const M& message) {
+  const std::vector<uint8_t> bytes = howl::Encode(message);
+  howl::Message decoded;
+  const char* error = nullptr;
+  // A seed that does not decode would only teach the fuzzer the refusal path.
+  if (!howl::Decode(bytes, &decoded, &error)) {
+    std::fprintf(stderr, "howl-fuzz-seeds: seed %s does not decode: %s\n", name.c_str(), error);
+    return false;
+  }
+  return WriteBytes(dir / name, bytes.data(), bytes.size());
+}
+
+bool WriteProtocolSeeds(const fs::path& dir) {
+  bool ok = true;
+  howl::Hello hello;
+  hello.name = "wolf-1";
+  ok &= WriteMessage(dir, "hello", hello);
+  hello.name.clear();
+  ok &= WriteMessage(dir, "hello_empty_name", hello);
+  hello.name = std::string(howl::kMaxNameBytes, 'n');
+  ok &= WriteMessage(dir, "hello_max_name", hello);
+
+  howl::Welcome welcome;
+  welcome.player_id = 3;
+  welcome.server_tick = 9000;
+  welcome.server_name = "howl";
+  welcome.level = "arena.gltf";
+  welcome.roster = {{0, "bot-0", 4}, {3, "wolf-1", 0}};
+  ok &= WriteMessage(dir, "welcome", welcome);
+
+  ok &= WriteMessage(dir, "input_one", MakeInputPacket({SampleInput(41, false)}));
+  std::vector<howl::InputCmd> inputs;
+  for (uint32_t i = 0; i < howl::kMaxInputsPerPacket; ++i)
+    inputs.push_back(SampleInput(100 + i, i % 2 == 0));
+  ok &= WriteMessage(dir, "input_full", MakeInputPacket(inputs));
+  inputs.assign(3, SampleInput(7, true));
+  for (uint32_t i = 0; i < inputs.size(); ++i) {
+    inputs[i].sequence = 7 + i;
+    inputs[i].view_time = (600 + i) * howl::kViewTimeScale;  // the predicted step: no bits
+  }
+  ok &= WriteMessage(dir, "input_unchanged", MakeInputPacket(inputs));
+
+  const howl::SnapshotFrame baseline = howl::fuzz::BaselineFrame();
+  ok &= WriteMessage(dir, "snapshot_full", MakeSnapshot(baseline, nullptr));
+  const howl::SnapshotFrame next = NextFrame(howl::fuzz::kBaselineTick + 2);
+  ok &= WriteMessage(dir, "snapshot_delta", MakeSnapshot(next, &baseline));
+  ok &= WriteMessage(dir, "snapshot_full_next", MakeSnapshot(next, nullptr));
+  howl::SnapshotFrame intermission = baseline;
+  intermission.tick = howl::fuzz::kBaselineTick + 1;
+  intermission.phase = howl::RoundPhase::kIntermission;
+  intermission.phase_ms_left = 2500;
+  ok &= WriteMessage(dir, "snapshot_intermission_delta", MakeSnapshot(intermission, &baseline));
+  ok &= WriteMessage(dir, "snapshot_empty", MakeSnapshot(howl::SnapshotFrame{}, nullptr));
+
+  howl::PlayerJoined joined;
+  joined.id = 5;
+  joined.name = "bot-5";
+  ok &= WriteMessage(dir, "player_joined", joined);
+
+  howl::PlayerLeft left;
+  left.id = 5;
+  left.reason = static_cast<uint32_t>(howl::DisconnectReason::kMalformedPacket);
+  ok &= WriteMessage(dir, "player_left", left);
+
+  howl::ShotEvent shot;
+  shot.shooter = 1;
+  shot.server_tick = 777;
+  shot.input_sequence = 700;
+  shot.origin = {0.0f, 1.2f, 0.0f};
+  shot.end = {0.0f, 1.2f, 30.0f};
+  shot.hit = howl::HitKind::kTarget;
+  shot.hit_index = 4;
+  ok &= WriteMessage(dir, "shot", shot);
+
+  howl::ScoreEvent score;
+  score.player = 1;
+  score.target = 4;
+  score.score = 12;
+  score.round_score = 3;
+  ok &= WriteMessage(dir, "score", score);
+
+  howl::RoundEvent round;
+  round.round = 3;
+  round.phase = howl::RoundPhase::kIntermission;
+  round.phase_ms = 5000;
+  round.scores = {{0, "bot-0", 6}, {1, "bot-1", 4}};
+  ok &= WriteMessage(dir, "round_ended", round);
+  round.round = 4;
+  round.phase = howl::RoundPhase::kPlaying;
+  round.scores.clear();
+  ok &= WriteMessage(dir, "round_started", round);
+  return ok;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Levels
+
+std::string Base64(const std::string& bytes) {
+  static const char kAlphabet[] =
+      "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::string out;
+  size_t i = 0;
+  for (; i + 2 < bytes.size(); i += 3) {
+    const uint32_t v = (uint32_t{static_cast<uint8_t>(bytes[i])} << 16) |
+                       (uint32_t{static_cast<uint8_t>(bytes[i + 1])} << 8) |
+                       uint32_t{static_cast<uint8_t>(bytes[i + 2])};
+    for (int s = 18; s >= 0; s -= 6)
+      out.push_back(kAlphabet[(v >> s) & 63]);
+  }
+  const size_t rest = bytes.size() - i;
+  if (rest > 0) {
+    uint32_t v = uint32_t{static_cast<uint8_t>(bytes[i])} << 16;
+    if (rest == 2) v |= uint32_t{static_cast<uint8_t>(bytes[i + 1])} << 8;
+    out.push_back(kAlphabet[(v >> 18) & 63]);
+    out.push_back(kAlphabet[(v >> 12) & 63]);
+    out.push_back(rest == 2 ? kAlphabet[(v >> 6) & 63] : '=');
+    out.push_back('=');
+  }
+  return out;
+}
+
+void AppendU32(std::string* out, uint32_t v) {
+  for (int i = 0; i < 4; ++i)
+    out->push_back(static_cast<char>((v >> (8 * i)) & 0xFF));
+}
+
+// GLB container: 12-byte header, a JSON chunk and a BIN chunk, each padded to 4 bytes.
+std::string MakeGlb(json gltf, std::string bin) {
+  gltf["buffers"][0].erase("uri");
+  std::string text = gltf.dump();
+  while (text.size() % 4 != 0)
+    text.push_back(' ');
+  while (bin.size() % 4 != 0)
+    bin.push_back('\0');
+  std::string out = "glTF";
+  AppendU32(&out, 2);
+  AppendU32(&out, static_cast<uint32_t>(12 + 8 + text.size() + 8 + bin.size()));
+  AppendU32(&out, static_cast<uint32_t>(text.size()));
+  AppendU32(&out, 0x4E4F534A);  // "JSON"
+  out += text;
+  AppendU32(&out, static_cast<uint32_t>(bin.size()));
+  AppendU32(&out, 0x004E4942);  // "BIN\0"
+  out += bin;
+  return out;
+}
+
+std::string MakeEmbeddedGltf(json gltf, const std::string& bin) {
+  gltf["buffers"][0]["uri"] = "data:application/octet-stream;base64," + Base64(bin);
+  return gltf.dump();
+}
+
+// A 4 m square floor (two triangles), one spawn and two targets, one of them on a rail.
+void MinimalLevel(json* gltf, std::string* bin) {
+  const float positions[4][3] = {{-2, 0, -2}, {2, 0, -2}, {2, 0, 2}, {-2, 0, 2}};
+  const float normals[4][3] = {{0, 1, 0}, {0, 1, 0}, {0, 1, 0}, {0, 1, 0}};
+  const uint16_t indices[6] = {0, 2, 1, 0, 3, 2};
+  bin->assign(reinterpret_cast<const char*>(positions), sizeof positions);
+  bin->append(reinterpret_cast<const char*>(normals), sizeof normals);
+  bin->append(reinterpret_cast<const char*>(indices), sizeof indices);
+  *gltf = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0, 1, 2, 3}}}}},
+      {"nodes",
+       {{{"name", "ground"}, {"mesh", 0}},
+        {{"name", "spawn.00"}, {"translation", {0.0, 0.0, 1.0}}},
+        {{"name", "target.00"}, {"translation", {0.0, 1.5, -1.5}}, {"extras", {{"radius", 0.4}}}},
+        {{"name", "target.01"},
+         {"translation", {1.0, 1.5, -1.5}},
+         {"extras", {{"rail_end", {1.0, 1.5, 1.5}}, {"rail_period_s", 4.0}}}}}},
+      {"meshes",
+       {{{"name", "ground"},
+         {"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}}},
+            {"indices", 2},
+            {"material", 0},
+            {"mode", 4}}}}}}},
+      {"materials", {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.5, 0.5, 0.5, 1.0}}}}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", 4},
+         {"type", "VEC3"},
+         {"min", {-2.0, 0.0, -2.0}},
+         {"max", {2.0, 0.0, 2.0}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", 4}, {"type", "VEC3"}},
+        {{"bufferView", 2}, {"componentType", 5123}, {"count", 6}, {"type", "SCALAR"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 48}},
+        {{"buffer", 0}, {"byteOffset", 48}, {"byteLength", 48}},
+        {{"buffer", 0}, {"byteOffset", 96}, {"byteLength", 12}}}},
+      {"buffers", {{{"byteLength", bin->size()}}}},
+  };
+}
+
+bool WriteLevelSeeds(const fs::path& dir, const fs::path& source_dir) {
+  json minimal;
+  std::string minimal_bin;
+  MinimalLevel(&minimal, &minimal_bin);
+  bool ok = WriteText(dir / "minimal.glb", MakeGlb(minimal, minimal_bin));
+  ok &= WriteText(dir / "minimal.gltf", MakeEmbeddedGltf(minimal, minimal_bin));
+
+  std::string arena_text, arena_bin;
+  const fs::path levels = source_dir / "assets/levels";
+  if (!ReadFile(levels / "arena.gltf", &arena_text) || !ReadFile(levels / "arena.bin", &arena_bin))
+    return false;
+  const json arena = json::parse(arena_text, nullptr, false);
+  if (arena.is_discarded() || !arena.contains("buffers") || arena["buffers"].size() != 1) {
+    std::fprintf(stderr, "howl-fuzz-seeds: arena.gltf is not a one-buffer glTF\n");
+    return false;
+  }
+  ok &= WriteText(dir / "arena.glb", MakeGlb(arena, arena_bin));
+  ok &= WriteText(dir / "arena.gltf", MakeEmbeddedGltf(arena, arena_bin));
+  return ok;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Rig profiles
+
+// fuzz_rig_profile resolves even-length inputs against the wolf and odd-length ones against the
+// quadruped; a trailing space gives each seed the parity of its own skeleton.
+std::string WithParity(std::string text, bool even) {
+  if ((text.size() % 2 == 0) != even) text.push_back(' ');
+  return text;
+}
+
+bool WriteRigProfileSeeds(const fs::path& dir, const fs::path& source_dir) {
+  bool ok = true;
+  for (const char* name : {"wolf", "quadruped"}) {
+    std::string text;
+    if (!ReadFile(source_dir / "assets/characters" / (std::string(name) + ".rig.json"), &text))
+      return false;
+    const json profile = json::parse(text, nullptr, false);
+    if (profile.is_discarded()) {
+      std::fprintf(stderr, "howl-fuzz-seeds: %s.rig.json is not JSON\n", name);
+      return false;
+    }
+    ok &= WriteText(dir / (std::string(name) + ".rig.json"),
+                    WithParity(profile.dump(), std::string(name) == "wolf"));
+  }
+  const json minimal = {{"model", "wolf.gltf"}, {"pelvis", "pelvis"}, {"legs", json::array()}};
+  ok &= WriteText(dir / "minimal.rig.json", WithParity(minimal.dump(), true));
+  return ok;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  if (argc != 2) {
+    std::fprintf(stderr, "usage: howl-fuzz-seeds OUT_DIR\n");
+    return 2;
+  }
+  const fs::path out = argv[1];
+  const fs::path source_dir = HOWL_SOURCE_DIR;
+  bool ok = true;
+  for (const char* harness : {"fuzz_protocol", "fuzz_level", "fuzz_rig_profile"})
+    fs::create_directories(out / harness);
+  ok &= WriteProtocolSeeds(out / "fuzz_protocol");
+  ok &= WriteLevelSeeds(out / "fuzz_level", source_dir);
+  ok &= WriteRigProfileSeeds(out / "fuzz_rig_profile", source_dir);
+  return ok ? 0 : 1;
+}

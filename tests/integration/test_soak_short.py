@@ -1,0 +1,147 @@
+"""Soak: howl-server while howl-bot processes of random sizes come and go for --duration seconds
+(default 60, with up to --bots 24 bots at once, reached at least once). Checks that the server
+never crashes, that its memory stays flat after warm-up (VmRSS at the end <= after warm-up +
+10 MB), that every "round N ended" line follows a "round N started" (round 1 starts with the
+server), that every bot process stayed connected, and that the server exits 0 on SIGTERM.
+By hand, the long version: test_soak_short.py --bin-dir B --source-dir S --bots 64 --duration 600
+"""
+
+import argparse
+import os
+import random
+import re
+import signal
+import subprocess
+import sys
+import time
+
+from howl_testlib import Process, free_udp_port
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--bin-dir", required=True)
+parser.add_argument("--source-dir", required=True)
+parser.add_argument("--duration", type=float, default=60.0)
+parser.add_argument("--bots", type=int, default=24, help="most bots connected at once")
+parser.add_argument("--seed", type=int, default=1)
+args = parser.parse_args()
+rng = random.Random(args.seed)
+WARM_UP_S = min(15.0, args.duration / 4)
+RSS_SLACK_KB = 10 * 1024
+failures = []
+
+
+def expect(condition, message):
+    print(("ok: " if condition else "FAIL: ") + message, flush=True)
+    if not condition:
+        failures.append(message)
+
+
+def rss_kb(pid):
+    with open(f"/proc/{pid}/status") as f:
+        for line in f:
+            if line.startswith("VmRSS:"):
+                return int(line.split()[1])
+    return -1
+
+
+def server_flags():
+    # Many bots share 127.0.0.1; if the server limits connections per address, lift it here.
+    help_text = subprocess.run([os.path.join(args.bin_dir, "howl-server"), "--help"],
+                               capture_output=True, text=True).stdout
+    return ["--max-per-address", str(args.bots)] if "--max-per-address" in help_text else []
+
+
+port = free_udp_port()
+server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+                  "--max-players", str(min(64, args.bots)), *server_flags()], "server")
+server.wait_for_line(r" start ", timeout=10)
+bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet"]
+
+running = []  # (Process, count, name)
+finished = []  # (rc, count, name)
+started_total = 0
+peak = 0
+rss_warm = None
+start = time.time()
+next_id = 0
+
+
+def reap():
+    for entry in list(running):
+        proc, count, name = entry
+        if proc.proc.poll() is not None:
+            finished.append((proc.wait(timeout=5), count, name, proc.stderr()[-300:]))
+            running.remove(entry)
+
+
+try:
+    while time.time() - start < args.duration:
+        reap()
+        if server.proc.poll() is not None:
+            break
+        elapsed = time.time() - start
+        connected = sum(count for _, count, _ in running)
+        room = args.bots - connected
+        # Fill to the peak once early, then churn: random groups arriving whenever there is room.
+        if room > 0 and (elapsed < 5 or rng.random() < 0.3):
+            count = room if elapsed < 5 else rng.randint(1, min(room, 8))
+            remaining = args.duration - elapsed
+            life = min(remaining, rng.uniform(3, 15)) if elapsed >= 5 else min(remaining, 12)
+            if life >= 1.0:
+                name = f"soak{next_id}"
+                next_id += 1
+                proc = Process(bot_args + ["--count", str(count), "--duration", f"{life:.1f}",
+                                           "--name", name, "--seed", str(next_id)], name)
+                running.append((proc, count, name))
+                started_total += count
+                peak = max(peak, connected + count)
+        if rss_warm is None and elapsed >= WARM_UP_S:
+            rss_warm = rss_kb(server.proc.pid)
+            print(f"server VmRSS after {WARM_UP_S:.0f} s warm-up: {rss_warm} kB", flush=True)
+        time.sleep(0.5)
+    for proc, _, _ in running:
+        proc.wait(timeout=60)
+    reap()
+    expect(server.proc.poll() is None, "the server is still running at the end")
+    rss_end = rss_kb(server.proc.pid) if server.proc.poll() is None else -1
+    print(f"server VmRSS at the end: {rss_end} kB (after warm-up {rss_warm} kB, "
+          f"growth {rss_end - (rss_warm or 0)} kB)", flush=True)
+    expect(rss_warm is not None and 0 < rss_end <= rss_warm + RSS_SLACK_KB,
+           f"server memory stays flat: {rss_end} kB <= {rss_warm} + {RSS_SLACK_KB} kB")
+    expect(peak >= args.bots, f"{peak} bots were connected at the peak (want {args.bots})")
+    print(f"{started_total} bots in {len(finished)} processes over {args.duration:.0f} s")
+    lost = [(name, rc, err) for rc, _, name, err in finished if rc != 0]
+    expect(not lost, f"every bot process stayed connected ({len(lost)} did not: "
+                     f"{[(n, rc) for n, rc, _ in lost][:5]} {lost[0][2] if lost else ''})")
+    server.proc.send_signal(signal.SIGTERM)
+    rc = server.wait(timeout=10)
+    expect(rc == 0, f"the server exits 0 on SIGTERM (rc={rc})")
+finally:
+    for proc, _, _ in running:
+        proc.kill()
+    server.kill()
+
+log = server.stdout()
+started = set()
+ended = 0
+bad = []
+for line in log.splitlines():
+    m = re.search(r" round (\d+) (started|ended)", line)
+    if not m:
+        continue
+    n = int(m.group(1))
+    if m.group(2) == "started":
+        started.add(n)
+    else:
+        ended += 1
+        if n != 1 and n not in started:
+            bad.append(n)
+print(f"{ended} rounds ended, {len(started)} started")
+expect(not bad, f"every round that ended had started ({bad[:10]} had not)")
+expect("AddressSanitizer" not in log + server.stderr() and "runtime error:" not in
+       log + server.stderr(), "no sanitizer report from the server")
+
+if failures:
+    print(f"{len(failures)} expectation(s) failed")
+    sys.exit(1)
+print("soak passed")
