@@ -33,11 +33,21 @@ int main(int argc, char** argv) {
   app.add_option("--hello-timeout", config.hello_timeout_s,
                  "seconds a new connection has to send its hello")
       ->check(CLI::Range(0.1, 60.0));
+  app.add_option("--idle-timeout", config.idle_timeout_s,
+                 "seconds without input before a player is dropped")
+      ->check(CLI::Range(1.0, 86400.0));
+  int max_per_address = static_cast<int>(config.max_per_address);
+  app.add_option("--max-per-address", max_per_address,
+                 "connections at once from one IP address (0: no limit)")
+      ->check(CLI::Range(0, 1024));
+  app.add_option("--match-log", config.match_log_path,
+                 "append each finished round to this JSON-lines file (fsynced)");
   bool no_lag_compensation = false;
   app.add_flag("--no-lag-compensation", no_lag_compensation,
                "resolve shots against the present instead of the shooter's view (for comparison)");
   CLI11_PARSE(app, argc, argv);
   config.lag_compensation = !no_lag_compensation;
+  config.max_per_address = static_cast<size_t>(max_per_address);
   config.port = static_cast<uint16_t>(port);
   config.max_players = static_cast<size_t>(max_players);
 

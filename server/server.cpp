@@ -1,12 +1,19 @@
 #include "server/server.hpp"
 
+#include <fcntl.h>
 #include <sys/resource.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <thread>
+
+#include <nlohmann/json.hpp>
 
 #include "common/core/log.hpp"
 #include "common/net/transport.hpp"
@@ -18,13 +25,24 @@ namespace {
 
 // Peer slots beyond max_players, so a connection to a full server is answered with a reason
 // instead of being ignored by ENet.
-constexpr size_t kExtraPeerSlots = 8;
+constexpr size_t kExtraPeerSlots = 32;
+// A peer ENet is still handshaking with (perhaps a forged connect) is reset after this long (a
+// lossy 250 ms link completes in well under it), so
+// half-open connections cannot hold every slot.
+constexpr double kHalfOpenTimeout_s = 3.0;
 // Inputs a client may bank while its packets are late; bounds catch-up bursts so no client
 // simulates faster than the tick rate over any window longer than this.
 constexpr int kMaxInputCredit = 4;
-constexpr size_t kMaxQueuedInputs = 16;
+constexpr size_t kMaxQueuedInputs = 32;
+// How far (ticks) a client's input sequence may run ahead of the server's clock since its first
+// input: network jitter and the first input's own delay.
+constexpr uint32_t kSequenceSlack = 60;
+// Violation score (each adds 1, halving every second) above which a client is dropped: a steady
+// 30 violations per second gets there in about two seconds; honest clients make none.
+constexpr double kAbuseScore = 60.0;
 // Snapshots kept per client as possible delta baselines (as Quake 3's PACKET_BACKUP).
 constexpr size_t kSnapshotHistory = 32;
+constexpr double kQuietSnapshotInterval_s = 0.25;
 
 std::string SanitizeName(const std::string& raw, uint8_t id) {
   std::string name;
@@ -46,6 +64,22 @@ double CpuSeconds() {
 
 }  // namespace
 
+const char* ViolationName(Violation v) {
+  switch (v) {
+    case Violation::kInputFromFuture:
+      return "input_from_future";
+    case Violation::kFireTooFast:
+      return "fire_too_fast";
+    case Violation::kStaleAck:
+      return "bad_ack";
+    case Violation::kBadInputField:
+      return "bad_input_field";
+    case Violation::kCount:
+      break;
+  }
+  return "unknown";
+}
+
 bool ValidateServerConfig(const ServerConfig& c, std::string* error) {
   if (c.max_players < 1 || c.max_players > kMaxPlayers) {
     *error = "--max-players must be between 1 and " + std::to_string(kMaxPlayers);
@@ -63,6 +97,10 @@ bool ValidateServerConfig(const ServerConfig& c, std::string* error) {
     *error = "--name must be 1 to " + std::to_string(kMaxServerNameBytes) + " characters";
     return false;
   }
+  if (c.idle_timeout_s < 1.0) {
+    *error = "--idle-timeout must be at least 1 second";
+    return false;
+  }
   if (c.level_path.empty()) {
     *error = "--level must name a level file";
     return false;
@@ -74,6 +112,7 @@ Server::Server() = default;
 
 Server::~Server() {
   if (host_ != nullptr) enet_host_destroy(host_);
+  if (match_log_fd_ >= 0) close(match_log_fd_);
 }
 
 bool Server::Start(const ServerConfig& config, std::string* error) {
@@ -96,10 +135,23 @@ bool Server::Start(const ServerConfig& config, std::string* error) {
   fire_cooldown_ticks_ =
       static_cast<uint64_t>(std::ceil(kFireCooldown * static_cast<float>(config.tick_rate)));
   match_ = std::make_unique<Match>(level_.targets.size(), config.intermission_s);
+  if (!config.match_log_path.empty()) {
+    match_log_fd_ =
+        open(config.match_log_path.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+    if (match_log_fd_ < 0) {
+      *error = config.match_log_path + ": cannot open match log: " + std::strerror(errno);
+      return false;
+    }
+  }
   host_ =
       CreateServerHost(config.bind_host, config.port, config.max_players + kExtraPeerSlots, error);
   if (host_ == nullptr) return false;
+  // The decoder, not ENet, rejects oversized packets, so their sender is dropped with a reason;
+  // packets beyond twice the limit are discarded by ENet unread.
+  host_->maximumPacketSize = 2 * kMaxPacketBytes;
+  if (config.max_per_address > 0) host_->duplicatePeers = config.max_per_address + 2;
   clients_.assign(host_->peerCount, Client{});
+  half_open_since_.assign(host_->peerCount, -1.0);
   Log("start name=\"" + config.name + "\" port=" + std::to_string(Port()) +
       " level=" + config.level_path + " max_players=" + std::to_string(config.max_players) +
       " tick_rate=" + std::to_string(config.tick_rate) + " snapshot_rate=" +
@@ -146,10 +198,19 @@ void Server::Run(const std::atomic<bool>& stop) {
     }
     Tick();
     next_tick += tick_length;
-    // After a stall, resume from now rather than simulating a burst of catch-up ticks.
-    if (Clock::now() - next_tick > std::chrono::milliseconds(250)) next_tick = Clock::now();
+    // After a stall, resume from now rather than simulating a burst of catch-up ticks; the
+    // clients' clocks went on, so the skipped ticks still count toward their input budgets.
+    if (Clock::now() - next_tick > std::chrono::milliseconds(250)) {
+      clock_ticks_ += static_cast<uint64_t>((Clock::now() - next_tick) / tick_length);
+      next_tick = Clock::now();
+    }
   }
   const double wall = std::chrono::duration<double>(Clock::now() - wall_start).count();
+  std::string violations;
+  for (size_t i = 0; i < static_cast<size_t>(Violation::kCount); ++i) {
+    violations += std::string(" ") + ViolationName(static_cast<Violation>(i)) + "=" +
+                  std::to_string(stats_.violations[i]);
+  }
   const double cpu = CpuSeconds() - cpu_start;
   char stats[256];
   std::snprintf(stats, sizeof(stats),
@@ -163,7 +224,13 @@ void Server::Run(const std::atomic<bool>& stop) {
                 static_cast<unsigned long long>(stats_.malformed_packets),
                 static_cast<unsigned long long>(stats_.refused), wall, cpu,
                 wall > 0 ? 100.0 * cpu / wall : 0.0);
-  Log(stats);
+  uint64_t rejected = 0;
+  for (uint64_t v : stats_.violations)
+    rejected += v;
+  Log(std::string(stats) + " rejected=" + std::to_string(rejected) +
+      " half_open_reset=" + std::to_string(stats_.half_open_reset) +
+      " abuse_drops=" + std::to_string(stats_.abuse_drops) +
+      " rounds_logged=" + std::to_string(stats_.rounds_logged) + violations);
   Shutdown(DisconnectReason::kServerShutdown);
 }
 
@@ -195,7 +262,8 @@ void Server::HandleConnect(ENetPeer* peer, uint32_t data) {
     ++stats_.refused;
     Log("refuse addr=" + address + " reason=\"" + ReasonText(DisconnectReason::kVersionMismatch) +
         "\"");
-    enet_peer_disconnect(peer, static_cast<uint32_t>(DisconnectReason::kVersionMismatch));
+    // Refusals free the slot at once; the reason still reaches the client.
+    enet_peer_disconnect_now(peer, static_cast<uint32_t>(DisconnectReason::kVersionMismatch));
     return;
   }
   const size_t connected = static_cast<size_t>(std::count_if(
@@ -204,8 +272,21 @@ void Server::HandleConnect(ENetPeer* peer, uint32_t data) {
   if (connected >= config_.max_players || index >= clients_.size()) {
     ++stats_.refused;
     Log("refuse addr=" + address + " reason=\"" + ReasonText(DisconnectReason::kServerFull) + "\"");
-    enet_peer_disconnect(peer, static_cast<uint32_t>(DisconnectReason::kServerFull));
+    enet_peer_disconnect_now(peer, static_cast<uint32_t>(DisconnectReason::kServerFull));
     return;
+  }
+  if (config_.max_per_address > 0) {
+    const size_t same = static_cast<size_t>(
+        std::count_if(clients_.begin(), clients_.end(), [peer](const Client& c) {
+          return c.peer != nullptr && c.peer->address.host == peer->address.host;
+        }));
+    if (same >= config_.max_per_address) {
+      ++stats_.refused;
+      Log("refuse addr=" + address + " reason=\"" +
+          ReasonText(DisconnectReason::kTooManyConnections) + "\"");
+      enet_peer_disconnect_now(peer, static_cast<uint32_t>(DisconnectReason::kTooManyConnections));
+      return;
+    }
   }
   // Dead peers are noticed within seconds rather than ENet's 30 s default.
   enet_peer_timeout(peer, 0, 3000, 8000);
@@ -339,12 +420,38 @@ void Server::HandleInput(Client& client, const InputPacket& packet) {
     return;
   }
   // An ack can only name a snapshot that was sent.
-  if (packet.ack_tick <= tick_ && packet.ack_tick > client.acked_tick) {
+  if (packet.ack_tick > tick_) {
+    Reject(client, Violation::kStaleAck);
+    if (!client.joined) return;
+  } else if (packet.ack_tick > client.acked_tick) {
     client.acked_tick = packet.ack_tick;
   }
+  client.last_input_s = Now();
+  if (!client.has_first_input) {
+    client.has_first_input = true;
+    client.first_sequence = inputs.front().sequence;
+    client.first_input_clock = clock_ticks_;
+    client.last_input = inputs.front().sequence - 1;
+  }
+  const uint64_t allowed = static_cast<uint64_t>(client.first_sequence) +
+                           (clock_ticks_ - client.first_input_clock) + kSequenceSlack;
   uint32_t newest = client.queue.empty() ? client.last_input : client.queue.back().sequence;
   for (const InputCmd& cmd : inputs) {
     if (cmd.sequence <= newest) continue;  // redundant copy of one we already have
+    // Values an honest client never produces: axis -128 (QuantizeAxis stops at -127), unknown
+    // buttons, a view time ahead of the server's present.
+    if (cmd.forward == -128 || cmd.right == -128 || (cmd.buttons & ~kButtonFire) != 0 ||
+        cmd.view_time > (tick_ + kSequenceSlack) * kViewTimeScale) {
+      Reject(client, Violation::kBadInputField);
+      if (!client.joined) return;
+      newest = cmd.sequence;
+      continue;
+    }
+    if (cmd.sequence > allowed) {
+      // Time cannot be fast-forwarded: inputs ahead of the clock are refused, not simulated.
+      Reject(client, Violation::kInputFromFuture);
+      break;
+    }
     client.queue.push_back(cmd);
     newest = cmd.sequence;
   }
@@ -353,20 +460,69 @@ void Server::HandleInput(Client& client, const InputPacket& packet) {
     client.queue.pop_front();
 }
 
+void Server::Reject(Client& client, Violation v) {
+  const size_t k = static_cast<size_t>(v);
+  ++client.violations[k];
+  ++stats_.violations[k];
+  ++client.unlogged_violations;
+  client.violation_score += 1.0;
+  if (Now() - client.last_violation_log_s >= 1.0) {
+    std::string line = "reject id=" + std::to_string(client.id) + " name=" + client.name +
+                       " addr=" + client.address + " reason=\"" + ViolationName(v) +
+                       "\" since_last_log=" + std::to_string(client.unlogged_violations);
+    for (size_t i = 0; i < static_cast<size_t>(Violation::kCount); ++i) {
+      line += std::string(" ") + ViolationName(static_cast<Violation>(i)) + "=" +
+              std::to_string(client.violations[i]);
+    }
+    Log(line);
+    client.last_violation_log_s = Now();
+    client.unlogged_violations = 0;
+  }
+  if (client.violation_score > kAbuseScore && client.peer != nullptr &&
+      client.connected_at_s >= 0.0) {
+    ++stats_.abuse_drops;
+    Drop(client, DisconnectReason::kAbuse, "repeated violations");
+  }
+}
+
+void Server::LogRound(uint16_t round) {
+  if (match_log_fd_ < 0) return;
+  nlohmann::json line;
+  line["time"] = UtcTimestamp();
+  line["server"] = config_.name;
+  line["level"] = config_.level_path;
+  line["round"] = round;
+  line["players"] = nlohmann::json::array();
+  for (const auto& [id, score] : match_->Scores()) {
+    line["players"].push_back({{"id", id},
+                               {"name", clients_[id].name},
+                               {"round_score", score.round},
+                               {"total", score.total}});
+  }
+  const std::string text = line.dump() + "\n";
+  // One write of the whole line, then fsync: a crash or kill at any moment leaves every
+  // finished round on disk and never half a line.
+  const ssize_t written = write(match_log_fd_, text.data(), text.size());
+  if (written != static_cast<ssize_t>(text.size()) || fsync(match_log_fd_) != 0) {
+    Log(std::string("match log write failed: ") + std::strerror(errno));
+    return;
+  }
+  ++stats_.rounds_logged;
+}
+
 void Server::SimulateInput(Client& client, const InputCmd& cmd) {
   StepPlayer(world_, move_params_, cmd, &client.move);
   client.yaw = DequantizeYaw(cmd.yaw);
   client.aim_point = AimPoint(cmd);
   client.last_input = cmd.sequence;
-  ++client.input_ticks;
   if ((cmd.buttons & kButtonFire) != 0) Fire(client, cmd);
 }
 
 void Server::Fire(Client& client, const InputCmd& cmd) {
-  // The cooldown counts the shooter's simulated inputs, not server ticks, so jitter that makes the
-  // server simulate two inputs in one tick does not eat a legitimate shot; input credit bounds
-  // how fast those inputs can come.
-  if (client.has_fired && client.input_ticks - client.last_fire_input < fire_cooldown_ticks_) {
+  // The cooldown counts the shooter's input sequence (its clock, bounded by the server's), so
+  // jitter or a lost input never eats a legitimate shot.
+  if (client.has_fired && cmd.sequence - client.last_fire_sequence < fire_cooldown_ticks_) {
+    Reject(client, Violation::kFireTooFast);
     return;
   }
   const glm::vec3 origin = MuzzlePosition(client.move.position, client.yaw);
@@ -388,7 +544,7 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
   ShotResult result;
   if (!ResolveShot(world_, move_params_, origin, AimPoint(cmd), targets, players, &result)) return;
   client.has_fired = true;
-  client.last_fire_input = client.input_ticks;
+  client.last_fire_sequence = cmd.sequence;
   ++stats_.shots;
 
   ShotEvent shot;
@@ -433,6 +589,7 @@ void Server::ApplyMatchEvents() {
           first = false;
         }
         Log(line);
+        LogRound(e.round);
         Broadcast(Encode(msg), kChannelReliable);
         break;
       }
@@ -451,14 +608,37 @@ void Server::ApplyMatchEvents() {
 
 void Server::Tick() {
   Service(0);
+  for (size_t i = 0; i < host_->peerCount; ++i) {
+    ENetPeer* peer = &host_->peers[i];
+    const bool handshaking = peer->state == ENET_PEER_STATE_ACKNOWLEDGING_CONNECT ||
+                             peer->state == ENET_PEER_STATE_CONNECTION_PENDING ||
+                             peer->state == ENET_PEER_STATE_CONNECTION_SUCCEEDED;
+    if (!handshaking) {
+      half_open_since_[i] = -1.0;
+    } else if (half_open_since_[i] < 0.0) {
+      half_open_since_[i] = Now();
+    } else if (Now() - half_open_since_[i] > kHalfOpenTimeout_s) {
+      ++stats_.half_open_reset;
+      enet_peer_reset(peer);
+      half_open_since_[i] = -1.0;
+    }
+  }
   for (Client& client : clients_) {
     if (client.peer != nullptr && !client.joined && client.connected_at_s >= 0.0 &&
         Now() - client.connected_at_s > config_.hello_timeout_s) {
       Drop(client, DisconnectReason::kHelloTimeout, "no hello");
     }
   }
+  const double decay = std::pow(0.5, 1.0 / config_.tick_rate);
   for (Client& client : clients_) {
     if (!client.joined) continue;
+    client.violation_score *= decay;
+    const double since_input =
+        Now() - (client.has_first_input ? client.last_input_s : client.connected_at_s);
+    if (since_input > config_.idle_timeout_s) {
+      Drop(client, DisconnectReason::kIdleTimeout, "no input");
+      continue;
+    }
     client.input_credit = std::min(client.input_credit + 1, kMaxInputCredit);
     while (client.input_credit > 0 && !client.queue.empty()) {
       const InputCmd cmd = client.queue.front();
@@ -478,6 +658,7 @@ void Server::Tick() {
   }
   enet_host_flush(host_);
   ++tick_;
+  ++clock_ticks_;
   ++stats_.ticks;
 }
 
@@ -563,6 +744,18 @@ void Server::SendSnapshots() {
       for (int i = 0; i < 3; ++i) {
         e.normal[i] =
             e.id == c.id ? QuantizeNormal(c.move.ground_normal[i]) : default_entity.normal[i];
+      }
+    }
+    // When nothing but the input ack changed since the last snapshot to this client, a
+    // heartbeat every kQuietSnapshotInterval_s is enough (idle matches cost little).
+    if (!c.sent.empty()) {
+      const SnapshotFrame& prev = c.sent.back();
+      const bool quiet = prev.entities == own.entities && prev.targets == own.targets &&
+                         prev.active_targets == own.active_targets && prev.round == own.round &&
+                         prev.phase == own.phase && prev.phase_ms_left == own.phase_ms_left;
+      if (quiet && static_cast<double>(own.tick - prev.tick) <
+                       kQuietSnapshotInterval_s * config_.tick_rate) {
+        continue;
       }
     }
     // The newest snapshot the client acknowledged is the baseline, if it is still kept.

@@ -38,7 +38,20 @@ struct ServerConfig {
   // interpolation delay, at most max_rewind_s). Off only to measure what it buys.
   bool lag_compensation = true;
   double max_rewind_s = 0.25;
+  double idle_timeout_s = 60.0;  // a joined player sending no input this long is dropped
+  size_t max_per_address = 8;    // connections at once from one IP address (0: no limit)
+  std::string match_log_path;    // JSON lines, one per finished round; "" = none
 };
+
+// Why an input or message from a client was refused. Each is counted per client and in total.
+enum class Violation : uint8_t {
+  kInputFromFuture,  // a sequence further ahead than the time since its first input allows
+  kFireTooFast,      // fire inside the cooldown
+  kStaleAck,         // acknowledges a snapshot that was never sent
+  kBadInputField,    // a field value no honest client sends
+  kCount,
+};
+const char* ViolationName(Violation v);
 
 // Checks the ranges of every field; returns false with a message naming the bad flag.
 bool ValidateServerConfig(const ServerConfig& config, std::string* error);
@@ -49,6 +62,10 @@ struct ServerStats {
   uint64_t shots = 0;
   uint64_t malformed_packets = 0;
   uint64_t refused = 0;
+  uint64_t violations[static_cast<size_t>(Violation::kCount)] = {};
+  uint64_t abuse_drops = 0;
+  uint64_t half_open_reset = 0;  // handshakes abandoned by the peer, reset by the server
+  uint64_t rounds_logged = 0;
   uint64_t snapshot_bytes = 0;  // payload bytes of every snapshot sent
   uint64_t full_snapshots = 0;  // sent without a baseline
 };
@@ -95,9 +112,18 @@ class Server {
     int input_credit = 0;            // ticks' worth of inputs it may still simulate
     uint32_t acked_tick = 0;         // newest snapshot the client says it received
     std::deque<SnapshotFrame> sent;  // the last snapshots sent to it, for delta baselines
-    uint64_t input_ticks = 0;        // inputs simulated: the client's own clock, in ticks
-    uint64_t last_fire_input = 0;    // input_ticks when it last fired
+    // The client's sequence is its clock, one per tick; it may not run ahead of the server's
+    // clock since its first input by more than a little network slack.
+    bool has_first_input = false;
+    uint32_t first_sequence = 0;
+    uint64_t first_input_clock = 0;
+    double last_input_s = 0.0;
+    uint32_t last_fire_sequence = 0;
     bool has_fired = false;
+    uint32_t violations[static_cast<size_t>(Violation::kCount)] = {};
+    double violation_score = 0.0;  // decays by half each second; too high and it is dropped
+    uint32_t unlogged_violations = 0;
+    double last_violation_log_s = -10.0;
   };
 
   void HandleConnect(ENetPeer* peer, uint32_t data);
@@ -107,6 +133,9 @@ class Server {
   void HandleInput(Client& client, const InputPacket& input);
   void Drop(Client& client, DisconnectReason reason, const std::string& why);
   void SimulateInput(Client& client, const InputCmd& cmd);
+  // Counts a violation; logs at most once per client per second; drops repeat offenders.
+  void Reject(Client& client, Violation v);
+  void LogRound(uint16_t round);
   void Fire(Client& client, const InputCmd& cmd);
   void ApplyMatchEvents();
   void SendSnapshots();
@@ -124,7 +153,9 @@ class Server {
   MoveParams move_params_;
   std::unique_ptr<Match> match_;
   ENetHost* host_ = nullptr;
-  std::vector<Client> clients_;  // slot i holds player id i; peer == nullptr when free
+  std::vector<Client> clients_;
+  std::vector<double> half_open_since_;  // per peer slot: when its handshake started, or -1  //
+                                         // slot i holds player id i; peer == nullptr when free
   std::vector<MatchEvent> events_;
   struct HistoryEntry {
     uint64_t tick = 0;
@@ -132,6 +163,8 @@ class Server {
   };
   std::deque<HistoryEntry> history_;  // about one second of ticks, oldest first
   uint64_t tick_ = 0;
+  uint64_t clock_ticks_ = 0;  // ticks of wall-clock time, including ticks skipped after stalls
+  int match_log_fd_ = -1;
   uint64_t fire_cooldown_ticks_ = 15;
   double snapshot_accumulator_ = 0.0;
   ServerStats stats_;

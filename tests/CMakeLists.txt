@@ -9,6 +9,10 @@ foreach(area core anim)
     add_executable(howl-unit-${area} ${sources})
     target_link_libraries(howl-unit-${area} PRIVATE ${HOWL_UNIT_LIBS_${area}} GTest::gtest_main)
     target_compile_definitions(howl-unit-${area} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+    # Asset tests run the generators, so they must be built first.
+    foreach(gen ${HOWL_GENERATOR_TARGETS})
+      add_dependencies(howl-unit-${area} ${gen})
+    endforeach()
     gtest_discover_tests(howl-unit-${area} PROPERTIES LABELS "unit;${area}"
       DISCOVERY_TIMEOUT 60)
   endif()

@@ -59,6 +59,7 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
     sc.name = "local";
     sc.log_to_stdout = false;
     sc.max_players = static_cast<size_t>(std::clamp(config.bots + 1, 1, 64));
+    sc.max_per_address = 0;  // every player of a local match comes from loopback
     if (!server_->Start(sc, error)) {
       *error = "embedded server: " + *error;
       return false;
@@ -67,7 +68,7 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
     server_thread_ = std::thread([this] { server_->Run(server_stop_); });
     for (int i = 0; i < config.bots; ++i) {
       auto bot = std::make_unique<Bot>();
-      bot->session = std::make_unique<ClientSession>(&world_);
+      bot->session = std::make_unique<ClientSession>(&world_, &level_);
       bot->brain = BotBrain(&world_, &level_, 1013u + static_cast<uint32_t>(i) * 7919u);
       if (!bot->session->Connect(address_, "bot-" + std::to_string(i), ConnectOptions{}, Now(),
                                  error)) {
@@ -76,7 +77,7 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
       bots_.push_back(std::move(bot));
     }
   }
-  session_ = std::make_unique<ClientSession>(&world_);
+  session_ = std::make_unique<ClientSession>(&world_, &level_);
   if (!session_->Connect(address_, config.name, ConnectOptions{}, Now(), error)) return false;
   view_.net.online = true;
   view_.net.status = "connecting to " + address_;

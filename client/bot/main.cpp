@@ -48,6 +48,7 @@ int main(int argc, char** argv) {
   std::string name_prefix = "bot";
   int protocol_version = howl::kProtocolVersion;
   bool quiet = false;
+  bool idle = false;
 
   CLI::App app{"howl-bot: headless bot clients for howl"};
   app.add_option("--connect", connect, "server address HOST:PORT");
@@ -62,6 +63,7 @@ int main(int argc, char** argv) {
                  "protocol version to announce (tests use a wrong one to check refusal)")
       ->check(CLI::Range(0, 65535));
   app.add_flag("--quiet", quiet, "no event lines on stderr");
+  app.add_flag("--idle", idle, "stand still and never fire (to measure idle bandwidth)");
   CLI11_PARSE(app, argc, argv);
 
   howl::Level level;
@@ -137,9 +139,15 @@ int main(int argc, char** argv) {
       }
       s.TakeShots();
       s.Sample(now, &view);
-      const howl::BotCommand cmd = bot.brain.Think(view, s.Predicted(), s.CanFire(), tick);
+      howl::BotCommand cmd = bot.brain.Think(view, s.Predicted(), s.CanFire(), tick);
+      if (idle) cmd = howl::BotCommand{};
       s.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now);
     }
+    // Nothing left to do once every bot has failed.
+    bool any_alive = false;
+    for (const Bot& bot : bots)
+      any_alive = any_alive || !bot.lost;
+    if (!any_alive) break;
     next += tick;
     const double sleep = next - NowSeconds();
     if (sleep > 0) {

@@ -260,16 +260,19 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   while (!history_.empty() && history_.front().cmd.sequence < last_input)
     history_.pop_front();
   if (!history_.empty() && history_.front().cmd.sequence == last_input) {
-    const float error_m = glm::length(history_.front().after.position - server_state.position);
-    ++stats_.reconciliations;
-    stats_.prediction_error_sum += error_m;
-    stats_.prediction_error_max = std::max<double>(stats_.prediction_error_max, error_m);
+    if (history_.front().predicted) {
+      const float error_m = glm::length(history_.front().after.position - server_state.position);
+      ++stats_.reconciliations;
+      stats_.prediction_error_sum += error_m;
+      stats_.prediction_error_max = std::max<double>(stats_.prediction_error_max, error_m);
+    }
     history_.pop_front();
   }
   predicted_ = server_state;
   for (PendingInput& pending : history_) {
     StepPlayer(*world_, params_, pending.cmd, &predicted_);
     pending.after = predicted_;
+    pending.predicted = true;
   }
   have_baseline_ = true;
 }
@@ -322,7 +325,7 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   if (have_baseline_) StepPlayer(*world_, params_, cmd, &predicted_);
   predicted_yaw_ = DequantizeYaw(cmd.yaw);
   if (firing && have_baseline_) CheckShotAgainstView(cmd);
-  history_.push_back({cmd, predicted_});
+  history_.push_back({cmd, predicted_, have_baseline_});
   while (history_.size() > kMaxHistory)
     history_.pop_front();
 
@@ -408,7 +411,12 @@ void ClientSession::Sample(double now_s, WorldView* view) {
         break;
       }
     }
-    t = (render_tick - a->tick) / static_cast<double>(b->tick - a->tick);
+    // After a quiet gap (the server skips snapshots when nothing moves) the change happened
+    // within the last snapshot interval, so interpolate over that interval only.
+    const double interval =
+        tick_rate / std::max<double>(welcome_.snapshot_rate > 0 ? welcome_.snapshot_rate : 30, 1);
+    const double start = std::max<double>(a->tick, static_cast<double>(b->tick) - interval);
+    t = std::clamp((render_tick - start) / std::max(1e-9, b->tick - start), 0.0, 1.0);
     in_underrun_ = false;
   }
   const float tf = static_cast<float>(t);

@@ -142,7 +142,8 @@ class ClientSession {
  private:
   struct PendingInput {
     InputCmd cmd;
-    MoveState after;  // predicted state after simulating cmd
+    MoveState after;         // predicted state after simulating cmd
+    bool predicted = false;  // false if sent before the first snapshot gave a starting state
   };
   void HandlePacket(const ENetPacket* packet, double now_s);
   void HandleSnapshot(const Snapshot& snap, double now_s);

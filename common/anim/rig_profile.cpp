@@ -153,9 +153,10 @@ bool ReadRigProfileModelPath(const std::string& path, std::string* model_path, s
   return true;
 }
 
-bool ParseRigProfile(const std::string& json_text, const std::string& path,
-                     const Skeleton& skeleton, const std::string& skeleton_path, RigProfile* out,
-                     std::string* error) {
+namespace {
+bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& path,
+                              const Skeleton& skeleton, const std::string& skeleton_path,
+                              RigProfile* out, std::string* error) {
   Parser p{path, skeleton, skeleton_path, error};
   const json j = json::parse(json_text, nullptr, false);
   if (j.is_discarded()) return p.Fail("not valid JSON");
@@ -327,6 +328,19 @@ bool ParseRigProfile(const std::string& json_text, const std::string& path,
 
   *out = std::move(r);
   return true;
+}
+}  // namespace
+
+bool ParseRigProfile(const std::string& json_text, const std::string& path,
+                     const Skeleton& skeleton, const std::string& skeleton_path, RigProfile* out,
+                     std::string* error) {
+  // A value of the wrong JSON type makes nlohmann throw; that is a bad file, not a crash.
+  try {
+    return ParseRigProfileUnchecked(json_text, path, skeleton, skeleton_path, out, error);
+  } catch (const nlohmann::json::exception& e) {
+    *error = path + ": " + e.what();
+    return false;
+  }
 }
 
 }  // namespace howl

@@ -26,9 +26,10 @@ const EntityState* FindEntity(const SnapshotFrame* frame, uint8_t id) {
 }
 
 // Where the baseline's velocity would have carried it after `age_ticks`, in position units.
-int32_t PredictCoord(int16_t pos, int16_t vel, uint32_t age_ticks, int tick_rate) {
+// May be far outside int16 for a hostile age; callers check with FitsInt16.
+int64_t PredictCoord(int16_t pos, int16_t vel, uint32_t age_ticks, int tick_rate) {
   const int64_t moved = static_cast<int64_t>(vel) * static_cast<int64_t>(age_ticks) / tick_rate;
-  return static_cast<int32_t>(pos) + static_cast<int32_t>(moved);
+  return static_cast<int64_t>(pos) + moved;
 }
 
 bool FitsInt16(int64_t v) {
@@ -96,7 +97,7 @@ void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseli
     const uint32_t base_age = found != nullptr ? age : 0;
     int16_t predicted[3];
     for (int i = 0; i < 3; ++i) {
-      const int32_t p = PredictCoord(base.pos[i], base.vel[i], base_age, tick_rate);
+      const int64_t p = PredictCoord(base.pos[i], base.vel[i], base_age, tick_rate);
       predicted[i] = static_cast<int16_t>(FitsInt16(p) ? p : base.pos[i]);
     }
     const bool own = e.id == own_id;
@@ -169,7 +170,7 @@ bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
   f.entities.resize(count);
   int prev_id = -1;
   for (EntityState& e : f.entities) {
-    if (!r.ReadDelta(&d) || d < 0) return false;
+    if (!r.ReadDelta(&d) || d < 0 || d > kMaxEntityId) return false;
     const int id = prev_id + 1 + d;
     if (id > kMaxEntityId) return false;
     prev_id = id;
@@ -180,8 +181,8 @@ bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
     int32_t predicted[3];
     int32_t base_vel[3], base_aim[3], base_normal[3];
     for (int i = 0; i < 3; ++i) {
-      const int32_t p = PredictCoord(base.pos[i], base.vel[i], base_age, tick_rate);
-      predicted[i] = FitsInt16(p) ? p : base.pos[i];
+      const int64_t p = PredictCoord(base.pos[i], base.vel[i], base_age, tick_rate);
+      predicted[i] = FitsInt16(p) ? static_cast<int32_t>(p) : base.pos[i];
       base_vel[i] = base.vel[i];
       base_aim[i] = base.aim[i];
       base_normal[i] = base.normal[i];
