@@ -25,11 +25,12 @@ namespace {
 
 // Peer slots beyond max_players, so a connection to a full server is answered with a reason
 // instead of being ignored by ENet.
-constexpr size_t kExtraPeerSlots = 32;
-// A peer ENet is still handshaking with (perhaps a forged connect) is reset after this long (a
-// lossy 250 ms link completes in well under it), so
-// half-open connections cannot hold every slot.
-constexpr double kHalfOpenTimeout_s = 3.0;
+constexpr size_t kExtraPeerSlots = 64;
+// Peers ENet is still handshaking with (perhaps forged connects) are reset after these times, so
+// half-open connections cannot hold every slot: the short one only while slots are scarce, since
+// an honest handshake over a very lossy link can take several retransmissions.
+constexpr double kHalfOpenTimeout_s = 20.0;
+constexpr double kHalfOpenTimeoutScarce_s = 1.0;
 // Inputs a client may bank while its packets are late; bounds catch-up bursts so no client
 // simulates faster than the tick rate over any window longer than this.
 constexpr int kMaxInputCredit = 4;
@@ -289,7 +290,7 @@ void Server::HandleConnect(ENetPeer* peer, uint32_t data) {
     }
   }
   // Dead peers are noticed within seconds rather than ENet's 30 s default.
-  enet_peer_timeout(peer, 0, 3000, 8000);
+  enet_peer_timeout(peer, 0, 10000, 20000);
   Client& client = clients_[index];
   client = Client{};
   client.peer = peer;
@@ -608,6 +609,12 @@ void Server::ApplyMatchEvents() {
 
 void Server::Tick() {
   Service(0);
+  size_t free_slots = 0;
+  for (size_t i = 0; i < host_->peerCount; ++i) {
+    if (host_->peers[i].state == ENET_PEER_STATE_DISCONNECTED) ++free_slots;
+  }
+  const double half_open_limit =
+      free_slots < kExtraPeerSlots / 2 ? kHalfOpenTimeoutScarce_s : kHalfOpenTimeout_s;
   for (size_t i = 0; i < host_->peerCount; ++i) {
     ENetPeer* peer = &host_->peers[i];
     const bool handshaking = peer->state == ENET_PEER_STATE_ACKNOWLEDGING_CONNECT ||
@@ -617,7 +624,7 @@ void Server::Tick() {
       half_open_since_[i] = -1.0;
     } else if (half_open_since_[i] < 0.0) {
       half_open_since_[i] = Now();
-    } else if (Now() - half_open_since_[i] > kHalfOpenTimeout_s) {
+    } else if (Now() - half_open_since_[i] > half_open_limit) {
       ++stats_.half_open_reset;
       enet_peer_reset(peer);
       half_open_since_[i] = -1.0;

@@ -94,7 +94,7 @@ bool ClientSession::Connect(const std::string& address, const std::string& name,
     *error = "cannot start a connection to " + address;
     return false;
   }
-  enet_peer_timeout(peer_, 0, 3000, 8000);
+  enet_peer_timeout(peer_, 0, 10000, 20000);
   state_ = ConnectionState::kConnecting;
   connect_started_s_ = now_s;
   return true;

@@ -52,6 +52,20 @@ bool ReadVec(BitReader& r, const int32_t base[3], int16_t out[3]) {
   return true;
 }
 
+int DeltaBits(int32_t d) {
+  if (d == 0) return 1;
+  const uint32_t z = (static_cast<uint32_t>(d) << 1) ^ static_cast<uint32_t>(d >> 31);
+  return z < (1u << 6) ? 8 : (z < (1u << 11) ? 14 : 35);
+}
+
+// The aim point carried along by the player's own motion since the baseline (players mostly
+// aim where they look, and their view moves with them). Aim units are 1/32 m, positions 1/256 m.
+void CarriedAim(const EntityState& base, const int16_t pos[3], int32_t out[3]) {
+  for (int i = 0; i < 3; ++i) {
+    out[i] = static_cast<int32_t>(base.aim[i]) + (static_cast<int32_t>(pos[i]) - base.pos[i]) / 8;
+  }
+}
+
 bool SameVec(const int16_t a[3], const int16_t b[3]) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
@@ -113,7 +127,21 @@ void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseli
     if (mask & (1u << kFieldPos)) WriteVec(w, e.pos, predicted);
     if (mask & (1u << kFieldVel)) WriteVec(w, e.vel, base.vel);
     if (mask & (1u << kFieldYaw)) w.WriteDelta(static_cast<int16_t>(e.yaw - base.yaw));
-    if (mask & (1u << kFieldAim)) WriteVec(w, e.aim, base.aim);
+    if (mask & (1u << kFieldAim)) {
+      // Against the baseline aim or the aim carried along with the player, whichever is cheaper.
+      int32_t carried[3];
+      CarriedAim(base, e.pos, carried);
+      int plain_bits = 0, carried_bits = 0;
+      for (int i = 0; i < 3; ++i) {
+        plain_bits += DeltaBits(static_cast<int32_t>(e.aim[i]) - base.aim[i]);
+        carried_bits += DeltaBits(static_cast<int32_t>(e.aim[i]) - carried[i]);
+      }
+      const bool use_carried = carried_bits < plain_bits;
+      w.WriteBool(use_carried);
+      for (int i = 0; i < 3; ++i) {
+        w.WriteDelta(static_cast<int32_t>(e.aim[i]) - (use_carried ? carried[i] : base.aim[i]));
+      }
+    }
     if (mask & (1u << kFieldScore)) {
       w.WriteDelta(static_cast<int32_t>(e.score) - base.score);
       w.WriteDelta(static_cast<int32_t>(e.round_score) - base.round_score);
@@ -206,7 +234,13 @@ bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
       if (!r.ReadDelta(&d) || !FitsInt16(d)) return false;
       e.yaw = static_cast<uint16_t>(base.yaw + static_cast<uint16_t>(static_cast<int16_t>(d)));
     }
-    if ((mask & (1u << kFieldAim)) && !ReadVec(r, base_aim, e.aim)) return false;
+    if (mask & (1u << kFieldAim)) {
+      bool use_carried = false;
+      if (!r.ReadBool(&use_carried)) return false;
+      int32_t carried[3];
+      CarriedAim(base, e.pos, carried);
+      if (!ReadVec(r, use_carried ? carried : base_aim, e.aim)) return false;
+    }
     if (mask & (1u << kFieldScore)) {
       int32_t ds = 0, dr = 0;
       if (!r.ReadDelta(&ds) || !r.ReadDelta(&dr)) return false;

@@ -1,4 +1,5 @@
 #include "tests/hostile/hostile_peer.hpp"
+#include <cstdio>
 
 #include <algorithm>
 #include <cmath>
@@ -75,6 +76,7 @@ void HostilePeer::Poll(double now_s) {
           HandleMessage(message, now_s);
         } else {
           ++undecodable_;
+          std::fprintf(stderr, "howl-hostile: message does not decode: %s\n", error);
         }
         enet_packet_destroy(event.packet);
         break;
@@ -119,6 +121,8 @@ void HostilePeer::HandleSnapshot(const Snapshot& snap, double now_s) {
   if (!DecodeSnapshotFrame(snap.payload, snap.server_tick, baseline, welcome_.player_id,
                            std::max<int>(welcome_.tick_rate, 1), &frame, &error)) {
     ++undecodable_;
+    std::fprintf(stderr, "howl-hostile: snapshot %u (baseline %u) does not decode: %s\n",
+                 snap.server_tick, snap.baseline_tick, error);
     return;
   }
   OwnSample s;

@@ -4,6 +4,7 @@ import argparse
 import json
 import os
 import re
+import signal
 import socket
 import subprocess
 import sys
@@ -108,3 +109,20 @@ def check(condition, message):
         print("FAIL:", message)
         sys.exit(1)
     print("ok:", message)
+
+
+def start_netsim(bin_dir, forward_port, *flags):
+    """howl-netsim in front of 127.0.0.1:forward_port; returns (process, listen port)."""
+    port = free_udp_port()
+    proc = Process([os.path.join(bin_dir, "howl-netsim"), "--listen", str(port), "--forward",
+                    f"127.0.0.1:{forward_port}", *flags], "netsim")
+    proc.wait_for_line(r"listening on", timeout=5, stream="err")
+    return proc, port
+
+
+def stop_netsim(proc):
+    """Stops howl-netsim and returns its exit report (JSON)."""
+    proc.proc.send_signal(signal.SIGTERM)
+    rc = proc.wait(timeout=5)
+    check(rc == 0, f"netsim exited 0 on SIGTERM (got {rc})")
+    return json.loads(proc.stdout().strip().splitlines()[-1])

@@ -1,0 +1,55 @@
+"""Netcode under a bad network: howl-server and 8 bots through howl-netsim at 150 ms RTT
+(+-30 ms jitter each way), 5% loss, 1% duplication, 1% reordering for ~20 s: every bot stays
+connected, the scores in the bot report match the server's log, and the figures the game is judged
+by are printed: hit agreement (lag compensation), reconciliation error, interpolation underruns,
+bandwidth. Then 250 ms RTT with 25% loss: still connected."""
+
+import signal
+
+from howl_testlib import (check, free_udp_port, parse_args, run_bots, server_scores, start_netsim,
+                          start_server, stop_netsim)
+
+args = parse_args()
+
+
+def play(latency, jitter, loss, seconds, bots=8, server_flags=()):
+    port = free_udp_port()
+    server = start_server(args.bin_dir, port, "--max-per-address", "0", *server_flags)
+    netsim, proxy_port = start_netsim(args.bin_dir, port, "--latency", str(latency), "--jitter",
+                                      str(jitter), "--loss", str(loss), "--dup", "1", "--reorder",
+                                      "1", "--seed", "5")
+    try:
+        rc, report, _ = run_bots(args.bin_dir, proxy_port, bots, seconds, "--seed", "11",
+                                 "--quiet")
+        net = stop_netsim(netsim)
+        server.proc.send_signal(signal.SIGTERM)
+        check(server.wait(timeout=5) == 0, "server exited 0")
+        return rc, report, server.stdout(), net
+    finally:
+        netsim.kill()
+        server.kill()
+
+
+rc, report, log, net = play(75, 30, 5, 20)
+t = report["totals"]
+check(rc == 0 and t["connected"], "150 ms / 5% loss: all 8 bots stayed connected")
+logged = server_scores(log)
+for b in report["bots"]:
+    check(logged.get(b["name"], 0) == b["score"],
+          f"{b['name']}: report score {b['score']} == server log {logged.get(b['name'], 0)}")
+print(f"figures: hit agreement {t['client_view_hits_confirmed']}/{t['client_view_hits']} "
+      f"= {t['hit_agreement']:.3f}; prediction error mean {t['prediction_error_mean_m']:.4f} m "
+      f"max {t['prediction_error_max_m']:.4f} m; underruns {t['interpolation_underruns_per_min']:.2f}"
+      f"/min; down {t['bytes_in_per_s_mean']:.0f} B/s, up {t['bytes_out_per_s_mean']:.0f} B/s; "
+      f"netsim loss up {net['up']['dropped_loss']}/{net['up']['received']}")
+check(t["client_view_hits"] >= 20, f"enough shots hit on the shooters' views ({t['client_view_hits']})")
+check(t["hit_agreement"] >= 0.97, f"at least 97% of those also hit on the server "
+                                  f"({t['hit_agreement']:.3f})")
+check(t["prediction_error_mean_m"] < 0.01, "own-player reconciliation error stays near zero")
+check(t["interpolation_underruns_per_min"] < 10, "remote players rarely run out of snapshots")
+
+# At 25% loss a reliable hello can need several retransmissions, longer than the 2 s default.
+rc, report, log, net = play(125, 30, 25, 12, bots=4, server_flags=("--hello-timeout", "6"))
+check(rc == 0 and report["totals"]["connected"], "250 ms / 25% loss: all 4 bots stayed connected")
+print(f"figures at 25% loss: hit agreement {report['totals']['hit_agreement']:.3f}, underruns "
+      f"{report['totals']['interpolation_underruns_per_min']:.2f}/min")
