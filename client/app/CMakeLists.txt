@@ -2,18 +2,8 @@
 # HUD (Dear ImGui with Debian's bundled GLFW/OpenGL3 backends) and the game loop.
 file(GLOB HOWL_APP_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 add_executable(howl ${HOWL_APP_SOURCES})
-target_link_libraries(howl PRIVATE howl_common glfw PkgConfig::EPOXY PkgConfig::IMGUI
+target_link_libraries(howl PRIVATE howl_common howl_anim glfw PkgConfig::EPOXY PkgConfig::IMGUI
   PkgConfig::STB OpenGL::GL CLI11::CLI11 nlohmann_json::nlohmann_json)
-
-# The animation library lands separately; link it when it has sources so the client builds at
-# every step.
-if(TARGET howl_anim)
-  get_target_property(howl_anim_sources howl_anim SOURCES)
-  if(howl_anim_sources)
-    target_link_libraries(howl PRIVATE howl_anim)
-    target_compile_definitions(howl PRIVATE HOWL_HAVE_ANIM=1)
-  endif()
-endif()
 # The network game needs the client session, the embedded server and the bots' brain.
 target_link_libraries(howl PRIVATE howl_bot_brain howl_client_core howl_server)
 target_compile_definitions(howl PRIVATE HOWL_SHADER_DIR="${HOWL_ASSET_DIR}/shaders")

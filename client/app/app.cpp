@@ -31,6 +31,9 @@ constexpr float kAimRange = 100.0f;   // metres, matches the shot range
 constexpr float kLaserFade_s = 0.2f;  // seconds a laser takes to fade out
 constexpr float kFocusHeight = 1.5f;  // metres above the feet the camera orbits
 constexpr int kScriptFireLead = 6;    // frames before the last one the scripted shot fires
+// Wall-clock seconds the check mode waits for the match (and a staged scene) before counting
+// frames; the connection itself times out after 5 s.
+constexpr double kReadyTimeout_s = 30.0;
 
 using Clock = std::chrono::steady_clock;
 
@@ -63,6 +66,7 @@ bool WritePng(const std::string& path, int width, int height, std::string* error
 
 struct PhaseTotals {
   double net_ms = 0, simulation_ms = 0, animation_ms = 0, render_ms = 0, present_ms = 0;
+  double server_cpu_ms = 0;  // the embedded server's thread, not part of the frame
   double frame_ms = 0;
   int frames = 0;
 };
@@ -86,6 +90,12 @@ int RunApp(const AppOptions& opt) {
   }
   CollisionWorld world;
   world.Build(level.positions, level.indices);
+  // The character is loaded before any window opens so a bad file fails fast and cleanly.
+  std::unique_ptr<CharacterSet> characters = LoadWolf(opt.character_path, &world, &error);
+  if (!characters) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
+  }
 
   Platform platform;
   WindowConfig window;
@@ -112,11 +122,6 @@ int RunApp(const AppOptions& opt) {
   }
   renderer.SetLevel(level);
 
-  std::unique_ptr<CharacterSet> characters = LoadWolf(opt.character_path, &world, &error);
-  if (!characters) {
-    std::fprintf(stderr, "howl: %s; drawing the built-in box wolf\n", error.c_str());
-    characters = MakeBoxWolf();
-  }
   renderer.SetCharacterModel(characters->mesh());
 
   Hud hud;
@@ -125,6 +130,10 @@ int RunApp(const AppOptions& opt) {
     return 1;
   }
 
+  std::unique_ptr<SceneDirector> scene;
+  if (opt.scene != SceneKind::kNone) {
+    scene = std::make_unique<SceneDirector>(opt.scene, world, 1 + opt.bots);
+  }
   std::unique_ptr<Game> game;
   if (!opt.offline) {
     NetworkGameConfig net;
@@ -133,10 +142,12 @@ int RunApp(const AppOptions& opt) {
     net.bots = opt.bots;
     net.bot_fire_interval_s = opt.bot_fire_interval_s;
     net.level_path = opt.level_path;
+    net.scene = scene.get();
     auto network = std::make_unique<NetworkGame>(level, world);
     if (network->Start(net, &error)) {
       game = std::move(network);
-    } else if (!opt.connect.empty()) {
+    } else if (!opt.connect.empty() || check_mode) {
+      // The check mode must test the real match, never quietly the offline scene.
       std::fprintf(stderr, "howl: %s\n", error.c_str());
       return 1;
     } else {
@@ -160,6 +171,14 @@ int RunApp(const AppOptions& opt) {
   double last_time = platform.TimeS();
   int script_target = -1;
   bool camera_placed = false;
+  // The check mode counts its --frames from when the local player is in the match and a staged
+  // scene stands; until then frames run uncounted.
+  int counted = 0;
+  bool counting = !check_mode;
+  bool ready_timed_out = false;
+  const double ready_deadline_s = platform.TimeS() + kReadyTimeout_s;
+  double last_server_cpu_ms = game->EmbeddedServerCpuMs();
+  int exit_code = 0;
 
   for (int frame_index = 0; !platform.ShouldClose(); ++frame_index) {
     const Clock::time_point frame_start = Clock::now();
@@ -189,6 +208,24 @@ int RunApp(const AppOptions& opt) {
     const bool mouse_free = playing && !hud.WantsMouse();
     camera.Update(input, settings.camera, window_px, mouse_free, dt);
 
+    if (check_mode && game->Failed()) {
+      std::fprintf(stderr, "howl: %s\n", game->view().net.status.c_str());
+      exit_code = 1;
+      break;
+    }
+    if (!counting && game->InMatch() && (!scene || scene->Staged())) {
+      counting = true;
+      if (scene) std::printf("howl: scene staged after %.1f s\n", now);
+    }
+    if (!counting && now > ready_deadline_s) {
+      std::fprintf(
+          stderr, "howl: %s after %.0f s (%s); counting frames anyway\n",
+          game->InMatch() ? "the scene's players did not reach their spots" : "not in the match",
+          kReadyTimeout_s, scene ? scene->Describe().c_str() : game->view().net.status.c_str());
+      ready_timed_out = true;
+      counting = true;
+    }
+
     const GameView& view = game->view();
     const GamePlayer* local = nullptr;
     for (const GamePlayer& p : view.players) {
@@ -204,10 +241,17 @@ int RunApp(const AppOptions& opt) {
                       (input.KeyDown(settings.keys.left) ? 1.0f : 0.0f);
       command.fire = input.mouse_pressed[kMouseLeft] && mouse_free;
     }
-    if (opt.script_fire && local && !view.targets.empty()) {
+    if (scene && local && scene->HasSlot(0)) {
+      // The staged scene presses the movement keys and turns the player for us.
+      const SceneMove m = scene->Steer(0, local->feet);
+      command.forward = m.forward;
+      command.right = m.right;
+      command.yaw = m.yaw;
+    }
+    if (opt.script_fire && local && !view.targets.empty() && counting) {
       // Aim at the inactive target nearest the view's centre until the shot, shortly before the
       // last frame; the cursor (and so the crosshair) follows it.
-      const int frames_left = opt.frames - frame_index;
+      const int frames_left = opt.frames - counted;
       if (frames_left >= kScriptFireLead) {
         float best = 1e9f;
         for (size_t i = 0; i < view.targets.size(); ++i) {
@@ -258,6 +302,12 @@ int RunApp(const AppOptions& opt) {
           camera.SetYaw(std::atan2(mid.x - p.feet.x, mid.z - p.feet.z));
         }
         camera_placed = true;
+      }
+      if (scene) {
+        // The scene's camera angle shows the steps and everyone standing on them.
+        camera.SetYaw(scene->CameraYaw());
+        camera.SetPitch(scene->CameraPitch());
+        camera.SetDistance(scene->CameraDistance());
       }
       camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight,
                     settings.camera.fov_deg, &world);
@@ -359,7 +409,7 @@ int RunApp(const AppOptions& opt) {
       }
     }
 
-    const bool last = check_mode && frame_index + 1 >= opt.frames;
+    const bool last = check_mode && counting && counted + 1 >= opt.frames;
     if (last && !opt.screenshot.empty()) {
       if (!WritePng(opt.screenshot, fb.x, fb.y, &error)) {
         std::fprintf(stderr, "howl: %s\n", error.c_str());
@@ -372,8 +422,10 @@ int RunApp(const AppOptions& opt) {
     const float present_ms = MsSince(t0);
     times.frame_ms = MsSince(frame_start);
 
+    const double server_cpu_ms = game->EmbeddedServerCpuMs();
     // The first frames pay for shader compilation; leave them out of the averages.
     if (frame_index >= 5) {
+      totals.server_cpu_ms += server_cpu_ms - last_server_cpu_ms;
       totals.net_ms += times.net_ms;
       totals.simulation_ms += times.simulation_ms;
       totals.animation_ms += times.animation_ms;
@@ -382,6 +434,8 @@ int RunApp(const AppOptions& opt) {
       totals.frame_ms += times.frame_ms;
       totals.frames += 1;
     }
+    last_server_cpu_ms = server_cpu_ms;
+    if (counting) ++counted;
     if (last) break;
   }
 
@@ -389,12 +443,15 @@ int RunApp(const AppOptions& opt) {
     const double n = totals.frames;
     std::printf(
         "howl stats: %d frames, %zu players, CPU ms/frame: net %.3f  simulation %.3f  "
-        "animation %.3f  render %.3f  (present/swap %.3f, whole frame %.3f)\n",
+        "animation %.3f  render %.3f  (present/swap %.3f, whole frame %.3f; embedded server "
+        "thread %.3f)\n",
         totals.frames, game->view().players.size(), totals.net_ms / n, totals.simulation_ms / n,
-        totals.animation_ms / n, totals.render_ms / n, totals.present_ms / n, totals.frame_ms / n);
+        totals.animation_ms / n, totals.render_ms / n, totals.present_ms / n, totals.frame_ms / n,
+        totals.server_cpu_ms / n);
   }
   hud.Shutdown();
-  return 0;
+  if (ready_timed_out) return 1;
+  return exit_code;
 }
 
 }  // namespace howl

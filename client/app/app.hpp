@@ -4,6 +4,8 @@
 
 #include <string>
 
+#include "client/app/scene.hpp"
+
 namespace howl {
 
 struct AppOptions {
@@ -21,6 +23,9 @@ struct AppOptions {
   int width = 1280, height = 720;
   bool fullscreen = false;  // overrides the saved setting when set
   bool offline = false;     // scripted local scene without any server
+  // A staged check-mode scene: the local player and the embedded bots walk to set spots before
+  // the --frames count starts.
+  SceneKind scene = SceneKind::kNone;
 };
 
 // Returns the process exit code.

@@ -1,7 +1,6 @@
 // Per-player character animation for drawing: turns a GamePlayer into a posed, skinned model
-// (joint matrices), the gun muzzle and the IK debug data. Backed by the animation library's
-// skinned wolf when it is built in, else by a simple built-in rigid-part wolf so the client
-// always has something to draw.
+// (joint matrices), the gun muzzle and the IK debug data, backed by the animation library's
+// skinned wolf.
 #pragma once
 
 #include <memory>
@@ -47,7 +46,5 @@ class CharacterSet {
 // against `world`. On failure returns null and sets *error naming the file.
 std::unique_ptr<CharacterSet> LoadWolf(const std::string& model_path, const CollisionWorld* world,
                                        std::string* error);
-// The built-in wolf made of boxes, animated with a procedural gait.
-std::unique_ptr<CharacterSet> MakeBoxWolf();
 
 }  // namespace howl

@@ -18,7 +18,7 @@ struct GamePlayer {
   glm::vec3 velocity{0.0f};   // world m/s
   glm::vec3 aim_point{0.0f};  // world metres, what the gun and head point at
   int score = 0;
-  int ping_ms = 0;
+  int ping_ms = -1;  // round trip in ms; -1 when unknown (the session measures only its own)
   bool is_local = false;
 };
 
@@ -81,8 +81,16 @@ class Game {
   virtual void Update(const PlayerCommand& command, double dt_s) = 0;
   virtual const GameView& view() const = 0;
   virtual void Disconnect() {}
-  // CPU ms of the last Update spent on the network (the rest counts as simulation).
+  // Milliseconds of the last Update spent receiving and decoding network traffic (with the
+  // reconciliation it triggers); the rest of Update counts as simulation.
   virtual double LastNetMs() const { return 0.0; }
+  // CPU milliseconds the embedded server's thread has used so far; 0 when there is none.
+  virtual double EmbeddedServerCpuMs() const { return 0.0; }
+  // True while the local player is in the match (always for the offline scene).
+  virtual bool InMatch() const { return true; }
+  // True once the connection is lost for good: refused, timed out or disconnected by the
+  // server. view().net.status says why.
+  virtual bool Failed() const { return false; }
   // True when the game runs on the wall clock whatever dt it is given (a network session), so
   // animation must follow the wall clock too.
   virtual bool UsesWallClock() const { return false; }

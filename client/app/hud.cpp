@@ -154,7 +154,11 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
         ImGui::TableNextColumn();
         ImGui::Text("%d", p->score);
         ImGui::TableNextColumn();
-        ImGui::Text("%d", p->ping_ms);
+        if (p->ping_ms >= 0) {
+          ImGui::Text("%d", p->ping_ms);
+        } else {
+          ImGui::TextUnformatted("-");  // the session measures only its own round trip
+        }
       }
       ImGui::EndTable();
     }

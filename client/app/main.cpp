@@ -33,9 +33,18 @@ int main(int argc, char** argv) {
   cli.add_option("--width", opt.width, "window width, pixels")->check(CLI::Range(64, 16384));
   cli.add_option("--height", opt.height, "window height, pixels")->check(CLI::Range(64, 16384));
   cli.add_flag("--fullscreen", opt.fullscreen, "start fullscreen");
-  cli.add_flag("--offline", opt.offline, "play a scripted local scene without any server")
-      ->excludes(connect);
+  CLI::Option* offline =
+      cli.add_flag("--offline", opt.offline, "play a scripted local scene without any server")
+          ->excludes(connect);
+  std::string scene = "none";
+  cli.add_option("--scene", scene,
+                 "stage a check-mode scene before counting --frames: 'stairs' walks the player "
+                 "and two bots onto the stairs (more bots onto the ramp)")
+      ->check(CLI::IsMember({"none", "stairs"}))
+      ->excludes(connect)
+      ->excludes(offline);
   CLI11_PARSE(cli, argc, argv);
+  howl::ParseScene(scene, &opt.scene);
   if (!opt.screenshot.empty() && opt.frames <= 0) {
     std::fprintf(stderr, "howl: --screenshot needs --frames N\n");
     return 2;

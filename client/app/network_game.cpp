@@ -1,8 +1,12 @@
 #include "client/app/network_game.hpp"
 
+#include <pthread.h>
+
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 
+#include "client/app/scene.hpp"
 #include "client/bot/brain.hpp"
 #include "client/core/session.hpp"
 #include "common/sim/hitscan.hpp"
@@ -50,6 +54,7 @@ double NetworkGame::Now() const {
 bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
   address_ = config.connect;
   bot_fire_interval_s_ = config.bot_fire_interval_s;
+  scene_ = config.scene;
   if (address_.empty()) {
     server_ = std::make_unique<Server>();
     ServerConfig sc;
@@ -66,6 +71,7 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
     }
     address_ = "127.0.0.1:" + std::to_string(server_->Port());
     server_thread_ = std::thread([this] { server_->Run(server_stop_); });
+    has_server_clock_ = pthread_getcpuclockid(server_thread_.native_handle(), &server_clock_) == 0;
     for (int i = 0; i < config.bots; ++i) {
       auto bot = std::make_unique<Bot>();
       bot->session = std::make_unique<ClientSession>(&world_, &level_);
@@ -114,47 +120,63 @@ void NetworkGame::Tick(const PlayerCommand& command, double now) {
     s.SendInput(command.forward, command.right, command.yaw, command.aim_point, fire, now);
     if (fire) pending_fire_ = false;
   }
-  const Clock::time_point t0 = Clock::now();
-  for (auto& bot : bots_) {
-    ClientSession& b = *bot->session;
+  for (size_t i = 0; i < bots_.size(); ++i) {
+    Bot& bot = *bots_[i];
+    ClientSession& b = *bot.session;
     if (!b.InMatch()) continue;
     b.TakeShots();
     b.TakeScores();
     b.TakeRounds();
-    b.Sample(now, &bot->view);
+    b.Sample(now, &bot.view);
     BotCommand cmd =
-        bot->brain.Think(bot->view, b.Predicted(), b.CanFire(), static_cast<float>(kTick_s));
+        bot.brain.Think(bot.view, b.Predicted(), b.CanFire(), static_cast<float>(kTick_s));
+    const int slot = static_cast<int>(i) + 1;
+    if (scene_ && scene_->HasSlot(slot)) {
+      // A staged scene walks this bot to its spot; it looks ahead and holds fire so the
+      // targets stay red.
+      const SceneMove m = scene_->Steer(slot, b.Predicted().position);
+      cmd.forward = m.forward;
+      cmd.right = m.right;
+      cmd.yaw = m.yaw;
+      cmd.aim_point = MuzzlePosition(b.Predicted().position, m.yaw) + YawForward(m.yaw) * 10.0f;
+      cmd.fire = false;
+    }
     // Embedded bots are sparring partners: they shoot less often than the server allows so a
     // human still finds targets to hit.
-    if (cmd.fire && now < bot->next_fire_s) cmd.fire = false;
-    if (cmd.fire) bot->next_fire_s = now + bot_fire_interval_s_;
+    if (cmd.fire && now < bot.next_fire_s) cmd.fire = false;
+    if (cmd.fire) bot.next_fire_s = now + bot_fire_interval_s_;
     b.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now);
   }
-  simulation_ms_ += MsSince(t0);
+}
+
+bool NetworkGame::InMatch() const {
+  return session_ && session_->InMatch();
+}
+
+bool NetworkGame::Failed() const {
+  if (!session_) return true;
+  const ConnectionState s = session_->State();
+  return s == ConnectionState::kRefused || s == ConnectionState::kTimedOut ||
+         s == ConnectionState::kDisconnected;
+}
+
+double NetworkGame::EmbeddedServerCpuMs() const {
+  // The server ticks on its own thread; its CPU clock says what the match cost this process.
+  timespec ts{};
+  if (!has_server_clock_ || clock_gettime(server_clock_, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) * 1e3 + static_cast<double>(ts.tv_nsec) * 1e-6;
 }
 
 void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
-  net_ms_ = 0.0;
-  simulation_ms_ = 0.0;
+  // Net: the sessions' receive side (ENet service, decoding, reconciliation). Everything else
+  // (input ticks with their prediction, the bots' brains, interpolation, this translation) is
+  // simulation, which the caller takes as the rest of Update.
   if (command.fire) pending_fire_ = true;
   const double now = Now();
   Clock::time_point t0 = Clock::now();
   session_->Poll(now);
   for (auto& bot : bots_)
     bot->session->Poll(now);
-  net_ms_ += MsSince(t0);
-
-  int ticks = 0;
-  while (next_tick_s_ <= now && ticks < kMaxTicksPerFrame) {
-    t0 = Clock::now();
-    Tick(command, now);
-    net_ms_ += MsSince(t0);
-    next_tick_s_ += kTick_s;
-    ++ticks;
-  }
-  if (next_tick_s_ < now) next_tick_s_ = now;  // fell behind: drop the backlog
-  net_ms_ -= simulation_ms_;                   // bots' thinking is simulation, not network
-
   ClientSession& s = *session_;
   for (const ShotEvent& e : s.TakeShots()) {
     if (e.shooter == s.PlayerId()) continue;
@@ -162,10 +184,18 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   }
   s.TakeScores();
   s.TakeRounds();
+  net_ms_ = MsSince(t0);
+
+  int ticks = 0;
+  while (next_tick_s_ <= now && ticks < kMaxTicksPerFrame) {
+    Tick(command, now);
+    next_tick_s_ += kTick_s;
+    ++ticks;
+  }
+  if (next_tick_s_ < now) next_tick_s_ = now;  // fell behind: drop the backlog
 
   // The session's view, translated.
   WorldView w;
-  t0 = Clock::now();
   s.Sample(now, &w);
   view_.time_s = w.render_tick * kTick_s;
   view_.players.clear();
@@ -183,7 +213,7 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     g.aim_point = p.is_local ? command.aim_point : p.aim_point;
     g.score = p.score;
     g.is_local = p.is_local;
-    g.ping_ms = p.is_local ? static_cast<int>(s.RttMs()) : 0;
+    g.ping_ms = p.is_local ? static_cast<int>(s.RttMs()) : -1;
     view_.players.push_back(g);
   }
   view_.targets.resize(w.targets.size());
@@ -227,8 +257,6 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
       n.status = std::string(StateText(s.State())) + " (" + address_ + ")";
       break;
   }
-  net_ms_ += MsSince(t0);
-
   for (GameLaser& l : view_.lasers)
     l.age_s += static_cast<float>(dt_s);
   std::erase_if(view_.lasers, [](const GameLaser& l) { return l.age_s > kLaserLife_s; });

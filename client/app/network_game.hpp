@@ -3,6 +3,7 @@
 #pragma once
 
 #include <atomic>
+#include <ctime>
 #include <memory>
 #include <string>
 #include <thread>
@@ -17,6 +18,7 @@ class CollisionWorld;
 class ClientSession;
 class Server;
 class BotBrain;
+class SceneDirector;
 
 struct NetworkGameConfig {
   std::string connect;  // HOST:PORT; empty starts an embedded server on loopback
@@ -26,6 +28,9 @@ struct NetworkGameConfig {
   // Seconds between an embedded bot's shots: sparring partners shoot less often than the server
   // allows, so a human still finds targets to hit.
   double bot_fire_interval_s = 2.5;
+  // Steers the embedded bots that have a spot in a staged scene (slot 1 + bot index); they do not
+  // fire. Null for a normal match. Not owned.
+  SceneDirector* scene = nullptr;
 };
 
 class NetworkGame : public Game {
@@ -40,6 +45,9 @@ class NetworkGame : public Game {
   void Disconnect() override;
   double LastNetMs() const override { return net_ms_; }
   bool UsesWallClock() const override { return true; }
+  bool InMatch() const override;
+  bool Failed() const override;
+  double EmbeddedServerCpuMs() const override;
 
  private:
   struct Bot;
@@ -52,6 +60,8 @@ class NetworkGame : public Game {
   std::unique_ptr<Server> server_;
   std::thread server_thread_;
   std::atomic<bool> server_stop_{false};
+  clockid_t server_clock_{};  // CPU-time clock of server_thread_
+  bool has_server_clock_ = false;
   std::unique_ptr<ClientSession> session_;
   std::vector<std::unique_ptr<Bot>> bots_;
   std::string address_;
@@ -60,7 +70,8 @@ class NetworkGame : public Game {
   double bot_fire_interval_s_ = 2.5;
   double next_tick_s_ = 0.0;
   bool pending_fire_ = false;
-  double net_ms_ = 0.0, simulation_ms_ = 0.0;
+  SceneDirector* scene_ = nullptr;
+  double net_ms_ = 0.0;
   uint64_t last_snapshots_ = 0;
   double rate_window_start_s_ = 0.0;
 };

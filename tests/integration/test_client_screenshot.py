@@ -1,8 +1,9 @@
-"""The real client in a real X server (Xvfb, Mesa's software GL): `howl --frames 120 --screenshot`
-with the embedded loopback server and bots, then the picture is checked with the standard
-library only: not blank, red (inactive) targets, the local player's orange wolf and a laser from
-the scripted shot. The bots shoot rarely (every 15 s), so no round ends during the run and the
-red targets are there to find."""
+"""The real client in a real X server (Xvfb, Mesa's software GL): `howl --frames N --screenshot`
+with the embedded loopback server and bots, twice: the match as it starts, and the staged
+`--scene stairs` with the player and two bots standing on the arena's stairs. Each picture is
+checked with the standard library only: not blank, red (inactive) targets, the local player's
+orange wolf and a laser from the scripted shot. The bots shoot rarely (every 15 s, and not at
+all in the scene), so no round ends during the run and the red targets are there to find."""
 
 import os
 import shutil
@@ -87,37 +88,35 @@ def is_laser_cyan(r, g, b):
     return b > 150 and g > 150 and b >= g - 15 and r < g - 40 and r < b - 40
 
 
-def main():
-    args = lib.parse_args()
-    howl = os.path.join(args.bin_dir, "howl")
-    expect(os.path.exists(howl), f"{howl} not built")
-    xvfb = shutil.which("xvfb-run")
-    expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
-    with tempfile.TemporaryDirectory() as tmp:
-        shot = os.path.join(tmp, "shot.png")
-        env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
-        cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", howl, "--frames", "120", "--screenshot",
-               shot, "--script-fire", "--bots", "2", "--bot-fire-interval", "15", "--stats", "--width", "1280", "--height",
-               "720"]
-        proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=280)
-        sys.stdout.write(proc.stdout)
-        sys.stderr.write(proc.stderr)
-        expect(proc.returncode == 0, f"howl exited with {proc.returncode}")
-        expect("howl stats:" in proc.stdout, "--stats printed no figures")
-        expect(os.path.exists(shot), "no screenshot written")
-        keep = os.environ.get("HOWL_KEEP_SCREENSHOT")  # a path to keep the picture for a look
-        if keep:
-            shutil.copyfile(shot, keep)
-        width, height, rows = read_png(shot)
-    expect((width, height) == (1280, 720), f"screenshot is {width}x{height}, expected 1280x720")
+def run_client(howl, xvfb, tmp, name, extra):
+    """Runs one check-mode capture; returns (stdout, rows) of its 1280x720 screenshot."""
+    shot = os.path.join(tmp, f"{name}.png")
+    env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
+    cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", howl, "--screenshot", shot, "--script-fire",
+           "--bot-fire-interval", "15", "--stats", "--width", "1280", "--height", "720"] + extra
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
+    sys.stdout.write(proc.stdout)
+    sys.stderr.write(proc.stderr)
+    expect(proc.returncode == 0, f"{name}: howl exited with {proc.returncode}")
+    expect("howl stats:" in proc.stdout, f"{name}: --stats printed no figures")
+    expect(os.path.exists(shot), f"{name}: no screenshot written")
+    keep = os.environ.get("HOWL_KEEP_SCREENSHOT")  # a folder to keep the pictures for a look
+    if keep:
+        shutil.copyfile(shot, os.path.join(keep, f"{name}.png"))
+    width, height, rows = read_png(shot)
+    expect((width, height) == (1280, 720),
+           f"{name}: screenshot is {width}x{height}, expected 1280x720")
+    return proc.stdout, rows
 
+
+def check_picture(name, rows):
     counts = {"red": 0, "wolf": 0, "laser": 0}
     lum_sum = lum_sq = 0.0
     colours = set()
     n = 0
-    for y in range(0, height, 2):  # every other row and column is plenty and 4x faster
+    for y in range(0, len(rows), 2):  # every other row and column is plenty and 4x faster
         row = rows[y]
-        for x in range(0, width, 2):
+        for x in range(0, len(row), 2):
             r, g, b = row[x]
             lum = 0.299 * r + 0.587 * g + 0.114 * b
             lum_sum += lum
@@ -132,12 +131,32 @@ def main():
                 counts["laser"] += 1
     mean = lum_sum / n
     stddev = max(lum_sq / n - mean * mean, 0.0) ** 0.5
-    print(f"screenshot: mean luminance {mean:.1f}, stddev {stddev:.1f}, {len(colours)} colours, "
-          f"sampled pixels red {counts['red']}, wolf {counts['wolf']}, laser {counts['laser']}")
-    expect(stddev > 12.0 and len(colours) > 200, "the screenshot is blank or nearly so")
-    expect(counts["red"] >= 30, "no red target pixels in the screenshot")
-    expect(counts["wolf"] >= 60, "no orange wolf (local player) pixels in the screenshot")
-    expect(counts["laser"] >= 12, "no laser pixels in the screenshot")
+    print(f"{name} screenshot: mean luminance {mean:.1f}, stddev {stddev:.1f}, {len(colours)} "
+          f"colours, sampled pixels red {counts['red']}, wolf {counts['wolf']}, "
+          f"laser {counts['laser']}")
+    expect(stddev > 12.0 and len(colours) > 200, f"{name}: the screenshot is blank or nearly so")
+    expect(counts["red"] >= 30, f"{name}: no red target pixels in the screenshot")
+    expect(counts["wolf"] >= 60, f"{name}: no orange wolf (local player) pixels in the screenshot")
+    expect(counts["laser"] >= 12, f"{name}: no laser pixels in the screenshot")
+
+
+def main():
+    args = lib.parse_args()
+    howl = os.path.join(args.bin_dir, "howl")
+    expect(os.path.exists(howl), f"{howl} not built")
+    xvfb = shutil.which("xvfb-run")
+    expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
+    with tempfile.TemporaryDirectory() as tmp:
+        # The match as it starts: the player at its spawn looking into the arena.
+        _, rows = run_client(howl, xvfb, tmp, "match", ["--frames", "120", "--bots", "2"])
+        check_picture("match", rows)
+        # The staged scene: the player and both bots walk (through the server, animated from
+        # their predicted and interpolated motion) onto the stairs and stand on different steps
+        # before the frames count; the player then shoots a target.
+        out, rows = run_client(howl, xvfb, tmp, "stairs",
+                               ["--scene", "stairs", "--frames", "30", "--bots", "2"])
+        expect("scene staged" in out, "stairs: the players did not all reach their steps")
+        check_picture("stairs", rows)
     print("client screenshot: ok")
 
 
