@@ -589,8 +589,9 @@ void Server::ApplyMatchEvents() {
           line += (first ? "" : ",") + clients_[id].name + ":" + std::to_string(score.round);
           first = false;
         }
-        Log(line);
+        // Persisted before it is announced, so every announced round is on disk.
         LogRound(e.round);
+        Log(line);
         Broadcast(Encode(msg), kChannelReliable);
         break;
       }
