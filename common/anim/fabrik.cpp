@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 #include <glm/geometric.hpp>
 
@@ -33,6 +34,55 @@ inline glm::vec3 DirectionOr(const glm::vec3& v, const glm::vec3& fallback) {
   const float len2 = glm::dot(v, v);
   if (len2 < 1e-24f) return fallback;
   return v * InverseSqrt(len2);
+}
+
+// d scaled to `length`, or `fallback` (unit) times `length` when d is too short to have a
+// direction. This is the passes' whole dependency chain, one call per bone, so it is written for
+// latency: one estimate, and the Newton step s = L y (1.5 - 0.5 l2 y^2) split into
+// 1.5 L y - (0.5 L l2 y) y^2, whose two halves start from the estimate side by side. Scalar
+// components, because a horizontal SIMD sum costs more than the three products it saves.
+inline glm::vec3 ScaledTo(const glm::vec3& d, float length, const glm::vec3& fallback) {
+  const float l2 = (d.x * d.x + d.y * d.y) + d.z * d.z;
+  if (l2 < 1e-24f) [[unlikely]]
+    return fallback * length;
+#if defined(__SSE__) || defined(__x86_64__)
+  float y = l2;
+#if defined(__GNUC__)
+  // In place on the scalar's own register: _mm_set_ss would zero the upper lanes through a
+  // general register and _mm_set1_ps adds a shuffle, each on the chain; the upper lanes written
+  // here come from the chain's own last add, so the merge adds no dependency.
+  asm("rsqrtss %0, %0" : "+x"(y));
+#else
+  y = _mm_cvtss_f32(_mm_rsqrt_ps(_mm_set1_ps(l2)));
+#endif
+  const float half_l2_length = 0.5f * length * l2;  // off the chain: overlaps the estimate
+  const float s = (1.5f * length) * y - (half_l2_length * y) * (y * y);
+#else
+  const float s = length / std::sqrt(l2);
+#endif
+  return d * s;
+}
+
+// One FABRIK pass: joints p[first], p[first + step], ... (`count` >= 1 of them) each pulled onto
+// the sphere of its bone's length about the joint before it in pass order, `anchor` for the
+// first. lengths[j + length_offset] is joint j's bone. `first_joint` is p[first] as the caller
+// holds it in registers (the other pass has just stored it; reloading it would put a
+// store-to-load forward on the chain); returns the last joint, likewise. The previous joint is
+// carried as base + delta, so the next bone's vector (p[j] - base) - delta needs one subtraction
+// after delta, not two: the add that forms the stored joint runs beside the chain.
+inline glm::vec3 Pass(glm::vec3* p, const float* lengths, ptrdiff_t first, ptrdiff_t step,
+                      ptrdiff_t length_offset, ptrdiff_t count, const glm::vec3& anchor,
+                      const glm::vec3& first_joint, const glm::vec3& fallback) {
+  glm::vec3 base = anchor;
+  glm::vec3 delta = ScaledTo(first_joint - anchor, lengths[first + length_offset], fallback);
+  p[first] = base + delta;
+  for (ptrdiff_t k = 1, j = first + step; k < count; ++k, j += step) {
+    const glm::vec3 d = (p[j] - base) - delta;
+    base += delta;
+    delta = ScaledTo(d, lengths[j + length_offset], fallback);
+    p[j] = base + delta;
+  }
+  return base + delta;
 }
 
 }  // namespace
@@ -130,19 +180,24 @@ bool FabrikJob::Run() {
   if (!moved && error <= tolerance) return true;
 
   const glm::vec3 back_fallback = -toward;
+  const float tolerance2 = tolerance * tolerance;
+  const ptrdiff_t bones = static_cast<ptrdiff_t>(n) - 1;
+  float error2 = 0.0f;
   for (int it = 1; it <= max_iterations; ++it) {
+    // Backward from the target over joints n-2..1: the backward pass's root position would be
+    // overwritten by the root at once, so it is not computed.
     p[n - 1] = target;
-    for (size_t i = n - 1; i-- > 0;) {
-      p[i] = p[i + 1] + DirectionOr(p[i] - p[i + 1], back_fallback) * len[i];
-    }
-    p[0] = root;
-    for (size_t i = 0; i + 1 < n; ++i) {
-      p[i + 1] = p[i] + DirectionOr(p[i + 1] - p[i], toward) * len[i];
-    }
+    const glm::vec3 second =
+        bones > 1 ? Pass(p, len, bones - 1, -1, 0, bones - 1, target, p[bones - 1], back_fallback)
+                  : p[1];
+    // Forward from the root over joints 1..n-1; joint j hangs on bone j-1.
+    const glm::vec3 end = Pass(p, len, 1, 1, -1, bones, root, second, toward);
     iterations = it;
-    error = glm::length(p[n - 1] - target);
-    if (error <= tolerance) break;
+    const glm::vec3 miss = end - target;
+    error2 = glm::dot(miss, miss);
+    if (error2 <= tolerance2) break;
   }
+  error = std::sqrt(error2);
   if (moved) {
     // Long chains can fold through the axis during the passes. If the chain as a whole bends
     // away from the pole, turn it half a turn about the root->end axis: lengths, root and end

@@ -1,5 +1,6 @@
 // Animation benchmarks: FABRIK solves (the paper's setups) and whole-character poses.
-// Counters: iterations = FABRIK passes per solve (average).
+// Counters: iterations = FABRIK passes per solve (average); error_mm = end effector to target
+// after the solve (average); reached = share of solves that ended within tolerance.
 #include <cmath>
 #include <string>
 #include <vector>
@@ -44,8 +45,9 @@ void BM_FabrikLeg(benchmark::State& state) {
 BENCHMARK(BM_FabrikLeg);
 
 // The paper's setup: a straight chain of `joints` joints, 900 mm long in total, a target 600 mm
-// from the root (reachable) or 1200 mm (unreachable); tolerance 1e-3 mm, at most 10 passes.
-void FabrikChain(benchmark::State& state, float target_distance_mm) {
+// from the root (reachable) or 1200 mm (unreachable); tolerance 1e-3 mm, at most 10 passes
+// (`max_iterations`). Every solve starts cold from the straight rest pose: the copy is timed.
+void FabrikChain(benchmark::State& state, float target_distance_mm, int max_iterations) {
   const int joints = static_cast<int>(state.range(0));
   const float bone = 900.0f / static_cast<float>(joints - 1);
   std::vector<glm::vec3> rest(joints), p(joints);
@@ -55,6 +57,7 @@ void FabrikChain(benchmark::State& state, float target_distance_mm) {
   const glm::vec3 target = glm::normalize(glm::vec3(0.6f, 0.7f, 0.4f)) * target_distance_mm;
   long passes = 0;
   double error = 0.0;
+  long reached = 0;
   for (auto _ : state) {
     std::copy(rest.begin(), rest.end(), p.begin());
     FabrikJob job;
@@ -62,23 +65,32 @@ void FabrikChain(benchmark::State& state, float target_distance_mm) {
     job.lengths = lengths;
     job.target = target;
     job.tolerance = 1e-3f;
-    job.max_iterations = 10;
+    job.max_iterations = max_iterations;
     job.Run();
     passes += job.iterations;
     error += job.error;
+    reached += job.error <= job.tolerance;
     benchmark::DoNotOptimize(p.data());
   }
   state.counters["iterations"] =
       benchmark::Counter(static_cast<double>(passes), benchmark::Counter::kAvgIterations);
   state.counters["error_mm"] = benchmark::Counter(error, benchmark::Counter::kAvgIterations);
+  state.counters["reached"] =
+      benchmark::Counter(static_cast<double>(reached), benchmark::Counter::kAvgIterations);
 }
 void BM_FabrikChainReachable(benchmark::State& state) {
-  FabrikChain(state, 600.0f);
+  FabrikChain(state, 600.0f, 10);
+}
+// The same solve without the 10-pass cap, so it runs until it meets the 1e-3 mm tolerance:
+// what reaching the tolerance costs from the straight rest pose.
+void BM_FabrikChainReachableToTolerance(benchmark::State& state) {
+  FabrikChain(state, 600.0f, 100);
 }
 void BM_FabrikChainUnreachable(benchmark::State& state) {
-  FabrikChain(state, 1200.0f);
+  FabrikChain(state, 1200.0f, 10);
 }
 BENCHMARK(BM_FabrikChainReachable)->Arg(10);
+BENCHMARK(BM_FabrikChainReachableToTolerance)->Arg(10);
 BENCHMARK(BM_FabrikChainUnreachable)->Arg(10);
 
 const CharacterRig& Wolf() {

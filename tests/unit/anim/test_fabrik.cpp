@@ -199,6 +199,51 @@ TEST(Fabrik, AlreadyWithinToleranceRunsNoPass) {
   EXPECT_EQ(job.iterations, 0);
 }
 
+// The passes are written for latency (carried offsets, a split Newton step, no backward root
+// update); this is the paper's loop written plainly, to check they still compute it.
+void ReferenceFabrik(std::vector<glm::vec3>& p, const std::vector<float>& len, glm::vec3 target,
+                     int passes) {
+  const glm::vec3 root = p[0];
+  const size_t n = p.size();
+  for (int it = 0; it < passes; ++it) {
+    p[n - 1] = target;
+    for (size_t i = n - 1; i-- > 0;)
+      p[i] = p[i + 1] + glm::normalize(p[i] - p[i + 1]) * len[i];
+    p[0] = root;
+    for (size_t i = 0; i + 1 < n; ++i)
+      p[i + 1] = p[i] + glm::normalize(p[i + 1] - p[i]) * len[i];
+  }
+}
+
+TEST(Fabrik, PassesMatchThePlainAlgorithm) {
+  std::mt19937 rng(99);
+  std::uniform_real_distribution<float> unit(-1.0f, 1.0f);
+  std::uniform_real_distribution<float> len_dist(0.2f, 1.0f);
+  for (int trial = 0; trial < 1000; ++trial) {
+    const int n = 2 + trial % 11;
+    Chain c;
+    c.p.push_back({unit(rng), unit(rng), unit(rng)});
+    for (int i = 0; i + 1 < n; ++i) {
+      c.len.push_back(len_dist(rng));
+      c.total += c.len.back();
+      c.p.push_back(c.p.back() +
+                    glm::normalize(glm::vec3(unit(rng), unit(rng), 0.5f)) * c.len.back());
+    }
+    const glm::vec3 target =
+        c.p[0] + glm::normalize(glm::vec3(unit(rng), unit(rng), unit(rng)) + 1e-3f) *
+                     (c.total * (0.3f + 0.5f * (unit(rng) * 0.5f + 0.5f)));
+    std::vector<glm::vec3> ref = c.p;
+    FabrikJob job = MakeJob(c, target);
+    job.tolerance = 0.0f;  // every pass, unless one lands exactly (a two-joint chain can)
+    job.max_iterations = 5;
+    ASSERT_TRUE(job.Run());
+    ReferenceFabrik(ref, c.len, target, job.iterations);
+    for (int i = 0; i < n; ++i)
+      ASSERT_LE(glm::length(c.p[i] - ref[i]), 1e-4f * c.total) << "trial " << trial;
+    EXPECT_NEAR(job.error, glm::length(ref.back() - target), 1e-4f * c.total);
+  }
+}
+
 // 100,000 random chains (2..12 joints, random shapes, lengths 0.05..1 and some zero) with random
 // targets inside and beyond reach and random poles.
 TEST(Fabrik, RandomChainProperties) {
