@@ -13,9 +13,9 @@ namespace howl {
 
 // One glTF mesh primitive of the level, flattened to world space, for drawing.
 struct LevelMesh {
-  std::string name;              // glTF node name
-  glm::vec4 base_color{1.0f};    // material baseColorFactor, linear RGBA
-  uint32_t first_index = 0;      // into Level::indices
+  std::string name;            // glTF node name
+  glm::vec4 base_color{1.0f};  // material baseColorFactor, linear RGBA
+  uint32_t first_index = 0;    // into Level::indices
   uint32_t index_count = 0;
 };
 
@@ -23,8 +23,8 @@ struct LevelMesh {
 // `rail_end` (ping-pong, one full back-and-forth every `rail_period_s` seconds).
 struct TargetSpec {
   std::string name;
-  glm::vec3 position{0.0f};  // centre at rail phase 0, world metres
-  glm::vec3 rail_end{0.0f};  // other end of the rail; equals position when static
+  glm::vec3 position{0.0f};    // centre at rail phase 0, world metres
+  glm::vec3 rail_end{0.0f};    // other end of the rail; equals position when static
   float rail_period_s = 0.0f;  // 0 for a static target
   float radius = 0.4f;         // hit sphere radius, metres
   bool OnRail() const { return rail_period_s > 0.0f; }
