@@ -14,6 +14,7 @@
 #include "common/sim/player_input.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/bench/bench_arena.hpp"
 
 namespace howl {
 namespace {
@@ -28,23 +29,8 @@ constexpr int kBaselineAgeSnapshots = 5;
 // (11 bytes), ENet's protocol and unreliable-command headers (12 bytes).
 constexpr double kPerPacketOverhead = 23.0;
 
-struct Arena {
-  Level level;
-  CollisionWorld world;
-  Arena() {
-    std::string error;
-    if (!LoadLevel(HOWL_SOURCE_DIR "/assets/levels/arena.gltf", &level, &error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      std::abort();
-    }
-    world.Build(level.positions, level.indices);
-  }
-};
-
-const Arena& GetArena() {
-  static const Arena arena;
-  return arena;
-}
+using bench::Arena;
+using bench::GetArena;
 
 // Players that walk in a direction for a second or two, then turn, aiming ahead of themselves.
 std::vector<SnapshotFrame> SimulateFrames(int players, int snapshots, uint32_t seed) {

@@ -10,27 +10,13 @@
 #include "common/sim/movement.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/bench/bench_arena.hpp"
 
 namespace howl {
 namespace {
 
-struct Arena {
-  Level level;
-  CollisionWorld world;
-  Arena() {
-    std::string error;
-    if (!LoadLevel(HOWL_SOURCE_DIR "/assets/levels/arena.gltf", &level, &error)) {
-      std::fprintf(stderr, "%s\n", error.c_str());
-      std::abort();
-    }
-    world.Build(level.positions, level.indices);
-  }
-};
-
-const Arena& GetArena() {
-  static const Arena arena;
-  return arena;
-}
+using bench::Arena;
+using bench::GetArena;
 
 // Fixed pseudo-random rays from player height in random directions across the arena.
 std::vector<std::pair<glm::vec3, glm::vec3>> Rays(int count) {

@@ -11,6 +11,7 @@ import struct
 import threading
 import time
 
+import howl_testlib
 from howl_testlib import Process, check, free_udp_port, parse_args, run_bots, start_server
 
 args = parse_args()
@@ -83,11 +84,7 @@ class Collector:
 
 
 def start_netsim(forward_port, *flags):
-    port = free_udp_port()
-    proc = Process([NETSIM, "--listen", str(port), "--forward", f"127.0.0.1:{forward_port}",
-                    *flags], "netsim")
-    proc.wait_for_line(r"listening on", timeout=5, stream="err")
-    return proc, port
+    return howl_testlib.start_netsim(args.bin_dir, forward_port, *flags)
 
 
 def stop_netsim(proc):
