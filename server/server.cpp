@@ -743,6 +743,8 @@ void Server::SendSnapshots() {
       ts.pos[i] = QuantizeCoord(pos[i]);
     frame.targets.push_back(ts);
   }
+  std::vector<TargetSnap> rails;
+  PredictTargets(level_, frame.tick, config_.tick_rate, &rails);
   const EntityState default_entity{};
   for (Client& c : clients_) {
     if (!c.joined) continue;
@@ -758,7 +760,10 @@ void Server::SendSnapshots() {
     // heartbeat every kQuietSnapshotInterval_s is enough (idle matches cost little).
     if (!c.sent.empty()) {
       const SnapshotFrame& prev = c.sent.back();
-      const bool quiet = prev.entities == own.entities && prev.targets == own.targets &&
+      // Targets on their rails do not count: clients compute rail positions from the level.
+      const bool targets_on_rails = own.targets == rails;
+      const bool quiet = prev.entities == own.entities &&
+                         (prev.targets == own.targets || targets_on_rails) &&
                          prev.active_targets == own.active_targets && prev.round == own.round &&
                          prev.phase == own.phase && prev.phase_ms_left == own.phase_ms_left;
       if (quiet && static_cast<double>(own.tick - prev.tick) <
@@ -774,7 +779,7 @@ void Server::SendSnapshots() {
     Snapshot msg;
     msg.server_tick = own.tick;
     msg.baseline_tick = baseline != nullptr ? baseline->tick : 0;
-    EncodeSnapshotFrame(own, baseline, c.id, config_.tick_rate, &msg.payload);
+    EncodeSnapshotFrame(own, baseline, c.id, config_.tick_rate, &msg.payload, rails);
     if (baseline == nullptr) ++stats_.full_snapshots;
     stats_.snapshot_bytes += msg.payload.size();
     Send(c.peer, msg);

@@ -219,8 +219,10 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   const int tick_rate = std::max<int>(welcome_.tick_rate, 1);
   SnapshotFrame frame;
   const char* error = nullptr;
+  std::vector<TargetSnap> rails;
+  if (level_ != nullptr) PredictTargets(*level_, snap.server_tick, tick_rate, &rails);
   if (!DecodeSnapshotFrame(snap.payload, snap.server_tick, baseline, player_id_, tick_rate, &frame,
-                           &error)) {
+                           &error, rails)) {
     enet_peer_disconnect(peer_, static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
     Fail(ConnectionState::kRefused, DisconnectReason::kMalformedPacket);
     return;
@@ -399,8 +401,14 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   if (render_tick >= frames_.back().tick) {
     a = b = &frames_.back();
     extrapolate_s = std::min((render_tick - a->tick) / tick_rate, options_.max_extrapolation_s);
-    // One underrun per episode of running past the newest snapshot.
-    const bool underrun = render_tick > a->tick + 1e-6;
+    // One underrun per episode of running past the newest snapshot while a remote player is
+    // moving in it. When nobody moves the server sends only heartbeats and there is nothing to
+    // show between them.
+    bool moving = false;
+    for (const EntityState& e : a->entities) {
+      if (e.id != player_id_ && (e.vel[0] != 0 || e.vel[1] != 0 || e.vel[2] != 0)) moving = true;
+    }
+    const bool underrun = moving && render_tick > a->tick + 1e-6;
     if (underrun && !in_underrun_) ++stats_.interpolation_underruns;
     in_underrun_ = underrun;
   } else if (render_tick > frames_.front().tick) {
@@ -449,7 +457,13 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   const size_t target_count = std::min(a->targets.size(), b->targets.size());
   for (size_t i = 0; i < target_count; ++i) {
     TargetView tv;
-    tv.position = glm::mix(Dequantize(a->targets[i].pos), Dequantize(b->targets[i].pos), tf);
+    // With the level, rail targets are placed exactly for the view time (snapshots may be a
+    // heartbeat apart); without it, interpolated between snapshots.
+    if (level_ != nullptr && i < level_->targets.size()) {
+      tv.position = TargetPositionAt(level_->targets[i], render_tick / tick_rate);
+    } else {
+      tv.position = glm::mix(Dequantize(a->targets[i].pos), Dequantize(b->targets[i].pos), tf);
+    }
     tv.active = ((latest_.active_targets >> i) & 1u) != 0;
     view->targets.push_back(tv);
   }

@@ -95,10 +95,9 @@ struct SessionStats {
 
 class ClientSession {
  public:
-  // `world` is the level's collision, for prediction and the client-side hit-scan; `level`
-  // (optional) gives the targets' hit radii.
-  explicit ClientSession(const CollisionWorld* world, const Level* level = nullptr,
-                         MoveParams params = MoveParams{});
+  // `world` is the level's collision, for prediction and the client-side hit-scan; `level` is
+  // the same level: snapshots encode targets against its rails, and it gives their hit radii.
+  ClientSession(const CollisionWorld* world, const Level* level, MoveParams params = MoveParams{});
   ~ClientSession();
   ClientSession(const ClientSession&) = delete;
   ClientSession& operator=(const ClientSession&) = delete;

@@ -1,9 +1,11 @@
 #include "common/net/snapshot_codec.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
 #include "common/net/bitstream.hpp"
+#include "common/world/level.hpp"
 
 namespace howl {
 namespace {
@@ -66,6 +68,16 @@ void CarriedAim(const EntityState& base, const int16_t pos[3], int32_t out[3]) {
   }
 }
 
+const TargetSnap kZeroTarget{};
+
+// What target i is encoded against: its rail position when predicted, else the baseline's.
+const TargetSnap& TargetBase(const SnapshotFrame* baseline, std::span<const TargetSnap> rails,
+                             size_t i) {
+  if (i < rails.size()) return rails[i];
+  if (baseline != nullptr && i < baseline->targets.size()) return baseline->targets[i];
+  return kZeroTarget;
+}
+
 bool SameVec(const int16_t a[3], const int16_t b[3]) {
   return a[0] == b[0] && a[1] == b[1] && a[2] == b[2];
 }
@@ -89,8 +101,20 @@ float DequantizeNormal(int16_t q) {
   return static_cast<float>(q) / 32767.0f;
 }
 
+void PredictTargets(const Level& level, uint32_t tick, int tick_rate,
+                    std::vector<TargetSnap>* out) {
+  out->resize(level.targets.size());
+  const double time_s = static_cast<double>(tick) / std::max(tick_rate, 1);
+  for (size_t i = 0; i < level.targets.size(); ++i) {
+    const glm::vec3 p = TargetPositionAt(level.targets[i], time_s);
+    for (int k = 0; k < 3; ++k)
+      (*out)[i].pos[k] = QuantizeCoord(p[k]);
+  }
+}
+
 void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseline, uint8_t own_id,
-                         int tick_rate, std::vector<uint8_t>* payload) {
+                         int tick_rate, std::vector<uint8_t>* payload,
+                         std::span<const TargetSnap> rail_prediction) {
   BitWriter w(payload);
   const uint32_t age = baseline != nullptr ? frame.tick - baseline->tick : 0;
   w.WriteDelta(static_cast<int32_t>(frame.last_input - (baseline ? baseline->last_input : 0)));
@@ -151,9 +175,7 @@ void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseli
 
   w.Write(static_cast<uint32_t>(frame.targets.size()), 6);
   for (size_t i = 0; i < frame.targets.size(); ++i) {
-    const TargetSnap zero{};
-    const TargetSnap& base =
-        (baseline != nullptr && i < baseline->targets.size()) ? baseline->targets[i] : zero;
+    const TargetSnap& base = TargetBase(baseline, rail_prediction, i);
     const bool changed = !SameVec(frame.targets[i].pos, base.pos);
     w.WriteBool(changed);
     if (changed) WriteVec(w, frame.targets[i].pos, base.pos);
@@ -162,7 +184,8 @@ void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseli
 
 bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
                          const SnapshotFrame* baseline, uint8_t own_id, int tick_rate,
-                         SnapshotFrame* out, const char** error) {
+                         SnapshotFrame* out, const char** error,
+                         std::span<const TargetSnap> rail_prediction) {
   *error = "corrupt snapshot";
   if (tick_rate <= 0) return false;
   BitReader r(payload);
@@ -257,9 +280,7 @@ bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
   if (!r.Read(6, &targets) || targets > kMaxTargets) return false;
   f.targets.resize(targets);
   for (size_t i = 0; i < targets; ++i) {
-    const TargetSnap zero{};
-    const TargetSnap& base =
-        (baseline != nullptr && i < baseline->targets.size()) ? baseline->targets[i] : zero;
+    const TargetSnap& base = TargetBase(baseline, rail_prediction, i);
     bool changed = false;
     if (!r.ReadBool(&changed)) return false;
     f.targets[i] = base;

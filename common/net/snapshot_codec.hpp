@@ -14,6 +14,8 @@
 
 namespace howl {
 
+struct Level;
+
 // One player, quantized: positions and velocities in 1/256 m (m/s) steps (QuantizeCoord), aim in
 // 1/32 m steps (QuantizeAim), yaw in 1/65536 turns, ground normal in 1/32767 steps.
 struct EntityState {
@@ -44,14 +46,21 @@ struct SnapshotFrame {
 constexpr uint8_t kMaxEntityId = 127;
 
 // Encodes `frame` for the client whose player is `own_id`, against `baseline` (nullptr: full).
-// `tick_rate` converts the baseline's velocity into the predicted position.
+// `tick_rate` converts the baseline's velocity into the predicted position. Targets are encoded
+// against `rail_prediction` (where the level's rails put them at this tick, PredictTargets) when
+// given, so targets that follow their rails cost one bit each; both sides must agree on it.
 void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseline, uint8_t own_id,
-                         int tick_rate, std::vector<uint8_t>* payload);
+                         int tick_rate, std::vector<uint8_t>* payload,
+                         std::span<const TargetSnap> rail_prediction = {});
 
 // Inverse of EncodeSnapshotFrame; `tick` is the snapshot's tick from the message header.
 bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
                          const SnapshotFrame* baseline, uint8_t own_id, int tick_rate,
-                         SnapshotFrame* out, const char** error);
+                         SnapshotFrame* out, const char** error,
+                         std::span<const TargetSnap> rail_prediction = {});
+
+// The level's targets where their rails put them at `tick`, quantized.
+void PredictTargets(const Level& level, uint32_t tick, int tick_rate, std::vector<TargetSnap>* out);
 
 int16_t QuantizeAim(float metres);
 float DequantizeAim(int16_t q);

@@ -98,13 +98,15 @@ void BM_SnapshotEncode(benchmark::State& state) {
   const int players = static_cast<int>(state.range(0));
   const std::vector<SnapshotFrame> frames = SimulateFrames(players, 300, 7);
   std::vector<uint8_t> payload;
+  std::vector<TargetSnap> rails;
   size_t index = kBaselineAgeSnapshots;
   double bytes = 0.0;
   double encoded = 0.0;
   for (auto _ : state) {
     const SnapshotFrame& frame = frames[index];
     const SnapshotFrame& baseline = frames[index - kBaselineAgeSnapshots];
-    EncodeSnapshotFrame(frame, &baseline, 0, kTickRate, &payload);
+    PredictTargets(GetArena().level, frame.tick, kTickRate, &rails);
+    EncodeSnapshotFrame(frame, &baseline, 0, kTickRate, &payload, rails);
     benchmark::DoNotOptimize(payload.data());
     bytes += static_cast<double>(payload.size());
     encoded += 1.0;
