@@ -25,5 +25,4 @@ CC=clang CXX=clang++ HOWL_BUILD_DIR="$root/build-asan" "$root/scripts/build.sh" 
   -DHOWL_SANITIZE=ON -DHOWL_BUILD_FUZZERS=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-export LSAN_OPTIONS=suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0
 (cd "$root/build-asan" && ctest --output-on-failure --timeout 900)

@@ -92,6 +92,11 @@ def run_client(howl, xvfb, tmp, name, extra):
     """Runs one check-mode capture; returns (stdout, rows) of its 1280x720 screenshot."""
     shot = os.path.join(tmp, f"{name}.png")
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
+    if "ASAN_OPTIONS" in env:
+        # Mesa's driver, loaded and unloaded by libglvnd, leaves two small allocations that
+        # LeakSanitizer cannot attribute (their module is gone at exit). Address and UB checks
+        # stay on; leaks of the shared code are checked in the server, bot and unit tests.
+        env["ASAN_OPTIONS"] += ":detect_leaks=0"
     cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", howl, "--screenshot", shot, "--script-fire",
            "--bot-fire-interval", "15", "--stats", "--width", "1280", "--height", "720"] + extra
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)

@@ -24,6 +24,9 @@ parser.add_argument("--duration", type=float, default=60.0)
 parser.add_argument("--bots", type=int, default=24, help="most bots connected at once")
 parser.add_argument("--seed", type=int, default=1)
 args = parser.parse_args()
+# A server built with AddressSanitizer carries its runtime's messages in the binary.
+with open(os.path.join(args.bin_dir, "howl-server"), "rb") as _f:
+    SANITIZED = b"AddressSanitizer" in _f.read()
 rng = random.Random(args.seed)
 WARM_UP_S = min(15.0, args.duration / 4)
 RSS_SLACK_KB = 10 * 1024
@@ -106,8 +109,13 @@ try:
     rss_end = rss_kb(server.proc.pid) if server.proc.poll() is None else -1
     print(f"server VmRSS at the end: {rss_end} kB (after warm-up {rss_warm} kB, "
           f"growth {rss_end - (rss_warm or 0)} kB)", flush=True)
-    expect(rss_warm is not None and 0 < rss_end <= rss_warm + RSS_SLACK_KB,
-           f"server memory stays flat: {rss_end} kB <= {rss_warm} + {RSS_SLACK_KB} kB")
+    if SANITIZED:
+        # ASan's quarantine and allocator caches grow RSS by design; in this build leaks are
+        # caught by LeakSanitizer when the server exits, and the RSS bound holds in the normal one.
+        print("sanitized build: RSS bound not applied (LeakSanitizer checks the server at exit)")
+    else:
+        expect(rss_warm is not None and 0 < rss_end <= rss_warm + RSS_SLACK_KB,
+               f"server memory stays flat: {rss_end} kB <= {rss_warm} + {RSS_SLACK_KB} kB")
     expect(peak >= args.bots, f"{peak} bots were connected at the peak (want {args.bots})")
     print(f"{started_total} bots in {len(finished)} processes over {args.duration:.0f} s")
     lost = [(name, rc, err) for rc, _, name, err in finished if rc != 0]
