@@ -163,7 +163,7 @@ int RunApp(const AppOptions& opt) {
 
   OrbitCamera camera;
   if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
-  bool debug_view = false;
+  bool debug_view = opt.debug_view;
   PhaseTotals totals;
   FrameTimes times;
   std::vector<CharacterPose> poses;

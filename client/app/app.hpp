@@ -23,6 +23,7 @@ struct AppOptions {
   int width = 1280, height = 720;
   bool fullscreen = false;  // overrides the saved setting when set
   bool offline = false;     // scripted local scene without any server
+  bool debug_view = false;  // start with the IK debug view (F1) on
   // A staged check-mode scene: the local player and the embedded bots walk to set spots before
   // the --frames count starts.
   SceneKind scene = SceneKind::kNone;

@@ -33,6 +33,8 @@ int main(int argc, char** argv) {
   cli.add_option("--width", opt.width, "window width, pixels")->check(CLI::Range(64, 16384));
   cli.add_option("--height", opt.height, "window height, pixels")->check(CLI::Range(64, 16384));
   cli.add_flag("--fullscreen", opt.fullscreen, "start fullscreen");
+  cli.add_flag("--debug-view", opt.debug_view,
+               "start with the IK debug view on (F1): targets, poles and chains");
   CLI::Option* offline =
       cli.add_flag("--offline", opt.offline, "play a scripted local scene without any server")
           ->excludes(connect);
