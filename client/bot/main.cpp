@@ -63,6 +63,9 @@ int main(int argc, char** argv) {
                  "protocol version to announce (tests use a wrong one to check refusal)")
       ->check(CLI::Range(0, 65535));
   app.add_flag("--quiet", quiet, "no event lines on stderr");
+  double connect_timeout = 10.0;
+  app.add_option("--connect-timeout", connect_timeout, "seconds to wait for the server to answer")
+      ->check(CLI::Range(0.5, 600.0));
   app.add_flag("--idle", idle, "stand still and never fire (to measure idle bandwidth)");
   CLI11_PARSE(app, argc, argv);
 
@@ -77,6 +80,7 @@ int main(int argc, char** argv) {
 
   howl::ConnectOptions options;
   options.hello_version = static_cast<uint16_t>(protocol_version);
+  options.connect_timeout_s = connect_timeout;
   if (protocol_version != howl::kProtocolVersion) {
     options.connect_data =
         (uint32_t{howl::kProtocolMagic} << 16) | static_cast<uint16_t>(protocol_version);

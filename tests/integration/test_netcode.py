@@ -12,7 +12,7 @@ from howl_testlib import (check, free_udp_port, parse_args, run_bots, server_sco
 args = parse_args()
 
 
-def play(latency, jitter, loss, seconds, bots=8, server_flags=()):
+def play(latency, jitter, loss, seconds, bots=8, server_flags=(), bot_flags=()):
     port = free_udp_port()
     server = start_server(args.bin_dir, port, "--max-per-address", "0", *server_flags)
     netsim, proxy_port = start_netsim(args.bin_dir, port, "--latency", str(latency), "--jitter",
@@ -20,7 +20,7 @@ def play(latency, jitter, loss, seconds, bots=8, server_flags=()):
                                       "1", "--seed", "5")
     try:
         rc, report, _ = run_bots(args.bin_dir, proxy_port, bots, seconds, "--seed", "11",
-                                 "--quiet")
+                                 "--quiet", *bot_flags)
         net = stop_netsim(netsim)
         server.proc.send_signal(signal.SIGTERM)
         check(server.wait(timeout=5) == 0, "server exited 0")
@@ -48,8 +48,14 @@ check(t["hit_agreement"] >= 0.97, f"at least 97% of those also hit on the server
 check(t["prediction_error_mean_m"] < 0.01, "own-player reconciliation error stays near zero")
 check(t["interpolation_underruns_per_min"] < 10, "remote players rarely run out of snapshots")
 
-# At 25% loss a reliable hello can need several retransmissions, longer than the 2 s default.
-rc, report, log, net = play(125, 30, 25, 12, bots=4, server_flags=("--hello-timeout", "6"))
+# At 25% loss each way the handshake and the reliable hello can need several retransmissions
+# (ENet doubles its timeout each time), longer than the 2 s hello and 10 s connect defaults.
+rc, report, log, net = play(125, 30, 25, 15, bots=4, server_flags=("--hello-timeout", "8"),
+                            bot_flags=("--connect-timeout", "20"))
+for b in report["bots"]:
+    if not b["connected"]:
+        print(f"{b['name']}: {b.get('failure')}; server log: " +
+              " | ".join(l for l in log.splitlines() if b["name"] in l or "drop" in l))
 check(rc == 0 and report["totals"]["connected"], "250 ms / 25% loss: all 4 bots stayed connected")
 print(f"figures at 25% loss: hit agreement {report['totals']['hit_agreement']:.3f}, underruns "
       f"{report['totals']['interpolation_underruns_per_min']:.2f}/min")
