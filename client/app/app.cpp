@@ -31,6 +31,7 @@ constexpr float kAimRange = 100.0f;   // metres, matches the shot range
 constexpr float kLaserFade_s = 0.2f;  // seconds a laser takes to fade out
 constexpr float kFocusHeight = 1.5f;  // metres above the feet the camera orbits
 constexpr int kScriptFireLead = 6;    // frames before the last one the scripted shot fires
+constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's beam must show
 // Wall-clock seconds the check mode waits for the match (and a staged scene) before counting
 // frames; the connection itself times out after 5 s.
 constexpr double kReadyTimeout_s = 30.0;
@@ -256,14 +257,31 @@ int RunApp(const AppOptions& opt) {
         float best = 1e9f;
         for (size_t i = 0; i < view.targets.size(); ++i) {
           glm::vec2 px;
-          if (view.targets[i].active || !camera.WorldToScreen(view.targets[i].position, window_px,
-                                                              settings.camera.fov_deg, &px)) {
+          // A target right beside the player would give a beam hidden under its own spark.
+          const bool too_close =
+              glm::length(view.targets[i].position - local->feet) < kScriptFireMinDistance;
+          if (view.targets[i].active || too_close ||
+              !camera.WorldToScreen(view.targets[i].position, window_px, settings.camera.fov_deg,
+                                    &px)) {
             continue;
           }
           const float d = glm::length(px - window_px * 0.5f);
           if (d < best) {
             best = d;
             script_target = static_cast<int>(i);
+          }
+        }
+      }
+      if (script_target < 0 && frames_left >= kScriptFireLead && !scene) {
+        // No inactive target on screen from this spawn: turn the camera toward the nearest one,
+        // so the next frames see it and the shot is in the picture.
+        float nearest = 1e9f;
+        for (const GameTarget& t : view.targets) {
+          const float d = glm::length(t.position - local->feet);
+          if (!t.active && d >= kScriptFireMinDistance && d < nearest) {
+            nearest = d;
+            const glm::vec3 to = t.position - local->feet;
+            camera.SetYaw(std::atan2(to.x, to.z));
           }
         }
       }
