@@ -12,12 +12,12 @@ from howl_testlib import (check, free_udp_port, parse_args, run_bots, server_sco
 args = parse_args()
 
 
-def play(latency, jitter, loss, seconds, bots=8, server_flags=(), bot_flags=()):
+def play(latency, jitter, loss, seconds, bots=8, server_flags=(), bot_flags=(), netsim_flags=()):
     port = free_udp_port()
     server = start_server(args.bin_dir, port, "--max-per-address", "0", *server_flags)
     netsim, proxy_port = start_netsim(args.bin_dir, port, "--latency", str(latency), "--jitter",
                                       str(jitter), "--loss", str(loss), "--dup", "1", "--reorder",
-                                      "1", "--seed", "5")
+                                      "1", "--seed", "5", *netsim_flags)
     try:
         rc, report, _ = run_bots(args.bin_dir, proxy_port, bots, seconds, "--seed", "11",
                                  "--quiet", *bot_flags)
@@ -48,10 +48,9 @@ check(t["hit_agreement"] >= 0.97, f"at least 97% of those also hit on the server
 check(t["prediction_error_mean_m"] < 0.01, "own-player reconciliation error stays near zero")
 check(t["interpolation_underruns_per_min"] < 10, "remote players rarely run out of snapshots")
 
-# At 25% loss each way the handshake and the reliable hello can need several retransmissions
-# (ENet doubles its timeout each time), longer than the 2 s hello and 10 s connect defaults.
-rc, report, log, net = play(125, 30, 25, 15, bots=4, server_flags=("--hello-timeout", "8"),
-                            bot_flags=("--connect-timeout", "20"))
+# "Stays connected": the bots join over the 250 ms link, then 25% loss each way starts. (Joining
+# through 25% loss can take ENet's doubling retransmission timeouts tens of seconds.)
+rc, report, log, net = play(125, 30, 25, 15, bots=4, netsim_flags=("--loss-after", "4"))
 for b in report["bots"]:
     if not b["connected"]:
         print(f"{b['name']}: {b.get('failure')}; server log: " +

@@ -16,12 +16,13 @@ using Clock = std::chrono::steady_clock;
 
 // What one direction does to the datagrams crossing it.
 struct Impairment {
-  double latency_ms = 0.0;   // one-way base delay, milliseconds
-  double jitter_ms = 0.0;    // each delay is latency +- uniform(jitter), milliseconds
-  double loss_pct = 0.0;     // share of datagrams dropped, percent
-  double dup_pct = 0.0;      // share of datagrams sent twice, percent
-  double reorder_pct = 0.0;  // share of datagrams held back behind their successors, percent
-  size_t max_queue = 10000;  // datagrams in flight at most; beyond that they are dropped
+  double latency_ms = 0.0;    // one-way base delay, milliseconds
+  double jitter_ms = 0.0;     // each delay is latency +- uniform(jitter), milliseconds
+  double loss_pct = 0.0;      // share of datagrams dropped, percent
+  double loss_after_s = 0.0;  // loss starts this many seconds after the link is created
+  double dup_pct = 0.0;       // share of datagrams sent twice, percent
+  double reorder_pct = 0.0;   // share of datagrams held back behind their successors, percent
+  size_t max_queue = 10000;   // datagrams in flight at most; beyond that they are dropped
 };
 
 // Counters for one direction; every datagram received ends up in exactly one bucket:
@@ -54,14 +55,18 @@ struct Pending {
 
 class Link {
  public:
-  Link(const Impairment& impairment, uint32_t seed) : impairment_(impairment), rng_(seed) {}
+  Link(const Impairment& impairment, uint32_t seed)
+      : impairment_(impairment),
+        rng_(seed),
+        loss_start_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                       std::chrono::duration<double>(impairment.loss_after_s))) {}
 
   // Takes one received datagram; returns how many copies were queued (0, 1 or 2).
   int Push(Clock::time_point now, uint64_t client_id, const uint8_t* data, size_t size) {
     stats_.received++;
     stats_.bytes += size;
     // Every roll is drawn for every datagram, so one setting never shifts another's sequence.
-    const bool lost = Roll() < impairment_.loss_pct;
+    const bool lost = Roll() < impairment_.loss_pct && now >= loss_start_;
     const bool dup = Roll() < impairment_.dup_pct;
     if (lost) {
       stats_.dropped_loss++;
@@ -142,7 +147,8 @@ class Link {
 
   Impairment impairment_;
   std::mt19937 rng_;
-  std::vector<Pending> queue_;  // a min-heap on (due, seq)
+  Clock::time_point loss_start_;  // datagrams received before it are never dropped
+  std::vector<Pending> queue_;    // a min-heap on (due, seq)
   uint64_t next_seq_ = 0;
   LinkStats stats_;
 };

@@ -150,6 +150,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, kMaxFlagMs));
   app.add_option("--loss", impairment.loss_pct, "datagrams dropped each way, percent")
       ->check(CLI::Range(0.0, 100.0));
+  app.add_option("--loss-after", impairment.loss_after_s,
+                 "seconds of no loss first (connections are set up, then the link degrades)")
+      ->check(CLI::Range(0.0, 86400.0));
   app.add_option("--dup", impairment.dup_pct, "datagrams sent twice each way, percent")
       ->check(CLI::Range(0.0, 100.0));
   app.add_option("--reorder", impairment.reorder_pct,
