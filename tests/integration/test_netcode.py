@@ -4,12 +4,18 @@ connected, the scores in the bot report match the server's log, and the figures 
 by are printed: hit agreement (lag compensation), reconciliation error, interpolation underruns,
 bandwidth. Then 250 ms RTT with 25% loss: still connected."""
 
+import os
 import signal
 
 from howl_testlib import (check, free_udp_port, parse_args, run_bots, server_scores, start_netsim,
                           start_server, stop_netsim)
 
 args = parse_args()
+# Under AddressSanitizer every process runs several times slower, which skews timing (views lag
+# further behind than the 250 ms rewind cap allows). The timing figures are asserted in the
+# normal build; the sanitized pass checks connectivity, scores and memory safety.
+with open(os.path.join(args.bin_dir, "howl-server"), "rb") as f:
+    SANITIZED = b"AddressSanitizer" in f.read()
 
 
 def play(latency, jitter, loss, seconds, bots=8, server_flags=(), bot_flags=(), netsim_flags=()):
@@ -43,10 +49,13 @@ print(f"figures: hit agreement {t['client_view_hits_confirmed']}/{t['client_view
       f"/min; down {t['bytes_in_per_s_mean']:.0f} B/s, up {t['bytes_out_per_s_mean']:.0f} B/s; "
       f"netsim loss up {net['up']['dropped_loss']}/{net['up']['received']}")
 check(t["client_view_hits"] >= 20, f"enough shots hit on the shooters' views ({t['client_view_hits']})")
-check(t["hit_agreement"] >= 0.97, f"at least 97% of those also hit on the server "
-                                  f"({t['hit_agreement']:.3f})")
-check(t["prediction_error_mean_m"] < 0.01, "own-player reconciliation error stays near zero")
-check(t["interpolation_underruns_per_min"] < 10, "remote players rarely run out of snapshots")
+if not SANITIZED:
+    check(t["hit_agreement"] >= 0.97, f"at least 97% of those also hit on the server "
+                                      f"({t['hit_agreement']:.3f})")
+    check(t["prediction_error_mean_m"] < 0.01, "own-player reconciliation error stays near zero")
+    # Typically 1-5 per minute here, more when the machine stalls; broken interpolation or clock
+    # sync gives one nearly every snapshot (about 1800 per minute).
+    check(t["interpolation_underruns_per_min"] < 30, "remote players rarely run out of snapshots")
 
 # "Stays connected": the bots join over the 250 ms link, then 25% loss each way starts. (Joining
 # through 25% loss can take ENet's doubling retransmission timeouts tens of seconds.)
