@@ -3,9 +3,14 @@ file(GLOB HOWL_CLIENT_CORE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}
 if(HOWL_CLIENT_CORE_SOURCES)
   add_library(howl_client_core STATIC ${HOWL_CLIENT_CORE_SOURCES})
   target_link_libraries(howl_client_core PUBLIC howl_common)
-  # The bots' decisions, shared by howl-bot and the graphical client's embedded bots.
-  add_library(howl_bot_brain STATIC ${CMAKE_CURRENT_SOURCE_DIR}/bot/brain.cpp)
+  # Bots (their decisions and the session they drive), shared by howl-bot, the local match and
+  # the tests.
+  add_library(howl_bot_brain STATIC ${CMAKE_CURRENT_SOURCE_DIR}/bot/brain.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/bot/bot_player.cpp)
   target_link_libraries(howl_bot_brain PUBLIC howl_client_core)
+  # The local match: the real server and bots over the in-memory network, in one thread. No GL.
+  add_library(howl_local_match STATIC ${CMAKE_CURRENT_SOURCE_DIR}/local/local_match.cpp)
+  target_link_libraries(howl_local_match PUBLIC howl_bot_brain howl_server)
   add_executable(howl-bot ${CMAKE_CURRENT_SOURCE_DIR}/bot/main.cpp)
   target_link_libraries(howl-bot PRIVATE howl_bot_brain CLI11::CLI11)
 endif()

@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/net/enet_transport.hpp"
 #include "server/server.hpp"
+#include "server/tick_loop.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -40,6 +42,9 @@ int main(int argc, char** argv) {
   app.add_option("--max-per-address", max_per_address,
                  "connections at once from one IP address (0: no limit)")
       ->check(CLI::Range(0, 1024));
+  app.add_option("--intermission", config.intermission_s,
+                 "seconds the scores stay on show between rounds")
+      ->check(CLI::Range(0.0, 60.0));
   app.add_option("--match-log", config.match_log_path,
                  "append each finished round to this JSON-lines file (fsynced)");
   bool no_lag_compensation = false;
@@ -55,12 +60,18 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGPIPE, SIG_IGN);
 
-  howl::Server server;
   std::string error;
-  if (!server.Start(config, &error)) {
+  howl::EnetServerOptions net;
+  net.bind_host = config.bind_host;
+  net.port = config.port;
+  net.peer_slots = config.max_players + howl::kExtraPeerSlots;
+  net.max_per_address = config.max_per_address;
+  std::unique_ptr<howl::ServerTransport> transport = howl::CreateEnetServer(net, &error);
+  howl::Server server;
+  if (transport == nullptr || !server.Start(config, std::move(transport), &error)) {
     std::fprintf(stderr, "howl-server: %s\n", error.c_str());
     return 1;
   }
-  server.Run(g_stop);
+  howl::RunTickLoop(server, g_stop);
   return 0;
 }

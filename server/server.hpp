@@ -1,30 +1,34 @@
 // The authoritative match server: fixed-tick simulation of every player's movement and shots,
-// targets and rounds, and snapshots to every client. Embeddable: howl-server runs one in its main
-// thread, the graphical client runs one on a thread for offline play.
+// targets and rounds, and snapshots to every client. Time is an input and the transport is
+// passed in: howl-server drives it from the wall clock over ENet (tick_loop.hpp), the local match
+// and the deterministic tests drive it over the in-memory network with a simulated clock.
+//
+// Its rooms: admission.cpp (connections, hello, leaves), input_guard.cpp (input validation and
+// violations), shots.cpp (hit-scan with lag compensation, match events), snapshot_sender.cpp
+// (per-client baselines and snapshots), lag_compensation.hpp, match_log.hpp, server_stats.hpp.
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <deque>
-#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
 
-#include <enet/enet.h>
-
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
-#include "common/sim/hitscan.hpp"
+#include "common/net/transport.hpp"
 #include "common/sim/movement.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "server/lag_compensation.hpp"
 #include "server/match.hpp"
+#include "server/match_log.hpp"
+#include "server/server_stats.hpp"
 
 namespace howl {
 
 struct ServerConfig {
-  std::string bind_host;  // "" = every address
+  std::string bind_host;  // "" = every address (ENet transport only)
   uint16_t port = kDefaultPort;
   size_t max_players = 16;
   int tick_rate = 60;      // simulation ticks per second
@@ -37,38 +41,20 @@ struct ServerConfig {
   // Resolve shots against the world as the shooter saw it (rewound by its latency plus
   // interpolation delay, at most max_rewind_s). Off only to measure what it buys.
   bool lag_compensation = true;
-  double max_rewind_s = 0.25;
+  // The view a client shows lags the server by its round trip plus the 100 ms interpolation
+  // delay; half a second covers round trips up to about 350 ms.
+  double max_rewind_s = 0.5;
   double idle_timeout_s = 60.0;  // a joined player sending no input this long is dropped
   size_t max_per_address = 8;    // connections at once from one IP address (0: no limit)
   std::string match_log_path;    // JSON lines, one per finished round; "" = none
 };
 
-// Why an input or message from a client was refused. Each is counted per client and in total.
-enum class Violation : uint8_t {
-  kInputFromFuture,  // a sequence further ahead than the time since its first input allows
-  kFireTooFast,      // fire inside the cooldown
-  kStaleAck,         // acknowledges a snapshot that was never sent
-  kBadInputField,    // a field value no honest client sends
-  kCount,
-};
-const char* ViolationName(Violation v);
-
 // Checks the ranges of every field; returns false with a message naming the bad flag.
 bool ValidateServerConfig(const ServerConfig& config, std::string* error);
 
-struct ServerStats {
-  uint64_t ticks = 0;
-  uint64_t snapshots_sent = 0;
-  uint64_t shots = 0;
-  uint64_t malformed_packets = 0;
-  uint64_t refused = 0;
-  uint64_t violations[static_cast<size_t>(Violation::kCount)] = {};
-  uint64_t abuse_drops = 0;
-  uint64_t half_open_reset = 0;  // handshakes abandoned by the peer, reset by the server
-  uint64_t rounds_logged = 0;
-  uint64_t snapshot_bytes = 0;  // payload bytes of every snapshot sent
-  uint64_t full_snapshots = 0;  // sent without a baseline
-};
+// Peer slots beyond max_players, so a connection to a full server is answered with a reason
+// instead of being ignored by the transport.
+constexpr size_t kExtraPeerSlots = 64;
 
 class Server {
  public:
@@ -77,31 +63,40 @@ class Server {
   Server(const Server&) = delete;
   Server& operator=(const Server&) = delete;
 
-  // Loads the level and binds the port. Returns false with a message on failure.
-  bool Start(const ServerConfig& config, std::string* error);
+  // Loads the level and takes the transport. Returns false with a message on failure.
+  bool Start(const ServerConfig& config, std::unique_ptr<ServerTransport> transport,
+             std::string* error);
 
-  // Runs fixed ticks until `stop` becomes true, then tells every client why and returns
-  // (within about 0.3 s of `stop`).
-  void Run(const std::atomic<bool>& stop);
-
-  // One fixed tick, with network events handled first. Exposed for tests and embedding.
-  void Tick();
-  // Handles network events for up to `timeout_ms`.
-  void Service(uint32_t timeout_ms);
-  // Disconnects everyone with `reason` and waits briefly for the disconnects to go out.
-  void Shutdown(DisconnectReason reason);
+  // One fixed tick at `now_s` (seconds on the caller's clock, the same clock every call): the
+  // network events that arrived, every player's inputs, shots, rules, then snapshots.
+  void Tick(double now_s);
+  // Sleeps until traffic arrives or `timeout_ms` passes (a real socket only).
+  void Wait(uint32_t timeout_ms);
+  // Disconnects everyone with `reason` and gives the disconnects `linger_ms` to go out.
+  void Shutdown(DisconnectReason reason, uint32_t linger_ms);
 
   uint16_t Port() const;
+  const ServerConfig& Config() const { return config_; }
   const ServerStats& Stats() const { return stats_; }
   const Level& GetLevel() const { return level_; }
   size_t PlayerCount() const;
+  uint64_t CurrentTick() const { return tick_; }
+  // The counters as one log line, with `wall_s` and `cpu_s` the caller measured.
+  std::string StatsLine(double wall_s, double cpu_s) const;
 
  private:
+  // A connection slot's place in the player lifecycle.
+  enum class SlotState : uint8_t {
+    kFree,      // nobody
+    kGreeting,  // connected, its Hello not yet received
+    kPlaying,   // joined the match
+    kLeaving,   // dropped: the disconnect is on its way, nothing more is read from it
+  };
   struct Client {
-    ENetPeer* peer = nullptr;
+    SlotState state = SlotState::kFree;
+    PeerId peer = 0;
     uint8_t id = 0;
-    bool joined = false;
-    double connected_at_s = 0.0;
+    double connected_at_s = 0.0;  // server time
     std::string name;
     std::string address;
     MoveState move;
@@ -124,50 +119,61 @@ class Server {
     double violation_score = 0.0;  // decays by half each second; too high and it is dropped
     uint32_t unlogged_violations = 0;
     double last_violation_log_s = -10.0;
+
+    bool Playing() const { return state == SlotState::kPlaying; }
   };
 
-  void HandleConnect(ENetPeer* peer, uint32_t data);
-  void HandleDisconnect(ENetPeer* peer);
-  void HandleReceive(ENetPeer* peer, const ENetPacket* packet);
+  // admission.cpp
+  void HandleConnect(PeerId peer, uint32_t data);
+  void HandleDisconnect(PeerId peer);
+  void HandleReceive(PeerId peer, std::span<const uint8_t> bytes);
   void HandleHello(Client& client, const Hello& hello);
-  void HandleInput(Client& client, const InputPacket& input);
+  void Leave(Client& client, DisconnectReason reason);
   void Drop(Client& client, DisconnectReason reason, const std::string& why);
-  void SimulateInput(Client& client, const InputCmd& cmd);
+  void Refuse(PeerId peer, DisconnectReason reason);
+  void ExpireSilentClients();
+  // input_guard.cpp
+  void HandleInput(Client& client, const InputPacket& input);
   // Counts a violation; logs at most once per client per second; drops repeat offenders.
   void Reject(Client& client, Violation v);
-  void LogRound(uint16_t round);
+  void RunInputs(Client& client);
+  // shots.cpp
+  void SimulateInput(Client& client, const InputCmd& cmd);
   void Fire(Client& client, const InputCmd& cmd);
   void ApplyMatchEvents();
+  // snapshot_sender.cpp
   void SendSnapshots();
-  void RecordHistory();
-  // Player feet positions at server time `tick` (fractional), from the lag-compensation history.
-  void RewoundPlayers(double tick, uint8_t shooter, std::vector<ShotPlayer>* out) const;
+  SnapshotFrame WorldFrame() const;
+
+  template <class M>
+  void SendTo(const Client& client, const M& message);
   void Broadcast(const std::vector<uint8_t>& bytes, int channel);
   void Log(const std::string& text) const;
-  double Now() const;  // simulation time, seconds since start
-  Client* FindClient(ENetPeer* peer);
+  double Now() const;  // simulation time, seconds since the first tick
 
   ServerConfig config_;
   Level level_;
   CollisionWorld world_;
   MoveParams move_params_;
   std::unique_ptr<Match> match_;
-  ENetHost* host_ = nullptr;
-  std::vector<Client> clients_;
-  std::vector<double> half_open_since_;  // per peer slot: when its handshake started, or -1  //
-                                         // slot i holds player id i; peer == nullptr when free
+  std::unique_ptr<ServerTransport> transport_;
+  std::vector<Client> clients_;  // slot i holds player id i
   std::vector<MatchEvent> events_;
-  struct HistoryEntry {
-    uint64_t tick = 0;
-    std::vector<std::pair<uint8_t, glm::vec3>> feet;  // id, feet position after that tick
-  };
-  std::deque<HistoryEntry> history_;  // about one second of ticks, oldest first
+  LagCompensation history_;
+  MatchLog match_log_;
   uint64_t tick_ = 0;
-  uint64_t clock_ticks_ = 0;  // ticks of wall-clock time, including ticks skipped after stalls
-  int match_log_fd_ = -1;
+  uint64_t clock_ticks_ = 0;  // ticks of caller time since the first tick, stalls included
+  bool started_clock_ = false;
+  double clock_start_s_ = 0.0;
   uint64_t fire_cooldown_ticks_ = 15;
   double snapshot_accumulator_ = 0.0;
   ServerStats stats_;
 };
+
+template <class M>
+void Server::SendTo(const Client& client, const M& message) {
+  const std::vector<uint8_t> bytes = Encode(message);
+  transport_->Send(client.peer, ChannelOf(M::kType), bytes);
+}
 
 }  // namespace howl

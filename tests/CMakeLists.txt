@@ -33,3 +33,11 @@ add_subdirectory(netsim)
 add_subdirectory(fuzz)
 add_subdirectory(hostile)
 add_subdirectory(integration)
+
+# Netcode in-process and deterministic: the real server and bots over the in-memory network.
+if(TARGET howl_local_match)
+  add_executable(howl-unit-netcode ${CMAKE_CURRENT_SOURCE_DIR}/unit/netcode/test_netcode_sim.cpp)
+  target_link_libraries(howl-unit-netcode PRIVATE howl_local_match GTest::gtest_main)
+  target_compile_definitions(howl-unit-netcode PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(howl-unit-netcode PROPERTIES LABELS "unit;netcode" DISCOVERY_TIMEOUT 60)
+endif()

@@ -16,7 +16,6 @@
 #include "client/app/gl.hpp"
 #include "client/app/hud.hpp"
 #include "client/app/network_game.hpp"
-#include "client/app/offline_game.hpp"
 #include "client/app/platform.hpp"
 #include "client/app/renderer.hpp"
 #include "client/app/settings.hpp"
@@ -135,31 +134,17 @@ int RunApp(const AppOptions& opt) {
   if (opt.scene != SceneKind::kNone) {
     scene = std::make_unique<SceneDirector>(opt.scene, world, 1 + opt.bots);
   }
-  std::unique_ptr<Game> game;
-  if (!opt.offline) {
-    NetworkGameConfig net;
-    net.connect = opt.connect;
-    net.name = opt.name;
-    net.bots = opt.bots;
-    net.bot_fire_interval_s = opt.bot_fire_interval_s;
-    net.level_path = opt.level_path;
-    net.scene = scene.get();
-    auto network = std::make_unique<NetworkGame>(level, world);
-    if (network->Start(net, &error)) {
-      game = std::move(network);
-    } else if (!opt.connect.empty() || check_mode) {
-      // The check mode must test the real match, never quietly the offline scene.
-      std::fprintf(stderr, "howl: %s\n", error.c_str());
-      return 1;
-    } else {
-      std::fprintf(stderr, "howl: %s; playing the offline scene instead\n", error.c_str());
-    }
-  }
-  if (!game) {
-    OfflineGameConfig offline;
-    offline.player_name = opt.name;
-    offline.bots = opt.bots;
-    game = std::make_unique<OfflineGame>(level, world, offline);
+  NetworkGameConfig net;
+  net.connect = opt.connect;
+  net.name = opt.name;
+  net.bots = opt.bots;
+  net.bot_fire_interval_s = opt.bot_fire_interval_s;
+  net.level_path = opt.level_path;
+  net.scene = scene.get();
+  auto game = std::make_unique<NetworkGame>(level, world);
+  if (!game->Start(net, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+    return 1;
   }
 
   OrbitCamera camera;

@@ -1,4 +1,4 @@
-// The client's game loop: platform, game (offline scene or network session), animation, camera,
+// The client's game loop: platform, game (local match or remote session), animation, camera,
 // renderer and HUD, in update-then-draw order.
 #pragma once
 
@@ -22,7 +22,6 @@ struct AppOptions {
   bool script_fire = false;  // the local player shoots a target shortly before the last frame
   int width = 1280, height = 720;
   bool fullscreen = false;  // overrides the saved setting when set
-  bool offline = false;     // scripted local scene without any server
   bool debug_view = false;  // start with the IK debug view (F1) on
   // A staged check-mode scene: the local player and the embedded bots walk to set spots before
   // the --frames count starts.

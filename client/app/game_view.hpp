@@ -1,4 +1,4 @@
-// What the game layer (offline scene or network session) exposes each frame: plain data the
+// What the game layer (the local match or a remote session) exposes each frame: plain data the
 // animation and the renderer read. Nothing here knows about the network or GL.
 #pragma once
 
@@ -47,8 +47,8 @@ struct GameRound {
 
 // Connection and the figures of the net graph.
 struct GameNet {
-  bool online = false;  // false for the offline scene
-  std::string status;   // "offline", "connecting to ...", "refused: server full", ...
+  bool online = false;  // true once the game has started a session
+  std::string status;   // "local match", "connecting to ...", "refused: server full", ...
   float ping_ms = 0.0f;
   float loss = 0.0f;  // fraction of snapshots lost, [0, 1]
   float snapshot_hz = 0.0f;
@@ -73,7 +73,7 @@ struct PlayerCommand {
   bool fire = false;  // pressed this frame
 };
 
-// The source of a GameView: the offline scripted scene now, the network session later.
+// The source of a GameView.
 class Game {
  public:
   virtual ~Game() = default;
@@ -86,7 +86,7 @@ class Game {
   virtual double LastNetMs() const { return 0.0; }
   // CPU milliseconds the embedded server's thread has used so far; 0 when there is none.
   virtual double EmbeddedServerCpuMs() const { return 0.0; }
-  // True while the local player is in the match (always for the offline scene).
+  // True while the local player is in the match.
   virtual bool InMatch() const { return true; }
   // True once the connection is lost for good: refused, timed out or disconnected by the
   // server. view().net.status says why.

@@ -35,16 +35,12 @@ int main(int argc, char** argv) {
   cli.add_flag("--fullscreen", opt.fullscreen, "start fullscreen");
   cli.add_flag("--debug-view", opt.debug_view,
                "start with the IK debug view on (F1): targets, poles and chains");
-  CLI::Option* offline =
-      cli.add_flag("--offline", opt.offline, "play a scripted local scene without any server")
-          ->excludes(connect);
   std::string scene = "none";
   cli.add_option("--scene", scene,
                  "stage a check-mode scene before counting --frames: 'stairs' walks the player "
                  "and two bots onto the stairs (more bots onto the ramp)")
       ->check(CLI::IsMember({"none", "stairs"}))
-      ->excludes(connect)
-      ->excludes(offline);
+      ->excludes(connect);
   CLI11_PARSE(cli, argc, argv);
   howl::ParseScene(scene, &opt.scene);
   if (!opt.screenshot.empty() && opt.frames <= 0) {

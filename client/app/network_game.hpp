@@ -1,29 +1,27 @@
-// The game over the network: a ClientSession to a server (remote, or an embedded one on loopback
-// with headless bots in this process), turned into a GameView each frame.
+// The game: a ClientSession to a server, turned into a GameView each frame. The server is remote
+// (over ENet, on the wall clock), or the local match in this process (the real server and bots
+// over the in-memory network, on the game's own clock).
 #pragma once
 
-#include <atomic>
-#include <ctime>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "client/app/game_view.hpp"
+#include "client/core/tick_clock.hpp"
 
 namespace howl {
 
 struct Level;
 class CollisionWorld;
 class ClientSession;
-class Server;
-class BotBrain;
+class LocalMatch;
 class SceneDirector;
 
 struct NetworkGameConfig {
-  std::string connect;  // HOST:PORT; empty starts an embedded server on loopback
+  std::string connect;  // HOST:PORT; empty starts the local match
   std::string name = "player";
-  int bots = 3;  // headless bots joining the embedded server
+  int bots = 3;  // bots in the local match
   std::string level_path;
   // Seconds between an embedded bot's shots: sparring partners shoot less often than the server
   // allows, so a human still finds targets to hit.
@@ -37,40 +35,33 @@ class NetworkGame : public Game {
  public:
   NetworkGame(const Level& level, const CollisionWorld& world);
   ~NetworkGame() override;
-  // Starts the embedded server (when asked) and connects; false with *error.
+  // Starts the local match (when asked) and connects; false with *error.
   bool Start(const NetworkGameConfig& config, std::string* error);
-  // Runs the session on the wall clock; `dt_s` only ages the lasers.
+  // A remote game runs on the wall clock; the local match advances by `dt_s`.
   void Update(const PlayerCommand& command, double dt_s) override;
   const GameView& view() const override { return view_; }
   void Disconnect() override;
   double LastNetMs() const override { return net_ms_; }
-  bool UsesWallClock() const override { return true; }
+  bool UsesWallClock() const override { return local_ == nullptr; }
   bool InMatch() const override;
   bool Failed() const override;
   double EmbeddedServerCpuMs() const override;
 
  private:
-  struct Bot;
-  double Now() const;
+  double WallNow() const;
   void Tick(const PlayerCommand& command, double now_s);
   void AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, bool hit);
 
   const Level& level_;
   const CollisionWorld& world_;
-  std::unique_ptr<Server> server_;
-  std::thread server_thread_;
-  std::atomic<bool> server_stop_{false};
-  clockid_t server_clock_{};  // CPU-time clock of server_thread_
-  bool has_server_clock_ = false;
+  std::unique_ptr<LocalMatch> local_;
   std::unique_ptr<ClientSession> session_;
-  std::vector<std::unique_ptr<Bot>> bots_;
   std::string address_;
   GameView view_;
-  double start_s_ = 0.0;
-  double bot_fire_interval_s_ = 2.5;
-  double next_tick_s_ = 0.0;
+  double wall_start_s_ = 0.0;
+  double local_clock_s_ = 0.0;  // the local match's clock, advanced by Update's dt
+  TickClock ticks_;
   bool pending_fire_ = false;
-  SceneDirector* scene_ = nullptr;
   double net_ms_ = 0.0;
   uint64_t last_snapshots_ = 0;
   double rate_window_start_s_ = 0.0;

@@ -14,7 +14,7 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
-#include "client/bot/brain.hpp"
+#include "client/bot/bot_player.hpp"
 #include "client/core/session.hpp"
 #include "common/core/log.hpp"
 #include "common/world/collision.hpp"
@@ -22,19 +22,17 @@
 
 namespace {
 
-struct Bot {
-  std::unique_ptr<howl::ClientSession> session;
-  howl::BotBrain brain;
-  bool ever_connected = false;
-  bool lost = false;  // dropped, refused or timed out after starting
-  std::string failure;
-};
-
 double NowSeconds() {
   using Clock = std::chrono::steady_clock;
   static const Clock::time_point start = Clock::now();
   return std::chrono::duration<double>(Clock::now() - start).count();
 }
+
+// After --duration the bots hold fire and play on until the server has answered every shot they
+// fired, so the report and the server's log count the same shots; at most this long, seconds.
+constexpr double kDrainTimeout_s = 3.0;
+// The loop's sleep between steps: well under the shortest tick (240 Hz).
+constexpr double kStep_s = 0.002;
 
 }  // namespace
 
@@ -86,29 +84,38 @@ int main(int argc, char** argv) {
         (uint32_t{howl::kProtocolMagic} << 16) | static_cast<uint16_t>(protocol_version);
   }
 
-  std::vector<Bot> bots(static_cast<size_t>(count));
-  for (size_t i = 0; i < bots.size(); ++i) {
-    Bot& bot = bots[i];
-    bot.session = std::make_unique<howl::ClientSession>(&world, &level);
-    bot.brain = howl::BotBrain(&world, &level, seed * 7919u + static_cast<uint32_t>(i));
+  howl::BotOptions bot_options;
+  bot_options.idle = idle;
+  options.measure_hit_agreement = true;
+  std::vector<std::unique_ptr<howl::BotPlayer>> bots;
+  for (int i = 0; i < count; ++i) {
+    auto bot = std::make_unique<howl::BotPlayer>(
+        &world, &level, seed * 7919u + static_cast<uint32_t>(i), bot_options);
     const std::string name = name_prefix + "-" + std::to_string(i);
-    if (!bot.session->Connect(connect, name, options, NowSeconds(), &error)) {
+    if (!bot->session().Connect(connect, name, options, NowSeconds(), &error)) {
       std::fprintf(stderr, "howl-bot: %s\n", error.c_str());
       return 1;
     }
+    bots.push_back(std::move(bot));
   }
 
-  const double tick = 1.0 / 60.0;
   const double start = NowSeconds();
-  double next = start;
-  howl::WorldView view;
-  while (NowSeconds() - start < duration) {
+  bool draining = false;
+  double drain_deadline = 0.0;
+  for (;;) {
     const double now = NowSeconds();
-    for (Bot& bot : bots) {
-      howl::ClientSession& s = *bot.session;
+    if (!draining && now - start >= duration) {
+      draining = true;
+      drain_deadline = now + kDrainTimeout_s;
+      for (auto& bot : bots)
+        bot->HoldFire();
+    }
+    bool answered = true;
+    bool any_alive = false;
+    for (auto& bot : bots) {
+      howl::ClientSession& s = bot->session();
       const howl::ConnectionState before = s.State();
-      s.Poll(now);
-      if (s.InMatch()) bot.ever_connected = true;
+      bot->Step(now);
       if (s.State() != before && !quiet) {
         std::string line = s.Name() + " " + howl::StateText(s.State());
         if (s.State() == howl::ConnectionState::kRefused) {
@@ -116,14 +123,8 @@ int main(int argc, char** argv) {
         }
         howl::LogLine("bot", line, stderr);
       }
-      if ((s.State() == howl::ConnectionState::kRefused ||
-           s.State() == howl::ConnectionState::kTimedOut) &&
-          !bot.lost) {
-        bot.lost = true;
-        bot.failure = s.State() == howl::ConnectionState::kRefused ? howl::ReasonText(s.Reason())
-                                                                   : "timed out";
-      }
-      if (!s.InMatch()) continue;
+      any_alive = any_alive || !bot->Lost();
+      if (!bot->Lost() && s.InMatch() && !s.ShotsAnswered()) answered = false;
       for (const howl::ScoreEvent& e : s.TakeScores()) {
         if (e.player == s.PlayerId() && !quiet) {
           howl::LogLine("bot",
@@ -134,7 +135,7 @@ int main(int argc, char** argv) {
         }
       }
       for (const howl::RoundEvent& e : s.TakeRounds()) {
-        if (!quiet && s.PlayerId() == bots.front().session->PlayerId()) {
+        if (!quiet && &bot == &bots.front()) {
           howl::LogLine("bot",
                         std::string("round ") + std::to_string(e.round) +
                             (e.phase == howl::RoundPhase::kPlaying ? " started" : " ended"),
@@ -142,25 +143,13 @@ int main(int argc, char** argv) {
         }
       }
       s.TakeShots();
-      s.Sample(now, &view);
-      howl::BotCommand cmd = bot.brain.Think(view, s.Predicted(), s.CanFire(), tick);
-      if (idle) cmd = howl::BotCommand{};
-      s.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now);
     }
     // Nothing left to do once every bot has failed.
-    bool any_alive = false;
-    for (const Bot& bot : bots)
-      any_alive = any_alive || !bot.lost;
     if (!any_alive) break;
-    next += tick;
-    const double sleep = next - NowSeconds();
-    if (sleep > 0) {
-      std::this_thread::sleep_for(std::chrono::duration<double>(sleep));
-    } else if (sleep < -0.25) {
-      next = NowSeconds();
-    }
+    if (draining && (answered || now >= drain_deadline)) break;
+    std::this_thread::sleep_for(std::chrono::duration<double>(kStep_s));
   }
-  const double elapsed = NowSeconds() - start;
+  const double elapsed = std::min(NowSeconds() - start, std::max(duration, 1e-3));
 
   // Final state is read before leaving, so "connected" means connected through the whole run.
   nlohmann::json out;
@@ -170,17 +159,22 @@ int main(int argc, char** argv) {
   double total_in = 0, total_out = 0, total_payload = 0;
   uint64_t view_hits = 0, view_confirmed = 0, underruns = 0, reconciliations = 0;
   double error_sum = 0.0, error_max = 0.0;
-  for (Bot& bot : bots) {
-    howl::ClientSession& s = *bot.session;
+  uint64_t unanswered = 0;
+  for (auto& bot : bots) {
+    howl::ClientSession& s = bot->session();
     s.Poll(NowSeconds());
-    const bool connected = bot.ever_connected && !bot.lost && s.InMatch();
+    const bool connected = bot->EverConnected() && !bot->Lost() && s.InMatch();
     if (!connected) all_ok = false;
+    if (connected && !s.ShotsAnswered()) ++unanswered;
     const howl::SessionStats& st = s.Stats();
     nlohmann::json b;
     b["name"] = s.Name();
     b["id"] = s.PlayerId();
     b["connected"] = connected;
-    if (!connected) b["failure"] = bot.failure.empty() ? howl::StateText(s.State()) : bot.failure;
+    if (!connected) {
+      b["failure"] = bot->Failure().empty() ? howl::StateText(s.State()) : bot->Failure();
+    }
+    b["shots_answered"] = s.ShotsAnswered();
     b["score"] = s.Score();
     b["shots"] = st.shots_server;
     b["shots_sent"] = st.shots_fired;
@@ -225,20 +219,23 @@ int main(int argc, char** argv) {
       {"snapshot_payload_bytes_per_s_mean", total_payload / n},
       {"client_view_hits", view_hits},
       {"client_view_hits_confirmed", view_confirmed},
-      {"hit_agreement",
-       view_hits > 0 ? static_cast<double>(view_confirmed) / static_cast<double>(view_hits) : 1.0},
+      // null when no shot hit on a bot's own view: there is nothing to agree on.
+      {"hit_agreement", view_hits > 0 ? nlohmann::json(static_cast<double>(view_confirmed) /
+                                                       static_cast<double>(view_hits))
+                                      : nlohmann::json(nullptr)},
+      {"bots_with_unanswered_shots", unanswered},
       {"interpolation_underruns_per_min", static_cast<double>(underruns) / n / (elapsed / 60.0)},
       {"prediction_error_mean_m",
        reconciliations > 0 ? error_sum / static_cast<double>(reconciliations) : 0.0},
       {"prediction_error_max_m", error_max},
       {"duration_s", elapsed}};
-  for (Bot& bot : bots)
-    bot.session->Disconnect();
+  for (auto& bot : bots)
+    bot->session().Disconnect();
   // Let the disconnects be acknowledged together rather than one bot at a time.
   const double leave_deadline = NowSeconds() + 0.2;
   while (NowSeconds() < leave_deadline) {
-    for (Bot& bot : bots)
-      bot.session->Poll(NowSeconds());
+    for (auto& bot : bots)
+      bot->session().Poll(NowSeconds());
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
   }
   bots.clear();

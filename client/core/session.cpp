@@ -1,16 +1,14 @@
 #include "client/core/session.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <numbers>
-#include <thread>
 
 #include <glm/geometric.hpp>
 
-#include "common/net/transport.hpp"
+#include "common/net/enet_transport.hpp"
 #include "common/sim/hitscan.hpp"
-#include "common/sim/player_input.hpp"
+#include "common/sim/movement_step.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 
@@ -25,6 +23,8 @@ constexpr float kDefaultTargetRadius = 0.4f;
 // Clock offset smoothing: small steps absorb jitter; a jump larger than kClockSnap_s resyncs.
 constexpr double kClockSmoothing = 0.05;
 constexpr double kClockSnap_s = 0.25;
+// How long a leaving client waits for its disconnect to reach the server, milliseconds.
+constexpr uint32_t kLeaveLinger_ms = 100;
 
 float LerpAngle(float a, float b, float t) {
   constexpr float kPi = std::numbers::pi_v<float>;
@@ -64,96 +64,88 @@ ClientSession::ClientSession(const CollisionWorld* world, const Level* level, Mo
     : world_(world), level_(level), params_(params) {}
 
 ClientSession::~ClientSession() {
-  if (host_ == nullptr) return;
-  if (peer_ != nullptr &&
-      (state_ == ConnectionState::kConnected || state_ == ConnectionState::kJoining)) {
-    Disconnect();
-  }
-  // Let a pending disconnect reach the server so it logs the leave at once.
-  ENetEvent event;
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
-  while (peer_ != nullptr && std::chrono::steady_clock::now() < deadline) {
-    if (enet_host_service(host_, &event, 5) > 0) {
-      if (event.type == ENET_EVENT_TYPE_DISCONNECT) break;
-      if (event.type == ENET_EVENT_TYPE_RECEIVE) enet_packet_destroy(event.packet);
-    }
-  }
-  enet_host_destroy(host_);
+  if (transport_ == nullptr) return;
+  if (state_ == ConnectionState::kConnected || state_ == ConnectionState::kJoining) Disconnect();
+  if (state_ == ConnectionState::kDisconnected) transport_->Close(kLeaveLinger_ms);
 }
 
 bool ClientSession::Connect(const std::string& address, const std::string& name,
                             const ConnectOptions& options, double now_s, std::string* error) {
+  std::unique_ptr<ClientTransport> transport = ConnectEnet(address, options.connect_data, error);
+  if (transport == nullptr) return false;
+  Connect(std::move(transport), name, options, now_s);
+  return true;
+}
+
+void ClientSession::Connect(std::unique_ptr<ClientTransport> transport, const std::string& name,
+                            const ConnectOptions& options, double now_s) {
   options_ = options;
   name_ = name;
-  ENetAddress addr{};
-  if (!ParseAddress(address, &addr, error)) return false;
-  host_ = CreateClientHost(error);
-  if (host_ == nullptr) return false;
-  peer_ = enet_host_connect(host_, &addr, kChannelCount, options.connect_data);
-  if (peer_ == nullptr) {
-    *error = "cannot start a connection to " + address;
-    return false;
-  }
-  enet_peer_timeout(peer_, 0, 10000, 20000);
+  transport_ = std::move(transport);
   state_ = ConnectionState::kConnecting;
   connect_started_s_ = now_s;
-  return true;
+}
+
+template <class M>
+void ClientSession::SendMessage(const M& message) {
+  const std::vector<uint8_t> bytes = Encode(message);
+  transport_->Send(ChannelOf(M::kType), bytes);
 }
 
 void ClientSession::Fail(ConnectionState state, DisconnectReason reason) {
   state_ = state;
   reason_ = reason;
-  peer_ = nullptr;
 }
 
 void ClientSession::Poll(double now_s) {
-  if (host_ == nullptr) return;
+  if (transport_ == nullptr) return;
   if (state_ == ConnectionState::kConnecting || state_ == ConnectionState::kJoining) {
     if (now_s - connect_started_s_ > options_.connect_timeout_s) {
-      if (peer_ != nullptr) enet_peer_reset(peer_);
+      transport_->Reset();
       Fail(ConnectionState::kTimedOut, DisconnectReason::kNone);
     }
   }
-  ENetEvent event;
-  while (host_ != nullptr && enet_host_service(host_, &event, 0) > 0) {
-    switch (event.type) {
-      case ENET_EVENT_TYPE_CONNECT: {
+  NetEvent event;
+  while (transport_->Receive(now_s, &event)) {
+    switch (event.kind) {
+      case NetEvent::Kind::kConnect: {
+        if (state_ != ConnectionState::kConnecting) break;
         state_ = ConnectionState::kJoining;
         Hello hello;
         hello.version = options_.hello_version;
         hello.name = name_;
-        Send(peer_, hello);
+        SendMessage(hello);
+        transport_->Flush(now_s);
         break;
       }
-      case ENET_EVENT_TYPE_DISCONNECT:
-        if (state_ == ConnectionState::kDisconnected) {
-          peer_ = nullptr;
-        } else if (event.data != 0) {
+      case NetEvent::Kind::kDisconnect:
+        if (state_ == ConnectionState::kDisconnected) break;
+        if (event.data != 0) {
           Fail(ConnectionState::kRefused, static_cast<DisconnectReason>(event.data));
         } else {
           Fail(ConnectionState::kTimedOut, DisconnectReason::kNone);
         }
         break;
-      case ENET_EVENT_TYPE_RECEIVE:
-        HandlePacket(event.packet, now_s);
-        enet_packet_destroy(event.packet);
+      case NetEvent::Kind::kReceive:
+        if (state_ == ConnectionState::kJoining || state_ == ConnectionState::kConnected) {
+          HandlePacket(event.bytes, now_s);
+        }
         break;
-      case ENET_EVENT_TYPE_NONE:
+      case NetEvent::Kind::kNone:
         break;
     }
   }
-  if (host_ != nullptr) {
-    stats_.bytes_in = host_->totalReceivedData;
-    stats_.bytes_out = host_->totalSentData;
-  }
+  const TransportStats net = transport_->Stats();
+  stats_.bytes_in = net.bytes_in;
+  stats_.bytes_out = net.bytes_out;
 }
 
-void ClientSession::HandlePacket(const ENetPacket* packet, double now_s) {
+void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
   Message message;
   const char* error = nullptr;
-  if (!Decode(std::span<const uint8_t>(packet->data, packet->dataLength), &message, &error)) {
+  if (!Decode(bytes, &message, &error)) {
     // A server that sends garbage is not one we can play on.
-    enet_peer_disconnect(peer_, static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
+    transport_->Disconnect(static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
     Fail(ConnectionState::kRefused, DisconnectReason::kMalformedPacket);
     return;
   }
@@ -177,6 +169,7 @@ void ClientSession::HandlePacket(const ENetPacket* packet, double now_s) {
   } else if (auto* shot = std::get_if<ShotEvent>(&message)) {
     if (shot->shooter == player_id_) {
       ++stats_.shots_server;
+      last_answered_fire_ = std::max(last_answered_fire_, shot->input_sequence);
       if (shot->hit == HitKind::kTarget || shot->hit == HitKind::kPlayer) ++stats_.hits_server;
       for (const ViewShot& v : view_shots_) {
         if (v.sequence == shot->input_sequence && v.hit == shot->hit &&
@@ -223,7 +216,7 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   if (level_ != nullptr) PredictTargets(*level_, snap.server_tick, tick_rate, &rails);
   if (!DecodeSnapshotFrame(snap.payload, snap.server_tick, baseline, player_id_, tick_rate, &frame,
                            &error, rails)) {
-    enet_peer_disconnect(peer_, static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
+    transport_->Disconnect(static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
     Fail(ConnectionState::kRefused, DisconnectReason::kMalformedPacket);
     return;
   }
@@ -326,14 +319,18 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   }
   if (have_baseline_) StepPlayer(*world_, params_, cmd, &predicted_);
   predicted_yaw_ = DequantizeYaw(cmd.yaw);
-  if (firing && have_baseline_) CheckShotAgainstView(cmd);
+  if (firing) stats_.last_fire_sequence = cmd.sequence;
+  if (firing && have_baseline_ && options_.measure_hit_agreement) CheckShotAgainstView(cmd);
   history_.push_back({cmd, predicted_, have_baseline_});
   while (history_.size() > kMaxHistory)
     history_.pop_front();
 
   // Inputs go out every input_send_interval ticks, each packet repeating the newest few so a
   // lost packet costs nothing.
-  if (cmd.sequence % static_cast<uint32_t>(std::max(options_.input_send_interval, 1)) != 0) return;
+  const int interval = options_.input_send_interval > 0 ? options_.input_send_interval
+                       : TickRate() <= 40               ? 1
+                                                        : 2;
+  if (cmd.sequence % static_cast<uint32_t>(interval) != 0) return;
   InputPacket packet;
   packet.ack_tick = frames_.empty() ? 0 : frames_.back().tick;
   const size_t count = std::min(history_.size(), kRedundantInputs);
@@ -342,16 +339,17 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
     recent.push_back(history_[i].cmd);
   }
   EncodeInputs(recent, &packet.payload);
-  Send(peer_, packet);
-  enet_host_flush(host_);
+  SendMessage(packet);
+  transport_->Flush(now_s);
   ++stats_.inputs_sent;
-  (void)now_s;
 }
 
 void ClientSession::Disconnect() {
-  if (peer_ == nullptr) return;
-  enet_peer_disconnect(peer_, static_cast<uint32_t>(DisconnectReason::kClientQuit));
-  enet_host_flush(host_);
+  if (transport_ == nullptr || state_ == ConnectionState::kRefused ||
+      state_ == ConnectionState::kTimedOut || state_ == ConnectionState::kDisconnected) {
+    return;
+  }
+  transport_->Disconnect(static_cast<uint32_t>(DisconnectReason::kClientQuit));
   state_ = ConnectionState::kDisconnected;
 }
 
@@ -360,7 +358,7 @@ double ClientSession::EstimatedServerTick(double now_s) const {
 }
 
 uint32_t ClientSession::RttMs() const {
-  return peer_ != nullptr ? peer_->roundTripTime : 0;
+  return transport_ != nullptr ? transport_->RttMs() : 0;
 }
 
 void ClientSession::Sample(double now_s, WorldView* view) {

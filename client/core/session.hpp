@@ -3,8 +3,8 @@
 // interpolation of remote players and targets, and the server's events. No GL: the bots and the
 // graphical client both use it.
 //
-// Usage, once per fixed tick (tick_rate from the Welcome):
-//   session.Poll(now);  session.SendInput(cmd_fields, now);  session.Sample(now, &view);
+// Usage: Poll(now) as often as convenient; once per fixed tick (TickClock, at the Welcome's
+// tick rate) Sample(now, &view) and SendInput(..., now). `now` is the caller's clock in seconds.
 #pragma once
 
 #include <cstdint>
@@ -13,11 +13,13 @@
 #include <string>
 #include <vector>
 
-#include <enet/enet.h>
+#include <memory>
+
 #include <glm/vec3.hpp>
 
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
+#include "common/net/transport.hpp"
 #include "common/sim/movement.hpp"
 
 namespace howl {
@@ -27,7 +29,7 @@ struct Level;
 
 enum class ConnectionState {
   kIdle,          // Connect() not called yet
-  kConnecting,    // ENet handshake in progress
+  kConnecting,    // transport handshake in progress
   kJoining,       // connected, Hello sent, waiting for Welcome
   kConnected,     // in the match
   kRefused,       // the server said no, or dropped us: see Reason()
@@ -42,7 +44,11 @@ struct ConnectOptions {
   double connect_timeout_s = 10.0;
   double interpolation_delay_s = 0.1;  // remote players are shown this far behind
   double max_extrapolation_s = 0.1;    // past the newest snapshot, then they stop
-  int input_send_interval = 2;         // ticks per input packet (each carries several inputs)
+  // Ticks per input packet (each carries several inputs); 0 picks by tick rate: every tick up
+  // to 40 Hz, every second tick above.
+  int input_send_interval = 0;
+  // Runs this client's own hit-scan on every shot it fires, for the hit-agreement statistic.
+  bool measure_hit_agreement = false;
 };
 
 // A player as the client shows it this frame.
@@ -76,9 +82,10 @@ struct WorldView {
 struct SessionStats {
   uint64_t snapshots = 0;
   uint64_t inputs_sent = 0;
-  uint64_t shots_fired = 0;   // fire inputs sent while the cooldown allowed
-  uint64_t shots_server = 0;  // our shots the server resolved
-  uint64_t hits_server = 0;   // of those, hits on a target or a player
+  uint64_t shots_fired = 0;         // fire inputs sent while the cooldown allowed
+  uint32_t last_fire_sequence = 0;  // input sequence of the newest of them
+  uint64_t shots_server = 0;        // our shots the server resolved
+  uint64_t hits_server = 0;         // of those, hits on a target or a player
   uint64_t interpolation_underruns = 0;
   uint64_t snapshots_without_baseline = 0;  // delta against a snapshot we no longer had
   uint64_t snapshot_payload_bytes = 0;
@@ -102,9 +109,13 @@ class ClientSession {
   ClientSession(const ClientSession&) = delete;
   ClientSession& operator=(const ClientSession&) = delete;
 
+  // Over ENet to "HOST:PORT".
   bool Connect(const std::string& address, const std::string& name, const ConnectOptions& options,
                double now_s, std::string* error);
-  // Handles everything the network delivered; `now_s` is the caller's monotonic clock.
+  // Over a transport whose connection attempt has started (an in-memory network's).
+  void Connect(std::unique_ptr<ClientTransport> transport, const std::string& name,
+               const ConnectOptions& options, double now_s);
+  // Handles everything the network delivered by `now_s`.
   void Poll(double now_s);
   // One fixed tick of input: quantized, predicted locally, sent with the last few inputs.
   // `yaw` in radians, axes in [-1, 1], aim point in world metres.
@@ -129,6 +140,9 @@ class ClientSession {
   const std::map<uint8_t, std::string>& Names() const { return names_; }
   uint32_t RttMs() const;
   const SessionStats& Stats() const { return stats_; }
+  // True once the server has answered (with a ShotEvent) every fire input this client sent.
+  bool ShotsAnswered() const { return last_answered_fire_ >= stats_.last_fire_sequence; }
+  int TickRate() const { return welcome_.tick_rate > 0 ? welcome_.tick_rate : 60; }
   // Events since the last call (lasers, points, rounds), oldest first.
   std::vector<ShotEvent> TakeShots();
   std::vector<ScoreEvent> TakeScores();
@@ -144,7 +158,9 @@ class ClientSession {
     MoveState after;         // predicted state after simulating cmd
     bool predicted = false;  // false if sent before the first snapshot gave a starting state
   };
-  void HandlePacket(const ENetPacket* packet, double now_s);
+  void HandlePacket(std::span<const uint8_t> bytes, double now_s);
+  template <class M>
+  void SendMessage(const M& message);
   void HandleSnapshot(const Snapshot& snap, double now_s);
   void CheckShotAgainstView(const InputCmd& cmd);
   void Fail(ConnectionState state, DisconnectReason reason);
@@ -153,8 +169,7 @@ class ClientSession {
   const Level* level_;
   MoveParams params_;
   ConnectOptions options_;
-  ENetHost* host_ = nullptr;
-  ENetPeer* peer_ = nullptr;
+  std::unique_ptr<ClientTransport> transport_;
   ConnectionState state_ = ConnectionState::kIdle;
   DisconnectReason reason_ = DisconnectReason::kNone;
   double connect_started_s_ = 0.0;
@@ -170,6 +185,7 @@ class ClientSession {
   bool have_baseline_ = false;
   uint32_t ticks_since_fire_ = 1000;
   uint32_t fire_cooldown_ticks_ = 15;
+  uint32_t last_answered_fire_ = 0;  // input sequence of the newest own ShotEvent
 
   std::deque<SnapshotFrame> frames_;  // baselines and interpolation, ascending tick
   SnapshotFrame latest_;

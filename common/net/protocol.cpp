@@ -262,8 +262,6 @@ bool DecodeInputs(std::span<const uint8_t> payload, std::vector<InputCmd>* input
   return true;
 }
 
-// 1/256 m steps cover +-128 m around the level's centre.
-constexpr float kCoordScale = 256.0f;
 constexpr float kCoordMax = 32767.0f / kCoordScale;
 
 int16_t QuantizeCoord(float metres) {

@@ -56,6 +56,9 @@ enum class DisconnectReason : uint32_t {
 const char* ReasonText(DisconnectReason reason);
 const char* ReasonText(uint32_t reason);
 
+enum class MsgType : uint8_t;
+constexpr int ChannelOf(MsgType type);
+
 enum class MsgType : uint8_t {
   kHello = 1,     // client -> server, reliable, first message
   kWelcome = 2,   // server -> client, reliable
@@ -67,6 +70,12 @@ enum class MsgType : uint8_t {
   kScore = 8,
   kRound = 9,
 };
+
+// Inputs and snapshots are superseded by the next one; everything else must arrive.
+constexpr int ChannelOf(MsgType type) {
+  return type == MsgType::kInput || type == MsgType::kSnapshot ? kChannelUnreliable
+                                                               : kChannelReliable;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Bounded field helpers: one code path for both directions.
@@ -142,6 +151,10 @@ struct InputCmd {
 };
 constexpr uint8_t kButtonFire = 1;
 constexpr uint32_t kViewTimeScale = 256;  // view_time units per tick
+// Coordinates travel in 1/kCoordScale m steps of int16, covering +-128 m around the origin; a
+// level must lie within +-kCoordLimit_m so everything on it quantizes without clamping.
+constexpr float kCoordScale = 256.0f;
+constexpr float kCoordLimit_m = 127.0f;
 glm::vec3 AimPoint(const InputCmd& cmd);
 
 // Inputs travel bit-packed: the first in full, each next one as the fields that changed.

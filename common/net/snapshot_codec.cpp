@@ -61,10 +61,12 @@ int DeltaBits(int32_t d) {
 }
 
 // The aim point carried along by the player's own motion since the baseline (players mostly
-// aim where they look, and their view moves with them). Aim units are 1/32 m, positions 1/256 m.
+// aim where they look, and their view moves with them). Aim units are 1/kAimScale m, positions
+// 1/kCoordScale m.
 void CarriedAim(const EntityState& base, const int16_t pos[3], int32_t out[3]) {
   for (int i = 0; i < 3; ++i) {
-    out[i] = static_cast<int32_t>(base.aim[i]) + (static_cast<int32_t>(pos[i]) - base.pos[i]) / 8;
+    out[i] = static_cast<int32_t>(base.aim[i]) +
+             (static_cast<int32_t>(pos[i]) - base.pos[i]) / kCoordPerAimStep;
   }
 }
 
@@ -86,11 +88,11 @@ bool SameVec(const int16_t a[3], const int16_t b[3]) {
 
 int16_t QuantizeAim(float metres) {
   if (!std::isfinite(metres)) return 0;
-  const float q = std::fmax(-32767.0f, std::fmin(32767.0f, std::round(metres * 32.0f)));
+  const float q = std::fmax(-32767.0f, std::fmin(32767.0f, std::round(metres * kAimScale)));
   return static_cast<int16_t>(q);
 }
 float DequantizeAim(int16_t q) {
-  return static_cast<float>(q) / 32.0f;
+  return static_cast<float>(q) / kAimScale;
 }
 
 int16_t QuantizeNormal(float c) {

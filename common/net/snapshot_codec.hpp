@@ -16,8 +16,8 @@ namespace howl {
 
 struct Level;
 
-// One player, quantized: positions and velocities in 1/256 m (m/s) steps (QuantizeCoord), aim in
-// 1/32 m steps (QuantizeAim), yaw in 1/65536 turns, ground normal in 1/32767 steps.
+// One player, quantized: positions and velocities in 1/kCoordScale m (m/s) steps (QuantizeCoord),
+// aim in 1/kAimScale m steps (QuantizeAim), yaw in 1/65536 turns, ground normal in 1/32767 steps.
 struct EntityState {
   uint8_t id = 0;
   int16_t pos[3] = {0, 0, 0};
@@ -44,6 +44,10 @@ struct SnapshotFrame {
 };
 
 constexpr uint8_t kMaxEntityId = 127;
+// Aim points travel in 1/kAimScale m steps: coarser than positions, since they lie far away.
+constexpr float kAimScale = 32.0f;
+constexpr int32_t kCoordPerAimStep = static_cast<int32_t>(kCoordScale / kAimScale);
+static_assert(kCoordScale / kAimScale == static_cast<float>(kCoordPerAimStep));
 
 // Encodes `frame` for the client whose player is `own_id`, against `baseline` (nullptr: full).
 // `tick_rate` converts the baseline's velocity into the predicted position. Targets are encoded

@@ -1,40 +1,75 @@
-// Thin wrapper over ENet: host creation with the project's limits, and sending encoded messages.
+// The datagram transport under the server and the client session: connections, two channels
+// (kChannelUnreliable: unreliable and sequenced; kChannelReliable: reliable and ordered) and
+// disconnects with a reason. Two implementations: ENet for real play (enet_transport.hpp), and
+// an in-memory network with the link model for deterministic tests and the local match
+// (memory_transport.hpp). Time is passed in; neither the server nor the session reads a clock.
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
-#include <enet/enet.h>
-
-#include "common/net/protocol.hpp"
-
 namespace howl {
 
-// Calls enet_initialize once per process (thread-safe); returns false if ENet cannot start.
-bool InitNetwork();
+// A server-side connection slot: a small index, stable from connect until the disconnect.
+using PeerId = uint32_t;
 
-// A server host bound to `bind_host:port` (bind_host "" = any address). ENet's 32 MB defaults for
-// maximumPacketSize and maximumWaitingData are lowered so a peer cannot make us buffer more than
-// a few packets' worth.
-ENetHost* CreateServerHost(const std::string& bind_host, uint16_t port, size_t max_peers,
-                           std::string* error);
-// A client host with a single outgoing peer slot.
-ENetHost* CreateClientHost(std::string* error);
+struct NetEvent {
+  enum class Kind : uint8_t { kNone, kConnect, kDisconnect, kReceive };
+  Kind kind = Kind::kNone;
+  PeerId peer = 0;    // server side only
+  uint32_t data = 0;  // connect: the client's connect data; disconnect: the reason (0: lost)
+  int channel = 0;    // receive
+  std::vector<uint8_t> bytes;
+};
 
-// Resolves "HOST:PORT" (PORT defaults to kDefaultPort). Returns false with a message on error.
-bool ParseAddress(const std::string& text, ENetAddress* out, std::string* error);
-std::string AddressToString(const ENetAddress& address);
+struct TransportStats {
+  uint64_t bytes_in = 0;         // everything received, transport headers included
+  uint64_t bytes_out = 0;        // everything sent
+  uint64_t half_open_reset = 0;  // handshakes abandoned by the peer, reset by the server side
+};
 
-// Sends one encoded message on the given channel; reliable on kChannelReliable.
-bool SendBytes(ENetPeer* peer, int channel, const std::vector<uint8_t>& bytes);
+class ServerTransport {
+ public:
+  virtual ~ServerTransport() = default;
+  // The next event that had arrived by `now_s` (seconds, the caller's clock); false when none.
+  virtual bool Receive(double now_s, NetEvent* event) = 0;
+  virtual void Send(PeerId peer, int channel, std::span<const uint8_t> bytes) = 0;
+  // Graceful: `reason` reaches the peer after what was queued for it; the slot stays taken until
+  // the kDisconnect event.
+  virtual void Disconnect(PeerId peer, uint32_t reason) = 0;
+  // At once: the slot is free on return; `reason` is sent once, unacknowledged.
+  virtual void DisconnectNow(PeerId peer, uint32_t reason) = 0;
+  // Hands everything queued to the network.
+  virtual void Flush(double now_s) = 0;
+  // Sleeps until traffic arrives or `timeout_ms` passes (a real socket); at once otherwise.
+  virtual void Wait(uint32_t timeout_ms) = 0;
+  // After Disconnect() of every peer: waits up to `timeout_ms` for the peers to acknowledge.
+  virtual void Close(uint32_t timeout_ms) = 0;
+  // Connection slots, connected or not; PeerId < PeerCapacity().
+  virtual size_t PeerCapacity() const = 0;
+  virtual std::string PeerAddress(PeerId peer) const = 0;  // "ip:port", for logs
+  virtual uint64_t PeerHost(PeerId peer) const = 0;        // same value for the same machine
+  virtual uint32_t PeerRttMs(PeerId peer) const = 0;
+  virtual uint16_t Port() const = 0;  // bound UDP port; 0 when there is none
+  virtual TransportStats Stats() const = 0;
+};
 
-template <class M>
-bool Send(ENetPeer* peer, const M& message) {
-  const int channel = (M::kType == MsgType::kInput || M::kType == MsgType::kSnapshot)
-                          ? kChannelUnreliable
-                          : kChannelReliable;
-  return SendBytes(peer, channel, Encode(message));
-}
+class ClientTransport {
+ public:
+  virtual ~ClientTransport() = default;
+  // kConnect once the connection stands, kDisconnect(reason) when it ends, kReceive.
+  virtual bool Receive(double now_s, NetEvent* event) = 0;
+  virtual void Send(int channel, std::span<const uint8_t> bytes) = 0;
+  virtual void Disconnect(uint32_t reason) = 0;
+  // Drops the connection without telling the other side.
+  virtual void Reset() = 0;
+  virtual void Flush(double now_s) = 0;
+  // After Disconnect(): waits up to `timeout_ms` for it to be acknowledged.
+  virtual void Close(uint32_t timeout_ms) = 0;
+  virtual uint32_t RttMs() const = 0;
+  virtual TransportStats Stats() const = 0;
+};
 
 }  // namespace howl

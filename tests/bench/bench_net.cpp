@@ -11,7 +11,7 @@
 
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
-#include "common/sim/player_input.hpp"
+#include "common/sim/movement_step.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 #include "tests/bench/bench_arena.hpp"

@@ -7,7 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
-#include "common/net/transport.hpp"
+#include "common/net/enet_transport.hpp"
 #include "tests/hostile/scenarios.hpp"
 
 int main(int argc, char** argv) {

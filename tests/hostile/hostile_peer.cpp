@@ -6,7 +6,7 @@
 #include <span>
 #include <variant>
 
-#include "common/net/transport.hpp"
+#include "common/net/enet_transport.hpp"
 
 namespace howl::hostile {
 namespace {

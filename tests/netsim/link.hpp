@@ -1,29 +1,22 @@
-// One direction of a simulated network link: decides each datagram's fate (lost, duplicated,
-// held back) and keeps the copies in a delay line until they are due. No sockets and no clock:
-// the caller passes the time in, so the model is deterministic for a given seed and input.
+// One direction of a simulated network link: the shared LinkModel decides each datagram's fate
+// (lost, duplicated, held back) and this keeps the copies in a delay line until they are due. No
+// sockets and no clock: the caller passes the time in, so the model is deterministic for a given
+// seed and input.
 #pragma once
 
 #include <algorithm>
 #include <chrono>
 #include <cstddef>
 #include <cstdint>
-#include <random>
 #include <vector>
+
+#include "common/net/link_model.hpp"
 
 namespace howl::netsim {
 
 using Clock = std::chrono::steady_clock;
 
-// What one direction does to the datagrams crossing it.
-struct Impairment {
-  double latency_ms = 0.0;    // one-way base delay, milliseconds
-  double jitter_ms = 0.0;     // each delay is latency +- uniform(jitter), milliseconds
-  double loss_pct = 0.0;      // share of datagrams dropped, percent
-  double loss_after_s = 0.0;  // loss starts this many seconds after the link is created
-  double dup_pct = 0.0;       // share of datagrams sent twice, percent
-  double reorder_pct = 0.0;   // share of datagrams held back behind their successors, percent
-  size_t max_queue = 10000;   // datagrams in flight at most; beyond that they are dropped
-};
+using howl::Impairment;
 
 // Counters for one direction; every datagram received ends up in exactly one bucket:
 // received + duplicated == forwarded + dropped_loss + dropped_queue + dropped_error + in_flight.
@@ -56,8 +49,7 @@ struct Pending {
 class Link {
  public:
   Link(const Impairment& impairment, uint32_t seed)
-      : impairment_(impairment),
-        rng_(seed),
+      : model_(impairment, seed),
         loss_start_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                        std::chrono::duration<double>(impairment.loss_after_s))) {}
 
@@ -65,37 +57,22 @@ class Link {
   int Push(Clock::time_point now, uint64_t client_id, const uint8_t* data, size_t size) {
     stats_.received++;
     stats_.bytes += size;
-    // Every roll is drawn for every datagram, so one setting never shifts another's sequence.
-    const bool lost = Roll() < impairment_.loss_pct && now >= loss_start_;
-    const bool dup = Roll() < impairment_.dup_pct;
-    if (lost) {
+    const DatagramFate fate = model_.Decide(now >= loss_start_);
+    if (fate.lost) {
       stats_.dropped_loss++;
       return 0;
     }
     int queued = 0;
-    const int copies = dup ? 2 : 1;
-    if (dup) stats_.duplicated++;
-    for (int i = 0; i < copies; ++i) {
-      double delay_ms = impairment_.latency_ms;
-      if (impairment_.jitter_ms > 0.0) {
-        delay_ms += std::uniform_real_distribution<double>(-impairment_.jitter_ms,
-                                                           impairment_.jitter_ms)(rng_);
-      }
-      delay_ms = std::max(delay_ms, 0.0);
-      if (Roll() < impairment_.reorder_pct) {
-        // 10-40 ms is longer than the gap between a game's packets; with more jitter than that,
-        // hold back by the jitter instead so the extra delay is not lost in the jitter's noise.
-        const double extra_ms = std::uniform_real_distribution<double>(10.0, 40.0)(rng_);
-        delay_ms += std::max(extra_ms, impairment_.jitter_ms);
-        stats_.reordered++;
-      }
-      if (queue_.size() >= impairment_.max_queue) {
+    if (fate.copies == 2) stats_.duplicated++;
+    for (int i = 0; i < fate.copies; ++i) {
+      if (fate.reordered[i]) stats_.reordered++;
+      if (queue_.size() >= model_.impairment().max_queue) {
         stats_.dropped_queue++;
         continue;
       }
       Pending p;
       p.due = now + std::chrono::duration_cast<Clock::duration>(
-                        std::chrono::duration<double, std::milli>(delay_ms));
+                        std::chrono::duration<double>(fate.delay_s[i]));
       p.received = now;
       p.seq = next_seq_++;
       p.client_id = client_id;
@@ -142,11 +119,7 @@ class Link {
     }
   };
 
-  // Uniform in [0, 100), compared against a percent.
-  double Roll() { return std::uniform_real_distribution<double>(0.0, 100.0)(rng_); }
-
-  Impairment impairment_;
-  std::mt19937 rng_;
+  LinkModel model_;
   Clock::time_point loss_start_;  // datagrams received before it are never dropped
   std::vector<Pending> queue_;    // a min-heap on (due, seq)
   uint64_t next_seq_ = 0;

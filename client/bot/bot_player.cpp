@@ -1,0 +1,37 @@
+#include "client/bot/bot_player.hpp"
+
+namespace howl {
+
+BotPlayer::BotPlayer(const CollisionWorld* world, const Level* level, uint32_t seed,
+                     const BotOptions& options)
+    : session_(std::make_unique<ClientSession>(world, level)),
+      brain_(world, level, seed),
+      options_(options) {}
+
+void BotPlayer::Step(double now_s) {
+  ClientSession& s = *session_;
+  s.Poll(now_s);
+  if (s.InMatch()) ever_connected_ = true;
+  if (!lost_ &&
+      (s.State() == ConnectionState::kRefused || s.State() == ConnectionState::kTimedOut)) {
+    lost_ = true;
+    failure_ = s.State() == ConnectionState::kRefused
+                   ? std::string("refused: ") + ReasonText(s.Reason())
+                   : (ever_connected_ ? "connection lost" : "no answer from the server");
+  }
+  if (!s.InMatch()) return;
+  if (next_fire_s_ < 0.0) next_fire_s_ = now_s + options_.fire_interval_s;
+  const int ticks = clock_.Advance(now_s, s.TickRate());
+  const float dt = 1.0f / static_cast<float>(s.TickRate());
+  for (int i = 0; i < ticks; ++i) {
+    s.Sample(now_s, &view_);
+    BotCommand cmd = brain_.Think(view_, s.Predicted(), s.CanFire(), dt);
+    if (steering_) steering_(s.Predicted(), &cmd);
+    if (options_.idle) cmd = BotCommand{};
+    if (hold_fire_ || now_s < next_fire_s_) cmd.fire = false;
+    if (cmd.fire && s.CanFire()) next_fire_s_ = now_s + options_.fire_interval_s;
+    s.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now_s);
+  }
+}
+
+}  // namespace howl

@@ -1,0 +1,187 @@
+// Connections and the player lifecycle: admission (version, capacity, per-address limit), the
+// Hello that joins a player, leaves and drops, and the hello and idle timeouts.
+#include <algorithm>
+
+#include "server/server.hpp"
+
+namespace howl {
+namespace {
+
+std::string SanitizeName(const std::string& raw, uint8_t id) {
+  std::string name;
+  for (char c : raw) {
+    const bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+                    c == '-' || c == '_' || c == '.';
+    if (ok && name.size() < kMaxNameBytes) name.push_back(c);
+  }
+  if (name.empty()) name = "player-" + std::to_string(id);
+  return name;
+}
+
+}  // namespace
+
+void Server::Refuse(PeerId peer, DisconnectReason reason) {
+  ++stats_.refused;
+  Log("refuse addr=" + transport_->PeerAddress(peer) + " reason=\"" + ReasonText(reason) + "\"");
+  // Refusals free the slot at once; the reason still reaches the client.
+  transport_->DisconnectNow(peer, static_cast<uint32_t>(reason));
+}
+
+void Server::HandleConnect(PeerId peer, uint32_t data) {
+  if (data != ConnectData()) {
+    Refuse(peer, DisconnectReason::kVersionMismatch);
+    return;
+  }
+  const size_t connected =
+      static_cast<size_t>(std::count_if(clients_.begin(), clients_.end(), [](const Client& c) {
+        return c.state != SlotState::kFree;
+      }));
+  if (connected >= config_.max_players || peer >= clients_.size()) {
+    Refuse(peer, DisconnectReason::kServerFull);
+    return;
+  }
+  if (config_.max_per_address > 0) {
+    const uint64_t host = transport_->PeerHost(peer);
+    const size_t same =
+        static_cast<size_t>(std::count_if(clients_.begin(), clients_.end(), [&](const Client& c) {
+          return c.state != SlotState::kFree && transport_->PeerHost(c.peer) == host;
+        }));
+    if (same >= config_.max_per_address) {
+      Refuse(peer, DisconnectReason::kTooManyConnections);
+      return;
+    }
+  }
+  Client& client = clients_[peer];
+  client = Client{};
+  client.state = SlotState::kGreeting;
+  client.peer = peer;
+  client.id = static_cast<uint8_t>(peer);
+  client.connected_at_s = Now();
+  client.address = transport_->PeerAddress(peer);
+}
+
+void Server::HandleDisconnect(PeerId peer) {
+  if (peer >= clients_.size() || clients_[peer].state == SlotState::kFree) return;
+  Client& client = clients_[peer];
+  if (client.Playing()) Leave(client, DisconnectReason::kClientQuit);
+  client = Client{};
+}
+
+void Server::Leave(Client& client, DisconnectReason reason) {
+  const PlayerScore score = match_->ScoreOf(client.id);
+  Log("leave id=" + std::to_string(client.id) + " name=" + client.name +
+      " score=" + std::to_string(score.total) + " reason=\"" + ReasonText(reason) + "\"");
+  match_->RemovePlayer(client.id);
+  client.state = SlotState::kLeaving;
+  PlayerLeft left;
+  left.id = client.id;
+  left.reason = static_cast<uint32_t>(reason);
+  Broadcast(Encode(left), kChannelReliable);
+}
+
+void Server::Drop(Client& client, DisconnectReason reason, const std::string& why) {
+  Log("drop id=" + std::to_string(client.id) + " addr=" + client.address + " reason=\"" +
+      ReasonText(reason) + "\" detail=\"" + why + "\"");
+  if (client.Playing()) Leave(client, reason);
+  transport_->Disconnect(client.peer, static_cast<uint32_t>(reason));
+  // The slot stays reserved until the transport reports the disconnect; nothing more is read.
+  client.state = SlotState::kLeaving;
+  client.name.clear();
+  client.queue.clear();
+}
+
+void Server::HandleReceive(PeerId peer, std::span<const uint8_t> bytes) {
+  if (peer >= clients_.size()) return;
+  Client& client = clients_[peer];
+  if (client.state != SlotState::kGreeting && client.state != SlotState::kPlaying) return;
+  Message message;
+  const char* error = nullptr;
+  if (!Decode(bytes, &message, &error)) {
+    ++stats_.malformed_packets;
+    Drop(client, DisconnectReason::kMalformedPacket, error);
+    return;
+  }
+  if (client.state == SlotState::kGreeting) {
+    if (const auto* hello = std::get_if<Hello>(&message)) {
+      HandleHello(client, *hello);
+    } else {
+      ++stats_.malformed_packets;
+      Drop(client, DisconnectReason::kMalformedPacket, "message before hello");
+    }
+    return;
+  }
+  if (const auto* input = std::get_if<InputPacket>(&message)) {
+    HandleInput(client, *input);
+  } else {
+    ++stats_.malformed_packets;
+    Drop(client, DisconnectReason::kMalformedPacket, "unexpected message type");
+  }
+}
+
+void Server::HandleHello(Client& client, const Hello& hello) {
+  if (hello.magic != kProtocolMagic || hello.version != kProtocolVersion) {
+    ++stats_.refused;
+    Drop(client, DisconnectReason::kVersionMismatch,
+         "hello version " + std::to_string(hello.version) + ", server version " +
+             std::to_string(kProtocolVersion));
+    return;
+  }
+  std::string name = SanitizeName(hello.name, client.id);
+  for (const Client& other : clients_) {
+    if (other.Playing() && other.name == name) {
+      name = name.substr(0, kMaxNameBytes - 3) + "-" + std::to_string(client.id);
+      break;
+    }
+  }
+  client.name = name;
+  client.state = SlotState::kPlaying;
+  const SpawnPoint& spawn = level_.spawns[client.id % level_.spawns.size()];
+  client.move = MoveState{};
+  client.move.position = spawn.position;
+  client.yaw = spawn.yaw;
+  client.aim_point = MuzzlePosition(spawn.position, spawn.yaw) + YawForward(spawn.yaw) * 10.0f;
+  match_->AddPlayer(client.id);
+
+  Welcome welcome;
+  welcome.player_id = client.id;
+  welcome.tick_rate = static_cast<uint16_t>(config_.tick_rate);
+  welcome.snapshot_rate = static_cast<uint16_t>(config_.snapshot_rate);
+  welcome.server_tick = static_cast<uint32_t>(tick_);
+  welcome.server_name = config_.name;
+  const size_t slash = config_.level_path.find_last_of('/');
+  welcome.level =
+      slash == std::string::npos ? config_.level_path : config_.level_path.substr(slash + 1);
+  for (const Client& other : clients_) {
+    if (!other.Playing()) continue;
+    welcome.roster.push_back({other.id, other.name, match_->ScoreOf(other.id).total});
+  }
+  SendTo(client, welcome);
+
+  PlayerJoined joined;
+  joined.id = client.id;
+  joined.name = client.name;
+  const std::vector<uint8_t> bytes = Encode(joined);
+  for (const Client& other : clients_) {
+    if (other.Playing() && other.id != client.id) {
+      transport_->Send(other.peer, kChannelReliable, bytes);
+    }
+  }
+  Log("join id=" + std::to_string(client.id) + " name=" + client.name + " addr=" + client.address);
+}
+
+void Server::ExpireSilentClients() {
+  for (Client& client : clients_) {
+    if (client.state == SlotState::kGreeting &&
+        Now() - client.connected_at_s > config_.hello_timeout_s) {
+      Drop(client, DisconnectReason::kHelloTimeout, "no hello");
+    } else if (client.Playing()) {
+      const double since_input =
+          Now() - (client.has_first_input ? client.last_input_s : client.connected_at_s);
+      if (since_input > config_.idle_timeout_s) {
+        Drop(client, DisconnectReason::kIdleTimeout, "no input");
+      }
+    }
+  }
+}
+
+}  // namespace howl

@@ -1,0 +1,14 @@
+// Tick pacing on the wall clock, for howl-server: ticks at the configured rate, sleeping in the
+// transport between them, until `stop`; then the stats line and the shutdown.
+#pragma once
+
+#include <atomic>
+
+namespace howl {
+
+class Server;
+
+// Runs until `stop` becomes true, then tells every client why and returns (within about 0.3 s).
+void RunTickLoop(Server& server, const std::atomic<bool>& stop);
+
+}  // namespace howl

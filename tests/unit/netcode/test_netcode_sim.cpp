@@ -1,0 +1,154 @@
+// The netcode, in-process and deterministic: the real server, 16 bots and their sessions over the
+// in-memory network with the network simulator's link model (150 ms +-30 ms round trip, 5% loss,
+// 1% duplication, 1% reordering in each direction), on a simulated clock. Thousands of shots in
+// seconds of CPU, with the same figures on every run and every machine.
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "client/local/local_match.hpp"
+#include "common/world/collision.hpp"
+#include "common/world/level.hpp"
+
+namespace howl {
+namespace {
+
+struct Figures {
+  uint64_t view_hits = 0;  // shots that hit on the shooter's own view
+  uint64_t confirmed = 0;  // of those, resolved as the same hit by the server
+  uint64_t shots_fired = 0;
+  uint64_t shots_answered = 0;
+  uint64_t reconciliations = 0;
+  double error_sum_m = 0.0;
+  double error_max_m = 0.0;
+  uint64_t underruns = 0;
+  uint64_t snapshots = 0;
+  uint64_t server_shots = 0;
+  uint64_t server_snapshot_bytes = 0;
+  uint64_t rejected = 0;
+  uint32_t rounds = 0;
+  bool all_connected = true;
+  bool operator==(const Figures&) const = default;
+};
+
+class NetcodeSim : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    std::string error;
+    level_path_ = std::string(HOWL_SOURCE_DIR) + "/assets/levels/arena.gltf";
+    ASSERT_TRUE(LoadLevel(level_path_, &level_, &error)) << error;
+    world_.Build(level_.positions, level_.indices);
+  }
+
+  // One match of `seconds` simulated seconds at 60 Hz.
+  static Figures Play(uint32_t seed, double seconds, int bots, double latency_ms, double jitter_ms,
+                      double loss_pct) {
+    LocalMatchConfig config;
+    config.server.level_path = level_path_;
+    config.server.log_to_stdout = false;
+    config.server.max_players = static_cast<size_t>(bots);
+    config.server.max_per_address = 0;
+    config.server.intermission_s = 0.5;
+    config.bots = bots;
+    config.seed = seed;
+    config.bot_connect.measure_hit_agreement = true;
+    Impairment link;
+    link.latency_ms = latency_ms;
+    link.jitter_ms = jitter_ms;
+    link.loss_pct = loss_pct;
+    link.dup_pct = 1.0;
+    link.reorder_pct = 1.0;
+    config.up = link;
+    config.down = link;
+    LocalMatch match;
+    std::string error;
+    EXPECT_TRUE(match.Start(config, &world_, &level_, 0.0, &error)) << error;
+    const int rate = config.server.tick_rate;
+    const long steps = static_cast<long>(seconds * rate);
+    for (long k = 1; k <= steps; ++k)
+      match.Advance(static_cast<double>(k) / rate);
+    // Hold fire and play on for two seconds so every shot fired is answered before counting.
+    for (auto& bot : match.bots())
+      bot->HoldFire();
+    for (long k = steps + 1; k <= steps + 2 * rate; ++k)
+      match.Advance(static_cast<double>(k) / rate);
+
+    Figures f;
+    for (auto& bot : match.bots()) {
+      const ClientSession& s = bot->session();
+      const SessionStats& st = s.Stats();
+      f.all_connected = f.all_connected && s.InMatch() && !bot->Lost();
+      f.view_hits += st.client_view_hits;
+      f.confirmed += st.client_view_hits_confirmed;
+      f.shots_fired += st.shots_fired;
+      f.shots_answered += st.shots_server;
+      f.reconciliations += st.reconciliations;
+      f.error_sum_m += st.prediction_error_sum;
+      f.error_max_m = std::max(f.error_max_m, st.prediction_error_max);
+      f.underruns += st.interpolation_underruns;
+      f.snapshots += st.snapshots;
+    }
+    const ServerStats& ss = match.server().Stats();
+    f.server_shots = ss.shots;
+    f.server_snapshot_bytes = ss.snapshot_bytes;
+    for (uint64_t v : ss.violations)
+      f.rejected += v;
+    f.rounds = match.bots().empty() ? 0 : match.bots().front()->session().LatestFrame().round;
+    return f;
+  }
+
+  static void Print(const char* label, const Figures& f, double seconds, int bots) {
+    std::printf(
+        "%s: hit agreement %llu/%llu = %.4f; shots %llu fired, %llu answered, server %llu; "
+        "reconciliation error mean %.3f mm max %.1f mm over %llu; underruns %.2f/min per "
+        "client; snapshots %llu, %llu payload bytes; rejected %llu; round %u\n",
+        label, static_cast<unsigned long long>(f.confirmed),
+        static_cast<unsigned long long>(f.view_hits),
+        f.view_hits > 0 ? static_cast<double>(f.confirmed) / static_cast<double>(f.view_hits) : 0.0,
+        static_cast<unsigned long long>(f.shots_fired),
+        static_cast<unsigned long long>(f.shots_answered),
+        static_cast<unsigned long long>(f.server_shots),
+        f.reconciliations > 0 ? 1000.0 * f.error_sum_m / static_cast<double>(f.reconciliations)
+                              : 0.0,
+        1000.0 * f.error_max_m, static_cast<unsigned long long>(f.reconciliations),
+        static_cast<double>(f.underruns) / bots / (seconds / 60.0),
+        static_cast<unsigned long long>(f.snapshots),
+        static_cast<unsigned long long>(f.server_snapshot_bytes),
+        static_cast<unsigned long long>(f.rejected), f.rounds);
+  }
+
+  static inline std::string level_path_;
+  static inline Level level_;
+  static inline CollisionWorld world_;
+};
+
+TEST_F(NetcodeSim, SixteenPlayersAtOneFiftyMillisecondsAndFivePercentLoss) {
+  constexpr double kSeconds = 200.0;
+  constexpr int kBots = 16;
+  const Figures f = Play(5, kSeconds, kBots, 75.0, 15.0, 5.0);
+  Print("150 ms +-30 ms, 5% loss, 1% dup, 1% reorder, 16 players", f, kSeconds, kBots);
+  EXPECT_TRUE(f.all_connected);
+  EXPECT_GE(f.view_hits, 5000u);
+  // The figure is deterministic (same seed, same count on every machine), so this bound is
+  // checked against one exact number, not a sample: it fails only if the netcode changes.
+  EXPECT_GE(static_cast<double>(f.confirmed), 0.995 * static_cast<double>(f.view_hits));
+  EXPECT_EQ(f.rejected, 0u) << "honest clients make no violations";
+  ASSERT_GT(f.reconciliations, 0u);
+  EXPECT_LT(f.error_sum_m / static_cast<double>(f.reconciliations), 0.001);
+}
+
+TEST_F(NetcodeSim, SameSeedSameFigures) {
+  const Figures a = Play(9, 20.0, 8, 75.0, 15.0, 5.0);
+  const Figures b = Play(9, 20.0, 8, 75.0, 15.0, 5.0);
+  Print("run 1", a, 20.0, 8);
+  Print("run 2", b, 20.0, 8);
+  EXPECT_GT(a.view_hits, 0u);
+  EXPECT_TRUE(a == b);
+  // A different seed is a different match: the figures are not a constant.
+  const Figures c = Play(10, 20.0, 8, 75.0, 15.0, 5.0);
+  EXPECT_FALSE(a == c);
+}
+
+}  // namespace
+}  // namespace howl
