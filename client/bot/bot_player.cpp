@@ -16,7 +16,7 @@ void BotPlayer::Step(double now_s) {
       (s.State() == ConnectionState::kRefused || s.State() == ConnectionState::kTimedOut)) {
     lost_ = true;
     failure_ = s.State() == ConnectionState::kRefused
-                   ? std::string("refused: ") + ReasonText(s.Reason())
+                   ? std::string(ReasonText(s.Reason()))
                    : (ever_connected_ ? "connection lost" : "no answer from the server");
   }
   if (!s.InMatch()) return;
