@@ -10,15 +10,12 @@
 #include <glm/gtc/quaternion.hpp>
 
 #include "common/anim/fabrik.hpp"
+#include "common/core/finite.hpp"
 
 namespace howl {
 namespace {
 
 enum EndMode { kEndInherit = 0, kEndRest = 1, kEndExplicit = 2 };
-
-bool Finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 glm::vec3 Translation(const glm::mat4& m) {
   return glm::vec3(m[3]);

@@ -6,16 +6,14 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/core/finite.hpp"
+
 #if defined(__SSE__) || defined(__x86_64__)
 #include <xmmintrin.h>
 #endif
 
 namespace howl {
 namespace {
-
-bool Finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 // 1 / sqrt(x) to about 1e-7 relative: the hardware estimate refined by one Newton step,
 // about half the latency of sqrt + divide on the passes' dependency chain.

@@ -5,14 +5,11 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/core/finite.hpp"
 #include "common/world/collision.hpp"
 
 namespace howl {
 namespace {
-
-bool Finite(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
-}
 
 // Ground height under (x, z), searched from root.y + ray_up down to root.y - ray_down.
 bool GroundAt(const GaitJob& job, float x, float z, float* height) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 
+#include "common/core/finite.hpp"
 #include "common/sim/movement.hpp"
 #include "common/world/collision.hpp"
 
@@ -117,12 +118,8 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
     wf.pelvis_y = anim.JointWorldMatrices()[pelvis][3].y;
     wf.roll_error_rad = MaxRollError(rig, anim.JointCharacterMatrices());
     wf.aim_error_rad = anim.Debug().aim_error_rad;
-    for (const glm::mat4& m : anim.JointWorldMatrices()) {
-      for (int c = 0; c < 4; ++c) {
-        for (int r = 0; r < 4; ++r)
-          wf.finite = wf.finite && std::isfinite(m[c][r]);
-      }
-    }
+    for (const glm::mat4& m : anim.JointWorldMatrices())
+      wf.finite = wf.finite && Finite(m);
     for (size_t i = 0; i < legs; ++i) {
       const glm::vec3 foot = anim.Debug().feet[i];
       wf.feet.push_back(foot);

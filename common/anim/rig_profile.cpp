@@ -10,6 +10,8 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "common/core/finite.hpp"
+
 namespace howl {
 namespace {
 
@@ -35,7 +37,7 @@ struct Parser {
       return Fail(where + ": '" + key + "' must be an array of 3 numbers");
     }
     *out = glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-    if (!std::isfinite(out->x) || !std::isfinite(out->y) || !std::isfinite(out->z)) {
+    if (!Finite(*out)) {
       return Fail(where + ": '" + key + "' is not finite");
     }
     return true;

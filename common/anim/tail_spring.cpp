@@ -5,13 +5,13 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/core/finite.hpp"
+
 namespace howl {
 
 bool TailSpringJob::Validate() const {
   if (!profile || !state) return false;
-  if (!std::isfinite(anchor.x) || !std::isfinite(anchor.y) || !std::isfinite(anchor.z)) {
-    return false;
-  }
+  if (!Finite(anchor)) return false;
   return std::isfinite(dt) && dt >= 0.0f;
 }
 

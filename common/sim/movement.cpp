@@ -5,6 +5,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/core/finite.hpp"
 #include "common/world/collision.hpp"
 
 namespace howl {
@@ -38,10 +39,6 @@ Capsule CapsuleAt(const Ctx& c, const glm::vec3& feet, float extra_radius = 0.0f
 float SanitizeAxis(float v) {
   if (!std::isfinite(v)) return 0.0f;
   return std::clamp(v, -1.0f, 1.0f);
-}
-
-bool FiniteVec(const glm::vec3& v) {
-  return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z);
 }
 
 glm::vec3 Horizontal(const glm::vec3& v) {
@@ -309,9 +306,9 @@ void SimulateMove(const CollisionWorld& world, const MoveParams& params, const M
       !std::isfinite(p.max_slope_deg))
     return;
   // A corrupted state cannot be recovered meaningfully; keep its position but stop it.
-  if (!FiniteVec(state->position)) return;
-  if (!FiniteVec(state->velocity)) state->velocity = glm::vec3(0.0f);
-  if (!FiniteVec(state->ground_normal) || glm::length(state->ground_normal) < 0.5f)
+  if (!Finite(state->position)) return;
+  if (!Finite(state->velocity)) state->velocity = glm::vec3(0.0f);
+  if (!Finite(state->ground_normal) || glm::length(state->ground_normal) < 0.5f)
     state->ground_normal = glm::vec3(0.0f, 1.0f, 0.0f);
 
   const Ctx c{world, p, std::cos(std::clamp(p.max_slope_deg, 0.0f, 89.0f) * 0.017453292519943295f)};

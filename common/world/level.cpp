@@ -14,6 +14,8 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 
+#include "common/core/finite.hpp"
+
 namespace howl {
 namespace {
 
@@ -357,8 +359,7 @@ class Loader {
       const uint32_t base = static_cast<uint32_t>(out_->positions.size());
       for (size_t i = 0; i < pos.size(); ++i) {
         const glm::vec3 wp = glm::vec3(m * glm::vec4(pos[i], 1.0f));
-        if (!std::isfinite(wp.x) || !std::isfinite(wp.y) || !std::isfinite(wp.z))
-          return Fail(label + ": non-finite vertex position");
+        if (!Finite(wp)) return Fail(label + ": non-finite vertex position");
         out_->positions.push_back(wp);
       }
       if (!nrm.empty()) {
