@@ -8,6 +8,8 @@
 
 #include <glm/vec3.hpp>
 
+#include "common/world/level.hpp"
+
 namespace howl {
 
 struct GamePlayer {
@@ -23,9 +25,9 @@ struct GamePlayer {
 };
 
 struct GameTarget {
-  glm::vec3 position{0.0f};  // centre, world metres
-  float radius = 0.4f;       // metres
-  bool active = false;       // hit this round
+  glm::vec3 position{0.0f};                         // centre, world metres
+  float radius = TargetSpec::kDefaultTargetRadius;  // metres
+  bool active = false;                              // hit this round
 };
 
 // A shot drawn as a laser from the shooter's gun to where it stopped.

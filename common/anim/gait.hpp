@@ -42,8 +42,6 @@ struct GaitLeg {
 };
 
 struct GaitJob {
-  static constexpr int kMaxPhaseGroups = 16;
-
   const GaitProfile* profile = nullptr;
   std::span<const GaitLeg> legs;
   // In/out: one per leg.

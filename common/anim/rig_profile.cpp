@@ -207,8 +207,8 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
       return p.Fail(where + ": 'phase_group' (integer) is missing");
     }
     leg.phase_group = lj["phase_group"].get<int>();
-    if (leg.phase_group < 0 || leg.phase_group >= 16) {
-      return p.Fail(where + ": 'phase_group' must be in 0..15");
+    if (leg.phase_group < 0 || leg.phase_group >= kMaxPhaseGroups) {
+      return p.Fail(where + ": 'phase_group' must be in 0.." + std::to_string(kMaxPhaseGroups - 1));
     }
     max_group = std::max(max_group, leg.phase_group);
     r.legs.push_back(std::move(leg));

@@ -30,6 +30,9 @@ struct ChainProfile {
   std::vector<int8_t> bend_signs;  // per inner joint, +1 bends toward the pole, -1 away
 };
 
+// Phase groups a rig may have: a leg's phase_group is in 0..kMaxPhaseGroups-1.
+inline constexpr int kMaxPhaseGroups = 16;
+
 struct LegProfile {
   ChainProfile chain;
   int phase_group = 0;  // legs of one group step together; groups take turns

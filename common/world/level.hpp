@@ -22,11 +22,14 @@ struct LevelMesh {
 // A target node `target.NN`. Targets on a rail move back and forth between `position` and
 // `rail_end` (ping-pong, one full back-and-forth every `rail_period_s` seconds).
 struct TargetSpec {
+  // Hit sphere radius of a target whose node sets no `extras.radius`, metres.
+  static constexpr float kDefaultTargetRadius = 0.4f;
+
   std::string name;
-  glm::vec3 position{0.0f};    // centre at rail phase 0, world metres
-  glm::vec3 rail_end{0.0f};    // other end of the rail; equals position when static
-  float rail_period_s = 0.0f;  // 0 for a static target
-  float radius = 0.4f;         // hit sphere radius, metres
+  glm::vec3 position{0.0f};             // centre at rail phase 0, world metres
+  glm::vec3 rail_end{0.0f};             // other end of the rail; equals position when static
+  float rail_period_s = 0.0f;           // 0 for a static target
+  float radius = kDefaultTargetRadius;  // hit sphere radius, metres
   bool OnRail() const { return rail_period_s > 0.0f; }
 };
 
