@@ -1,20 +1,33 @@
-include(GoogleTest)
-
-# Unit tests, one binary per area; CTest labels: unit + area.
-set(HOWL_UNIT_LIBS_core howl_server howl_common)
+# Unit tests, one binary per area (tests/unit/<area>/ -> howl-unit-<area>); CTest labels: unit +
+# area.
+set(HOWL_UNIT_LIBS_world howl_common)
+set(HOWL_UNIT_LIBS_sim howl_common)
+set(HOWL_UNIT_LIBS_net howl_common)
+set(HOWL_UNIT_LIBS_server howl_server howl_common)
 set(HOWL_UNIT_LIBS_anim howl_anim howl_common)
-foreach(area core anim)
+set(HOWL_UNIT_AREAS_WITH_ASSET_TESTS world anim)
+foreach(area world sim net server anim)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
   if(sources)
     add_executable(howl-unit-${area} ${sources})
     target_link_libraries(howl-unit-${area} PRIVATE ${HOWL_UNIT_LIBS_${area}} GTest::gtest_main)
     target_compile_definitions(howl-unit-${area} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    # Asset tests run the generators, so they must be built first.
-    foreach(gen ${HOWL_GENERATOR_TARGETS})
-      add_dependencies(howl-unit-${area} ${gen})
-    endforeach()
-    gtest_discover_tests(howl-unit-${area} PROPERTIES LABELS "unit;${area}"
-      DISCOVERY_TIMEOUT 60)
+    # Asset tests (world: the arena, anim: the characters) run the generators, so they must be
+    # built first.
+    if(area IN_LIST HOWL_UNIT_AREAS_WITH_ASSET_TESTS)
+      foreach(gen ${HOWL_GENERATOR_TARGETS})
+        add_dependencies(howl-unit-${area} ${gen})
+      endforeach()
+    endif()
+    gtest_discover_tests(howl-unit-${area} DISCOVERY_TIMEOUT 60)
+    # Labels "unit" and the area. gtest_discover_tests' PROPERTIES flattens a list value, so the
+    # labels go on the discovered tests (the list it names howl-unit-<area>_TESTS) afterwards.
+    set(labels_script ${CMAKE_CURRENT_BINARY_DIR}/howl-unit-${area}_labels.cmake)
+    file(WRITE ${labels_script}
+      "if(howl-unit-${area}_TESTS)\n"
+      "  set_tests_properties(\${howl-unit-${area}_TESTS} PROPERTIES LABELS \"unit;${area}\")\n"
+      "endif()\n")
+    set_property(DIRECTORY APPEND PROPERTY TEST_INCLUDE_FILES ${labels_script})
   endif()
 endforeach()
 
