@@ -11,6 +11,8 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "common/world/gltf_file.hpp"
+
 namespace howl {
 namespace {
 
@@ -163,21 +165,6 @@ class AccessorReader {
   int component_size_ = 0;
 };
 
-bool EndsWith(const std::string& s, const char* suffix) {
-  const size_t n = std::strlen(suffix);
-  if (s.size() < n) return false;
-  std::string tail = s.substr(s.size() - n);
-  std::transform(tail.begin(), tail.end(), tail.begin(),
-                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return tail == suffix;
-}
-
-// Images are not needed for animation or flat-shaded drawing; skip decoding them.
-bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
-  return true;
-}
-
 }  // namespace
 
 int Skeleton::FindJoint(std::string_view name) const {
@@ -189,12 +176,7 @@ int Skeleton::FindJoint(std::string_view name) const {
 
 bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* error) {
   tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  loader.SetImageLoader(SkipImage, nullptr);
-  std::string err, warn;
-  const bool ok = EndsWith(path, ".glb") ? loader.LoadBinaryFromFile(&model, &err, &warn, path)
-                                         : loader.LoadASCIIFromFile(&model, &err, &warn, path);
-  if (!ok) return Fail(path, "cannot load glTF: " + (err.empty() ? "unknown error" : err), error);
+  if (!ReadGltfFile(path, &model, error)) return false;
   if (model.skins.empty()) return Fail(path, "no skin (the model is not rigged)", error);
   const tinygltf::Skin& skin = model.skins[0];
   if (skin.joints.empty()) return Fail(path, "skin 0 has no joints", error);

@@ -3,9 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
-#include <fstream>
 #include <limits>
-#include <sstream>
 
 #include <tiny_gltf.h>
 #include <glm/glm.hpp>
@@ -15,16 +13,10 @@
 #include <glm/mat4x4.hpp>
 
 #include "common/core/finite.hpp"
+#include "common/world/gltf_file.hpp"
 
 namespace howl {
 namespace {
-
-// Images are never needed for collision or targets; refusing to decode them keeps a hostile
-// file from reaching the image decoders.
-bool SkipImage(tinygltf::Image*, const int, std::string*, std::string*, int, int,
-               const unsigned char*, int, void*) {
-  return true;
-}
 
 bool StartsWith(const std::string& s, const char* prefix) {
   return s.rfind(prefix, 0) == 0;
@@ -36,7 +28,7 @@ class Loader {
       : path_(path), out_(out), error_(error) {}
 
   bool Run() {
-    if (!LoadModel()) return false;
+    if (!ReadGltfFile(path_, &model_, error_)) return false;
     *out_ = Level{};
     out_->path = path_;
     if (!Traverse()) return false;
@@ -47,34 +39,6 @@ class Loader {
   bool Fail(const std::string& message) {
     if (error_) *error_ = path_ + ": " + message;
     return false;
-  }
-
-  bool LoadModel() {
-    std::ifstream file(path_, std::ios::binary);
-    if (!file) return Fail("cannot open file (missing or unreadable)");
-    char magic[4] = {};
-    file.read(magic, 4);
-    const bool binary = file.gcount() == 4 && std::memcmp(magic, "glTF", 4) == 0;
-    file.close();
-
-    tinygltf::TinyGLTF gltf;
-    gltf.SetImageLoader(SkipImage, nullptr);
-    std::string err, warn;
-    bool ok = false;
-    try {
-      ok = binary ? gltf.LoadBinaryFromFile(&model_, &err, &warn, path_)
-                  : gltf.LoadASCIIFromFile(&model_, &err, &warn, path_);
-    } catch (const std::exception& e) {
-      // nlohmann::json throws on some malformed inputs that tinygltf does not catch.
-      err = e.what();
-      ok = false;
-    }
-    if (!ok) {
-      while (!err.empty() && (err.back() == '\n' || err.back() == '\r'))
-        err.pop_back();
-      return Fail("glTF parse error: " + (err.empty() ? std::string("unknown") : err));
-    }
-    return true;
   }
 
   static glm::dmat4 LocalMatrix(const tinygltf::Node& node, bool* ok) {

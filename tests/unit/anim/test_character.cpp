@@ -192,6 +192,43 @@ TEST(SkinnedModel, ErrorsNameTheFile) {
   fs::remove_all(dir);
 }
 
+TEST(SkinnedModel, RefusesAFolder) {
+  const fs::path dir = TempDir("folder-model");
+  const fs::path folder = dir / "wolf.gltf";
+  fs::create_directories(folder);
+  SkinnedModel model;
+  std::string error;
+  EXPECT_FALSE(LoadSkinnedModel(folder.string(), &model, &error));
+  EXPECT_EQ(error, folder.string() + ": is a folder, not a glTF file");
+  fs::remove_all(dir);
+}
+
+TEST(SkinnedModel, RefusesTruncatedAndGarbageGltf) {
+  const fs::path dir = TempDir("broken-model");
+  // The committed wolf's JSON cut off halfway, beside a full copy of its .bin.
+  const std::string text = ReadFile(kChars + "wolf.gltf");
+  ASSERT_GT(text.size(), 100u);
+  fs::copy_file(kChars + "wolf.bin", dir / "wolf.bin", fs::copy_options::overwrite_existing);
+  const fs::path truncated = dir / "wolf.gltf";
+  std::ofstream(truncated, std::ios::binary) << text.substr(0, text.size() / 2);
+  // Bytes that are neither JSON nor GLB.
+  std::string noise;
+  uint32_t x = 777;
+  for (int i = 0; i < 4096; ++i) {
+    x = x * 1664525u + 1013904223u;
+    noise.push_back(static_cast<char>(x >> 24));
+  }
+  const fs::path garbage = dir / "noise.gltf";
+  std::ofstream(garbage, std::ios::binary) << noise;
+  for (const fs::path& p : {truncated, garbage}) {
+    SkinnedModel model;
+    std::string error;
+    EXPECT_FALSE(LoadSkinnedModel(p.string(), &model, &error)) << p;
+    EXPECT_EQ(error.rfind(p.string() + ": glTF parse error: ", 0), 0u) << error;
+  }
+  fs::remove_all(dir);
+}
+
 TEST(SkinnedModel, GlbLoads) {
   // The committed wolf repacked as a .glb: its JSON with the buffer's uri removed, then the
   // .bin as the binary chunk.
