@@ -11,7 +11,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "client/app/camera.hpp"
-#include "client/app/character.hpp"
+#include "client/app/character_set.hpp"
 #include "client/app/game_view.hpp"
 #include "client/app/gl.hpp"
 #include "client/app/hud.hpp"

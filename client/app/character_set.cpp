@@ -5,7 +5,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
-#include "client/app/character.hpp"
+#include "client/app/character_set.hpp"
 #include "common/anim/character.hpp"
 
 namespace howl {

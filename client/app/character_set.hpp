@@ -19,10 +19,12 @@ class CollisionWorld;
 
 // The result of animating one player this frame.
 struct CharacterPose {
-  glm::mat4 model{1.0f};          // model -> world
-  std::vector<glm::mat4> joints;  // skinning matrices, model space
-  glm::vec3 muzzle{0.0f};         // gun muzzle, world metres
-  glm::vec3 head{0.0f};           // top of the head, world metres (name tags)
+  // Applied after `joints` when drawing; identity, as `joints` already end in world space.
+  glm::mat4 model{1.0f};
+  // Skinning matrices, one per joint: bind-space mesh vertex -> world space, metres.
+  std::vector<glm::mat4> joints;
+  glm::vec3 muzzle{0.0f};  // gun muzzle, world metres
+  glm::vec3 head{0.0f};    // top of the head, world metres (name tags)
   // IK debug view, world metres.
   std::vector<glm::vec3> ik_targets;
   std::vector<glm::vec3> poles;
@@ -42,9 +44,9 @@ class CharacterSet {
   virtual void Retain(const std::vector<GamePlayer>& players) = 0;
 };
 
-// The animation library's wolf from `model_path` (with its rig profile beside it), animated
-// against `world`. On failure returns null and sets *error naming the file.
-std::unique_ptr<CharacterSet> LoadWolf(const std::string& model_path, const CollisionWorld* world,
+// The animation library's wolf from the rig profile at `profile_path` (which names its glTF
+// model), animated against `world`. On failure returns null and sets *error naming the file.
+std::unique_ptr<CharacterSet> LoadWolf(const std::string& profile_path, const CollisionWorld* world,
                                        std::string* error);
 
 }  // namespace howl
