@@ -1,6 +1,7 @@
 // FABRIK (Forward And Backward Reaching Inverse Kinematics, Aristidou & Lasenby 2011) as a job:
 // the caller owns every buffer and the solve never allocates. Positions are in whatever space the
-// caller chooses (the animator uses model space); lengths, tolerance and pole are in that space.
+// caller chooses (the animator uses character space); lengths, tolerance and pole are in that
+// space.
 #pragma once
 
 #include <cstdint>
@@ -15,7 +16,7 @@ struct FabrikJob {
   static constexpr int kIterationCap = 1000;
 
   // In: the chain's current joint positions, root first; out: the solved positions. Any space
-  // (the animator passes model space), at least two joints. The root never moves.
+  // (the animator passes character space), at least two joints. The root never moves.
   std::span<glm::vec3> positions;
   // Bone lengths, lengths[i] = rest distance between joints i and i+1, in the positions' space
   // and unit; positions.size() - 1 entries, each finite and >= 0. Precompute them once per rig.

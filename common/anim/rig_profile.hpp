@@ -4,7 +4,9 @@
 //
 // Spaces: "model space" is the glTF file's scene space; "character space" is +Y up, +Z forward,
 // metres, origin between the feet on the ground. The profile's `model_space` block says how the
-// first maps onto the second; every other length and offset in the profile is character space.
+// first maps onto the second (its `origin` is a model-space point, in model units). Chain poles
+// are character space, metres; socket offsets and directions (`muzzle`, `support_arm.grip`) are
+// in their joint's local space, model units; gait and tail lengths are metres.
 #pragma once
 
 #include <cstdint>
@@ -56,11 +58,14 @@ struct GaitProfile {
 
 struct TailProfile {
   ChainProfile chain;
-  float stiffness = 60.0f;        // 1/s^2, spring acceleration per metre of stretch
-  float damping = 9.0f;           // 1/s, velocity damping
-  float max_stretch = 0.35f;      // metres the tip may be away from its anchor
-  float gravity = 3.0f;           // m/s^2 pulling the tip down (world -Y)
-  float substep = 1.0f / 240.0f;  // seconds per fixed integration step
+  float stiffness = 60.0f;    // 1/s^2, spring acceleration per metre of stretch
+  float damping = 9.0f;       // 1/s, velocity damping
+  float max_stretch = 0.35f;  // metres the tip may be away from its anchor
+  float gravity = 3.0f;       // m/s^2 pulling the tip down (world -Y)
+  // Seconds per fixed integration step. The parser accepts up to 0.1 s, but the spring is only
+  // stable while substep * damping < 2 and substep^2 * stiffness + 2 * substep * damping < 4
+  // (see tail_spring.hpp); the profile's author keeps to that.
+  float substep = 1.0f / 240.0f;
 };
 
 struct ArmProfile {
@@ -87,8 +92,8 @@ struct RigProfile {
   std::string path;        // the profile file
   std::string model_path;  // resolved model file
 
-  // Model space -> character space: rotation and uniform scale, no translation beyond
-  // `model_origin` (model-space point that becomes the character origin).
+  // Model space -> character space: rotation and uniform scale, no translation beyond moving
+  // `model_space.origin` (a model-space point) to the character origin.
   glm::mat4 model_to_character{1.0f};
   int pelvis = -1;  // the joint the body height moves with (for metrics and debug)
 
@@ -108,8 +113,9 @@ struct RigProfile {
   SocketProfile muzzle;
 };
 
-// Parses `json_text` (the contents of `path`) against `skeleton`. `model_path` is recorded in
-// the result. Errors name `path` and, for joints, the joint and `skeleton_path`.
+// Parses `json_text` (the contents of `path`) against `skeleton`, the skeleton of the model file
+// `skeleton_path`, which is recorded as the result's `model_path`. Errors name `path` and, for
+// joints, the joint and `skeleton_path`.
 bool ParseRigProfile(const std::string& json_text, const std::string& path,
                      const Skeleton& skeleton, const std::string& skeleton_path, RigProfile* out,
                      std::string* error);

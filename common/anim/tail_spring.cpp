@@ -38,7 +38,7 @@ bool TailSpringJob::Run() {
     const glm::vec3 accel =
         -p.stiffness * (s.tip - a) - p.damping * s.velocity + glm::vec3(0.0f, -p.gravity, 0.0f);
     s.previous = s.tip;
-    // Semi-implicit Euler; with h <= 1/240 s it is stable for the profile's ranges.
+    // Semi-implicit Euler: stable while h * c < 2 and h^2 * k + 2 * h * c < 4 (tail_spring.hpp).
     s.velocity += accel * h;
     s.tip += s.velocity * h;
     const glm::vec3 stretch = s.tip - a;

@@ -1,6 +1,11 @@
 // The tail's end effector on a damped spring whose anchor is fixed to the body, integrated with
-// fixed sub-steps so the result does not depend on the frame rate (stable from 1 to 1000 fps).
-// World space, metres, seconds.
+// fixed sub-steps (TailProfile::substep) so the result does not depend on the frame rate, from 1
+// to 1000 fps. World space, metres, seconds.
+//
+// Each sub-step is semi-implicit Euler with step h, stiffness k and damping c, which is stable
+// only while h * c < 2 and h^2 * k + 2 * h * c < 4. The profile parser checks each value's range
+// but not this bound; the default h = 1/240 s with the committed rigs' k <= 80 /s^2 and
+// c <= 10 /s is far inside it.
 #pragma once
 
 #include <glm/vec3.hpp>

@@ -56,8 +56,8 @@ class CollisionWorld {
   // overlaps geometry at the start reports fraction 0.
   bool SweepCapsule(const Capsule& capsule, const glm::vec3& delta, SweepHit* hit) const;
 
-  // Appends up to `max_contacts` penetrations of `capsule` into `out` (cleared first);
-  // returns the number written.
+  // Writes up to `max_contacts` penetrations of `capsule` to out[0..max_contacts), the deepest
+  // ones when there are more; returns the number written.
   int OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const;
 
   uint32_t TriangleCount() const { return static_cast<uint32_t>(tris_.size()); }
