@@ -1,5 +1,5 @@
 # libFuzzer harnesses, one per parser that reads untrusted bytes: the wire protocol (network), the
-# level loader (glTF/GLB files) and the rig profile loader (JSON). Built only in a clang build
+# level and character loaders (glTF/GLB files) and the rig profile loader (JSON). Built only in a clang build
 # configured with -DHOWL_BUILD_FUZZERS=ON -DHOWL_SANITIZE=ON; see tests/fuzz/README.md.
 if(NOT HOWL_BUILD_FUZZERS)
   return()
@@ -42,8 +42,10 @@ endfunction()
 howl_add_fuzzer(protocol howl_common)
 howl_add_fuzzer(level howl_common)
 howl_add_fuzzer(rig_profile howl_anim)
+howl_add_fuzzer(skinned_model howl_anim)
 
-# Writes the seed corpora (valid messages of every type, self-contained levels, rig profiles).
+# Writes the seed corpora (valid messages of every type, self-contained levels, rig profiles and
+# a skinned model).
 add_executable(howl-fuzz-seeds seeds.cpp)
 target_link_libraries(howl-fuzz-seeds PRIVATE howl_common)
 target_compile_definitions(howl-fuzz-seeds PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")

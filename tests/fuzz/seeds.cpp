@@ -4,6 +4,8 @@
 //   fuzz_level:       a minimal level and the arena, each as a self-contained .glb and .gltf
 //                     (buffers embedded, so the fuzzer mutates them too).
 //   fuzz_rig_profile: the committed rig profiles, minified, and a minimal one.
+//   fuzz_skinned_model: a minimal skinned model (two joints, one triangle) as a self-contained
+//                     .glb and .gltf.
 // Usage: howl-fuzz-seeds OUT_DIR   (the committed corpus is tests/fuzz/corpus)
 #include <cstdint>
 #include <cstdio>
@@ -322,6 +324,75 @@ bool WriteLevelSeeds(const fs::path& dir, const fs::path& source_dir) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// Skinned models
+
+// Two joints (root, and a tip 1 m up +Y), one triangle: two vertices on the root, one on the
+// tip; normals, UNSIGNED_BYTE joints, float weights, inverse bind matrices and indices.
+void MinimalSkinnedModel(json* gltf, std::string* bin) {
+  const float positions[3][3] = {{-0.1f, 0, 0}, {0.1f, 0, 0}, {0, 1, 0}};
+  const float normals[3][3] = {{0, 0, 1}, {0, 0, 1}, {0, 0, 1}};
+  const uint8_t joints[3][4] = {{0, 0, 0, 0}, {0, 0, 0, 0}, {1, 0, 0, 0}};
+  const float weights[3][4] = {{1, 0, 0, 0}, {1, 0, 0, 0}, {1, 0, 0, 0}};
+  // Column-major: identity for the root, a translation by -1 in y for the tip.
+  const float inverse_bind[2][16] = {{1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1},
+                                     {1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, -1, 0, 1}};
+  const uint16_t indices[3] = {0, 1, 2};
+  bin->assign(reinterpret_cast<const char*>(positions), sizeof positions);        // 0, 36 bytes
+  bin->append(reinterpret_cast<const char*>(normals), sizeof normals);            // 36, 36
+  bin->append(reinterpret_cast<const char*>(joints), sizeof joints);              // 72, 12
+  bin->append(reinterpret_cast<const char*>(weights), sizeof weights);            // 84, 48
+  bin->append(reinterpret_cast<const char*>(inverse_bind), sizeof inverse_bind);  // 132, 128
+  bin->append(reinterpret_cast<const char*>(indices), sizeof indices);            // 260, 6
+  *gltf = {
+      {"asset", {{"version", "2.0"}}},
+      {"scene", 0},
+      {"scenes", {{{"nodes", {0, 2}}}}},
+      {"nodes",
+       {{{"name", "root"}, {"children", {1}}},
+        {{"name", "tip"}, {"translation", {0.0, 1.0, 0.0}}},
+        {{"name", "body"}, {"mesh", 0}, {"skin", 0}}}},
+      {"skins", {{{"joints", {0, 1}}, {"inverseBindMatrices", 4}}}},
+      {"meshes",
+       {{{"name", "body"},
+         {"primitives",
+          {{{"attributes", {{"POSITION", 0}, {"NORMAL", 1}, {"JOINTS_0", 2}, {"WEIGHTS_0", 3}}},
+            {"indices", 5},
+            {"material", 0},
+            {"mode", 4}}}}}}},
+      {"materials", {{{"pbrMetallicRoughness", {{"baseColorFactor", {0.6, 0.4, 0.2, 1.0}}}}}}},
+      {"accessors",
+       {{{"bufferView", 0},
+         {"componentType", 5126},
+         {"count", 3},
+         {"type", "VEC3"},
+         {"min", {-0.1, 0.0, 0.0}},
+         {"max", {0.1, 1.0, 0.0}}},
+        {{"bufferView", 1}, {"componentType", 5126}, {"count", 3}, {"type", "VEC3"}},
+        {{"bufferView", 2}, {"componentType", 5121}, {"count", 3}, {"type", "VEC4"}},
+        {{"bufferView", 3}, {"componentType", 5126}, {"count", 3}, {"type", "VEC4"}},
+        {{"bufferView", 4}, {"componentType", 5126}, {"count", 2}, {"type", "MAT4"}},
+        {{"bufferView", 5}, {"componentType", 5123}, {"count", 3}, {"type", "SCALAR"}}}},
+      {"bufferViews",
+       {{{"buffer", 0}, {"byteOffset", 0}, {"byteLength", 36}},
+        {{"buffer", 0}, {"byteOffset", 36}, {"byteLength", 36}},
+        {{"buffer", 0}, {"byteOffset", 72}, {"byteLength", 12}},
+        {{"buffer", 0}, {"byteOffset", 84}, {"byteLength", 48}},
+        {{"buffer", 0}, {"byteOffset", 132}, {"byteLength", 128}},
+        {{"buffer", 0}, {"byteOffset", 260}, {"byteLength", 6}}}},
+      {"buffers", {{{"byteLength", bin->size()}}}},
+  };
+}
+
+bool WriteSkinnedModelSeeds(const fs::path& dir) {
+  json minimal;
+  std::string minimal_bin;
+  MinimalSkinnedModel(&minimal, &minimal_bin);
+  bool ok = WriteText(dir / "minimal.glb", MakeGlb(minimal, minimal_bin));
+  ok &= WriteText(dir / "minimal.gltf", MakeEmbeddedGltf(minimal, minimal_bin));
+  return ok;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Rig profiles
 
 // fuzz_rig_profile resolves even-length inputs against the wolf and odd-length ones against the
@@ -360,10 +431,12 @@ int main(int argc, char** argv) {
   const fs::path out = argv[1];
   const fs::path source_dir = HOWL_SOURCE_DIR;
   bool ok = true;
-  for (const char* harness : {"fuzz_protocol", "fuzz_level", "fuzz_rig_profile"})
+  for (const char* harness :
+       {"fuzz_protocol", "fuzz_level", "fuzz_rig_profile", "fuzz_skinned_model"})
     fs::create_directories(out / harness);
   ok &= WriteProtocolSeeds(out / "fuzz_protocol");
   ok &= WriteLevelSeeds(out / "fuzz_level", source_dir);
   ok &= WriteRigProfileSeeds(out / "fuzz_rig_profile", source_dir);
+  ok &= WriteSkinnedModelSeeds(out / "fuzz_skinned_model");
   return ok ? 0 : 1;
 }
