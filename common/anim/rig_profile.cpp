@@ -10,6 +10,8 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "common/core/finite.hpp"
+
 namespace howl {
 namespace {
 
@@ -35,7 +37,7 @@ struct Parser {
       return Fail(where + ": '" + key + "' must be an array of 3 numbers");
     }
     *out = glm::vec3(v[0].get<float>(), v[1].get<float>(), v[2].get<float>());
-    if (!std::isfinite(out->x) || !std::isfinite(out->y) || !std::isfinite(out->z)) {
+    if (!Finite(*out)) {
       return Fail(where + ": '" + key + "' is not finite");
     }
     return true;
@@ -205,8 +207,8 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
       return p.Fail(where + ": 'phase_group' (integer) is missing");
     }
     leg.phase_group = lj["phase_group"].get<int>();
-    if (leg.phase_group < 0 || leg.phase_group >= 16) {
-      return p.Fail(where + ": 'phase_group' must be in 0..15");
+    if (leg.phase_group < 0 || leg.phase_group >= kMaxPhaseGroups) {
+      return p.Fail(where + ": 'phase_group' must be in 0.." + std::to_string(kMaxPhaseGroups - 1));
     }
     max_group = std::max(max_group, leg.phase_group);
     r.legs.push_back(std::move(leg));
