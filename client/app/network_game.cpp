@@ -179,7 +179,8 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   int left = 0;
   for (size_t i = 0; i < w.targets.size(); ++i) {
     view_.targets[i].position = w.targets[i].position;
-    view_.targets[i].radius = i < level_.targets.size() ? level_.targets[i].radius : 0.4f;
+    view_.targets[i].radius =
+        i < level_.targets.size() ? level_.targets[i].radius : TargetSpec::kDefaultTargetRadius;
     view_.targets[i].active = w.targets[i].active;
     if (!w.targets[i].active) ++left;
   }

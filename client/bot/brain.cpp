@@ -82,7 +82,8 @@ BotCommand BotBrain::Think(const WorldView& view, const MoveState& self, bool ca
     const float dist = glm::length(d);
     if (dist < 1e-3f || dist >= best_dist) continue;
     RayHit hit;
-    const float radius = i < level_->targets.size() ? level_->targets[i].radius : 0.4f;
+    const float radius =
+        i < level_->targets.size() ? level_->targets[i].radius : TargetSpec::kDefaultTargetRadius;
     if (world_->Raycast(muzzle, d / dist, dist - radius, &hit)) continue;
     best = static_cast<int>(i);
     best_dist = dist;

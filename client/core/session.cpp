@@ -18,8 +18,6 @@ namespace {
 constexpr size_t kMaxHistory = 128;     // unacknowledged inputs kept (about 2 s at 60 Hz)
 constexpr size_t kMaxSnapshots = 32;    // interpolation buffer
 constexpr size_t kRedundantInputs = 6;  // inputs repeated in each packet
-// Targets' hit radius for the client-side hit-scan when no level was given.
-constexpr float kDefaultTargetRadius = 0.4f;
 // Clock offset smoothing: small steps absorb jitter; a jump larger than kClockSnap_s resyncs.
 constexpr double kClockSmoothing = 0.05;
 constexpr double kClockSnap_s = 0.25;
@@ -282,8 +280,8 @@ void ClientSession::CheckShotAgainstView(const InputCmd& cmd) {
   std::vector<ShotTarget> targets;
   for (size_t i = 0; i < last_view_.targets.size(); ++i) {
     const bool known = level_ != nullptr && i < level_->targets.size();
-    targets.push_back(
-        {last_view_.targets[i].position, known ? level_->targets[i].radius : kDefaultTargetRadius});
+    targets.push_back({last_view_.targets[i].position,
+                       known ? level_->targets[i].radius : TargetSpec::kDefaultTargetRadius});
   }
   std::vector<ShotPlayer> players;
   for (const PlayerView& p : last_view_.players) {
