@@ -31,8 +31,8 @@ constexpr float kLaserFade_s = 0.2f;  // seconds a laser takes to fade out
 constexpr float kFocusHeight = 1.5f;  // metres above the feet the camera orbits
 constexpr int kScriptFireLead = 6;    // frames before the last one the scripted shot fires
 constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's beam must show
-// Wall-clock seconds the check mode waits for the match (and a staged scene) before counting
-// frames; the connection itself times out after 5 s.
+// Seconds the check mode waits for the match (and a staged scene) before counting frames, both
+// on the game's clock and on the wall clock (a remote server runs on the latter).
 constexpr double kReadyTimeout_s = 30.0;
 
 using Clock = std::chrono::steady_clock;
@@ -163,6 +163,7 @@ int RunApp(const AppOptions& opt) {
   bool counting = !check_mode;
   bool ready_timed_out = false;
   const double ready_deadline_s = platform.TimeS() + kReadyTimeout_s;
+  double game_clock_s = 0.0;  // seconds of game time the loop has advanced
   double last_server_cpu_ms = game->EmbeddedServerCpuMs();
   int exit_code = 0;
 
@@ -203,7 +204,8 @@ int RunApp(const AppOptions& opt) {
       counting = true;
       if (scene) std::printf("howl: scene staged after %.1f s\n", now);
     }
-    if (!counting && now > ready_deadline_s) {
+    game_clock_s += dt;
+    if (!counting && now > ready_deadline_s && game_clock_s > kReadyTimeout_s) {
       std::fprintf(
           stderr, "howl: %s after %.0f s (%s); counting frames anyway\n",
           game->InMatch() ? "the scene's players did not reach their spots" : "not in the match",
@@ -315,6 +317,10 @@ int RunApp(const AppOptions& opt) {
       camera.Follow(p.feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight,
                     settings.camera.fov_deg, &world);
     }
+
+    // Frames before the check mode starts counting only advance the game: a staged scene gets
+    // there in game time, at the speed of the simulation rather than of software GL.
+    if (check_mode && !counting) continue;
 
     // ---- Draw ----
     t0 = Clock::now();
