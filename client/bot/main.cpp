@@ -31,6 +31,9 @@ double NowSeconds() {
 // After --duration the bots hold fire and play on until the server has answered every shot they
 // fired, so the report and the server's log count the same shots; at most this long, seconds.
 constexpr double kDrainTimeout_s = 3.0;
+// ...and at least this long, so the events the server sent after a shot's answer (its score) are
+// in too.
+constexpr double kDrainMinimum_s = 0.25;
 // The loop's sleep between steps: well under the shortest tick (240 Hz).
 constexpr double kStep_s = 0.002;
 
@@ -146,7 +149,10 @@ int main(int argc, char** argv) {
     }
     // Nothing left to do once every bot has failed.
     if (!any_alive) break;
-    if (draining && (answered || now >= drain_deadline)) break;
+    if (draining && ((answered && now >= drain_deadline - kDrainTimeout_s + kDrainMinimum_s) ||
+                     now >= drain_deadline)) {
+      break;
+    }
     std::this_thread::sleep_for(std::chrono::duration<double>(kStep_s));
   }
   const double elapsed = std::min(NowSeconds() - start, std::max(duration, 1e-3));

@@ -4,6 +4,7 @@ connected, the scores in the bot report match the server's log, and the figures 
 by are printed: hit agreement (lag compensation), reconciliation error, interpolation underruns,
 bandwidth. Then 250 ms RTT with 25% loss: still connected."""
 
+import math
 import os
 import signal
 
@@ -44,14 +45,19 @@ for b in report["bots"]:
     check(logged.get(b["name"], 0) == b["score"],
           f"{b['name']}: report score {b['score']} == server log {logged.get(b['name'], 0)}")
 print(f"figures: hit agreement {t['client_view_hits_confirmed']}/{t['client_view_hits']} "
-      f"= {t['hit_agreement']:.3f}; prediction error mean {t['prediction_error_mean_m']:.4f} m "
+      f"= {t['hit_agreement']}; prediction error mean {t['prediction_error_mean_m']:.4f} m "
       f"max {t['prediction_error_max_m']:.4f} m; underruns {t['interpolation_underruns_per_min']:.2f}"
       f"/min; down {t['bytes_in_per_s_mean']:.0f} B/s, up {t['bytes_out_per_s_mean']:.0f} B/s; "
       f"netsim loss up {net['up']['dropped_loss']}/{net['up']['received']}")
 check(t["client_view_hits"] >= 20, f"enough shots hit on the shooters' views ({t['client_view_hits']})")
 if not SANITIZED:
-    check(t["hit_agreement"] >= 0.97, f"at least 97% of those also hit on the server "
-                                      f"({t['hit_agreement']:.3f})")
+    # One-sided binomial bound: a build whose true agreement is 97% shows this many misses or
+    # more with probability under 1/1000, so this fails less than once in 1,000 runs of a correct
+    # build. (The in-process test measures the exact figure, 99.9%, over 5,000 hits.)
+    hits, misses = t["client_view_hits"], t["client_view_hits"] - t["client_view_hits_confirmed"]
+    tail = sum(math.comb(hits, i) * 0.03**i * 0.97**(hits - i) for i in range(misses, hits + 1))
+    check(tail >= 0.001, f"{misses} misses of {hits} are consistent with >= 97% agreement "
+                         f"(P = {tail:.2g})")
     check(t["prediction_error_mean_m"] < 0.01, "own-player reconciliation error stays near zero")
     # Typically 1-5 per minute here, more when the machine stalls; broken interpolation or clock
     # sync gives one nearly every snapshot (about 1800 per minute).
@@ -65,5 +71,5 @@ for b in report["bots"]:
         print(f"{b['name']}: {b.get('failure')}; server log: " +
               " | ".join(l for l in log.splitlines() if b["name"] in l or "drop" in l))
 check(rc == 0 and report["totals"]["connected"], "250 ms / 25% loss: all 4 bots stayed connected")
-print(f"figures at 25% loss: hit agreement {report['totals']['hit_agreement']:.3f}, underruns "
+print(f"figures at 25% loss: hit agreement {report['totals']['hit_agreement']}, underruns "
       f"{report['totals']['interpolation_underruns_per_min']:.2f}/min")

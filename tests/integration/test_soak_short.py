@@ -145,6 +145,8 @@ for line in log.splitlines():
         if n != 1 and n not in started:
             bad.append(n)
 print(f"{ended} rounds ended, {len(started)} started")
+# Without a finished round the check below would hold for nothing.
+expect(ended >= 1, f"rounds end during the soak ({ended} ended)")
 expect(not bad, f"every round that ended had started ({bad[:10]} had not)")
 expect("AddressSanitizer" not in log + server.stderr() and "runtime error:" not in
        log + server.stderr(), "no sanitizer report from the server")

@@ -112,6 +112,8 @@ TEST(GaitWalk, ArenaScriptedWalkMeetsTheGaitBars) {
   EXPECT_LE(m.max_slide_m, 1e-3f);
   EXPECT_LE(m.max_penetration_m, 1e-2f);
   EXPECT_LT(m.max_roll_deg, 0.1f);
+  // The gun arm points at the aim point within a tenth of a degree on every frame.
+  EXPECT_LT(m.max_aim_deg, 0.1f);
   // The body follows the ground: up onto both platforms (1.2 m and 1.5 m) and back down, never
   // further from ground + rest height than the gait's body range.
   EXPECT_GT(m.pelvis_max_y, 1.5f + rig.pelvis_height() - 0.2f);
