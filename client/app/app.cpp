@@ -66,7 +66,7 @@ bool WritePng(const std::string& path, int width, int height, std::string* error
 
 struct PhaseTotals {
   double net_ms = 0, simulation_ms = 0, animation_ms = 0, render_ms = 0, present_ms = 0;
-  double server_cpu_ms = 0;  // the embedded server's thread, not part of the frame
+  double server_cpu_ms = 0;  // the local match's server ticks, part of simulation
   double frame_ms = 0;
   int frames = 0;
 };
@@ -320,7 +320,10 @@ int RunApp(const AppOptions& opt) {
 
     // Frames before the check mode starts counting only advance the game: a staged scene gets
     // there in game time, at the speed of the simulation rather than of software GL.
-    if (check_mode && !counting) continue;
+    if (check_mode && !counting) {
+      last_server_cpu_ms = game->EmbeddedServerCpuMs();
+      continue;
+    }
 
     // ---- Draw ----
     t0 = Clock::now();
@@ -452,8 +455,8 @@ int RunApp(const AppOptions& opt) {
     const double n = totals.frames;
     std::printf(
         "howl stats: %d frames, %zu players, CPU ms/frame: net %.3f  simulation %.3f  "
-        "animation %.3f  render %.3f  (present/swap %.3f, whole frame %.3f; embedded server "
-        "thread %.3f)\n",
+        "animation %.3f  render %.3f  (present/swap %.3f, whole frame %.3f; local match "
+        "server ticks %.3f, part of simulation)\n",
         totals.frames, game->view().players.size(), totals.net_ms / n, totals.simulation_ms / n,
         totals.animation_ms / n, totals.render_ms / n, totals.present_ms / n, totals.frame_ms / n,
         totals.server_cpu_ms / n);

@@ -86,7 +86,7 @@ class Game {
   // Milliseconds of the last Update spent receiving and decoding network traffic (with the
   // reconciliation it triggers); the rest of Update counts as simulation.
   virtual double LastNetMs() const { return 0.0; }
-  // CPU milliseconds the embedded server's thread has used so far; 0 when there is none.
+  // CPU milliseconds the local match's server ticks have used so far; 0 when there is none.
   virtual double EmbeddedServerCpuMs() const { return 0.0; }
   // True while the local player is in the match.
   virtual bool InMatch() const { return true; }
