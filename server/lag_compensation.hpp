@@ -16,7 +16,7 @@ namespace howl {
 
 class LagCompensation {
  public:
-  // Keeps `entries` + 1 entries (one second of snapshots covers the rewind cap).
+  // Keeps `entries` + 1 entries: enough snapshot ticks to cover the rewind cap.
   void Reset(size_t entries) {
     capacity_ = entries + 1;
     history_.clear();

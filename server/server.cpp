@@ -69,7 +69,7 @@ bool Server::Start(const ServerConfig& config, std::unique_ptr<ServerTransport> 
   fire_cooldown_ticks_ =
       static_cast<uint64_t>(std::ceil(kFireCooldown * static_cast<float>(config.tick_rate)));
   match_ = std::make_unique<Match>(level_.targets.size(), config.intermission_s);
-  history_.Reset(static_cast<size_t>(config.snapshot_rate));
+  history_.Reset(static_cast<size_t>(std::ceil(RewindCap() * config.snapshot_rate)) + 2);
   if (!config.match_log_path.empty() && !match_log_.Open(config.match_log_path, error)) {
     return false;
   }
@@ -88,6 +88,10 @@ uint16_t Server::Port() const {
 
 double Server::Now() const {
   return static_cast<double>(tick_) / config_.tick_rate;
+}
+
+double Server::RewindCap() const {
+  return config_.max_rewind_s + ViewDelay(0.1, config_.snapshot_rate) - 0.1;
 }
 
 size_t Server::PlayerCount() const {

@@ -41,8 +41,9 @@ struct ServerConfig {
   // Resolve shots against the world as the shooter saw it (rewound by its latency plus
   // interpolation delay, at most max_rewind_s). Off only to measure what it buys.
   bool lag_compensation = true;
-  // The view a client shows lags the server by its round trip plus the 100 ms interpolation
-  // delay; half a second covers round trips up to about 350 ms.
+  // The view a client shows lags the server by its round trip plus the interpolation delay
+  // (100 ms at 30 Hz snapshots); half a second covers round trips up to about 350 ms. At low
+  // snapshot rates the cap grows with the clients' longer interpolation delay (ViewDelay).
   double max_rewind_s = 0.5;
   double idle_timeout_s = 60.0;  // a joined player sending no input this long is dropped
   size_t max_per_address = 8;    // connections at once from one IP address (0: no limit)
@@ -150,6 +151,9 @@ class Server {
   void Broadcast(const std::vector<uint8_t>& bytes, int channel);
   void Log(const std::string& text) const;
   double Now() const;  // simulation time, seconds since the first tick
+  // How far back a shot may be resolved, seconds: max_rewind_s plus any interpolation delay the
+  // snapshot rate forces on clients beyond the usual 100 ms.
+  double RewindCap() const;
 
   ServerConfig config_;
   Level level_;

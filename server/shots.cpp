@@ -33,7 +33,7 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
   double view_tick = static_cast<double>(tick_);
   if (config_.lag_compensation) {
     const double reported = static_cast<double>(cmd.view_time) / kViewTimeScale;
-    const double earliest = static_cast<double>(tick_) - config_.max_rewind_s * config_.tick_rate;
+    const double earliest = static_cast<double>(tick_) - RewindCap() * config_.tick_rate;
     view_tick = std::clamp(reported, std::max(earliest, 0.0), static_cast<double>(tick_));
   }
   std::vector<ShotTarget> targets;

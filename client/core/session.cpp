@@ -307,7 +307,7 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   cmd.yaw = QuantizeYaw(yaw);
   for (int i = 0; i < 3; ++i)
     cmd.aim[i] = QuantizeCoord(aim_point[i]);
-  cmd.view_time = static_cast<uint32_t>(std::max(0.0, last_render_tick_) * kViewTimeScale);
+  cmd.view_time = static_cast<uint32_t>(last_render_tick_ * kViewTimeScale);
   ++ticks_since_fire_;
   const bool firing = fire && CanFire();
   if (firing) {
@@ -351,6 +351,10 @@ void ClientSession::Disconnect() {
   state_ = ConnectionState::kDisconnected;
 }
 
+double ClientSession::InterpolationDelay() const {
+  return ViewDelay(options_.interpolation_delay_s, welcome_.snapshot_rate);
+}
+
 double ClientSession::EstimatedServerTick(double now_s) const {
   return (now_s + clock_offset_s_) * std::max<uint16_t>(welcome_.tick_rate, 1);
 }
@@ -381,8 +385,10 @@ void ClientSession::Sample(double now_s, WorldView* view) {
     return;
   }
 
+  // Nothing happened before the server's first tick: early in a match the view starts there, as
+  // the server's rewind does.
   const double render_tick =
-      EstimatedServerTick(now_s) - options_.interpolation_delay_s * tick_rate;
+      std::max(0.0, EstimatedServerTick(now_s) - InterpolationDelay() * tick_rate);
   last_render_tick_ = render_tick;
   view->render_tick = render_tick;
   view->round = latest_.round;

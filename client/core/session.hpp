@@ -149,6 +149,8 @@ class ClientSession {
   std::vector<RoundEvent> TakeRounds();
   // Latest snapshot received, decoded (for target activity and scores).
   const SnapshotFrame& LatestFrame() const { return latest_; }
+  // How far behind the server's present remote players are shown, seconds (ViewDelay).
+  double InterpolationDelay() const;
   // Estimated current server time in ticks.
   double EstimatedServerTick(double now_s) const;
 

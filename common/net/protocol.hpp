@@ -151,6 +151,13 @@ struct InputCmd {
 };
 constexpr uint8_t kButtonFire = 1;
 constexpr uint32_t kViewTimeScale = 256;  // view_time units per tick
+// Clients show remote players this far behind the newest snapshot, seconds: the configured delay,
+// but at least two snapshot intervals, so one lost or late snapshot never leaves them without the
+// next one. The server's rewind cap allows for it.
+constexpr double ViewDelay(double configured_s, int snapshot_rate) {
+  const double two_intervals = snapshot_rate > 0 ? 2.0 / snapshot_rate : 0.0;
+  return configured_s > two_intervals ? configured_s : two_intervals;
+}
 // Coordinates travel in 1/kCoordScale m steps of int16, covering +-128 m around the origin; a
 // level must lie within +-kCoordLimit_m so everything on it quantizes without clamping.
 constexpr float kCoordScale = 256.0f;

@@ -41,10 +41,12 @@ class NetcodeSim : public ::testing::Test {
     world_.Build(level_.positions, level_.indices);
   }
 
-  // One match of `seconds` simulated seconds at 60 Hz.
+  // One match of `seconds` simulated seconds.
   static Figures Play(uint32_t seed, double seconds, int bots, double latency_ms, double jitter_ms,
-                      double loss_pct) {
+                      double loss_pct, int tick_rate = 60, int snapshot_rate = 30) {
     LocalMatchConfig config;
+    config.server.tick_rate = tick_rate;
+    config.server.snapshot_rate = snapshot_rate;
     config.server.level_path = level_path_;
     config.server.log_to_stdout = false;
     config.server.max_players = static_cast<size_t>(bots);
@@ -57,8 +59,8 @@ class NetcodeSim : public ::testing::Test {
     link.latency_ms = latency_ms;
     link.jitter_ms = jitter_ms;
     link.loss_pct = loss_pct;
-    link.dup_pct = 1.0;
-    link.reorder_pct = 1.0;
+    link.dup_pct = loss_pct > 0.0 ? 1.0 : 0.0;
+    link.reorder_pct = loss_pct > 0.0 ? 1.0 : 0.0;
     config.up = link;
     config.down = link;
     LocalMatch match;
@@ -148,6 +150,28 @@ TEST_F(NetcodeSim, SameSeedSameFigures) {
   // A different seed is a different match: the figures are not a constant.
   const Figures c = Play(10, 20.0, 8, 75.0, 15.0, 5.0);
   EXPECT_FALSE(a == c);
+}
+
+// Every tick rate the server allows (10-240) and snapshot rates from 1 to the tick rate: clients
+// tick at the Welcome's rate, so no input is refused, and shots and prediction agree.
+TEST_F(NetcodeSim, EveryTickAndSnapshotRatePlays) {
+  const int rates[][2] = {{10, 10}, {10, 1}, {30, 30}, {60, 60}, {128, 64}, {240, 240}, {240, 20}};
+  for (const auto& [tick_rate, snapshot_rate] : rates) {
+    constexpr double kSeconds = 20.0;
+    const Figures f = Play(3, kSeconds, 8, 20.0, 5.0, 0.0, tick_rate, snapshot_rate);
+    const std::string label =
+        std::to_string(tick_rate) + " Hz ticks, " + std::to_string(snapshot_rate) + " Hz snapshots";
+    Print(label.c_str(), f, kSeconds, 8);
+    EXPECT_TRUE(f.all_connected) << label;
+    EXPECT_EQ(f.rejected, 0u) << label;
+    EXPECT_GE(f.view_hits, 50u) << label;
+    EXPECT_GE(static_cast<double>(f.confirmed), 0.99 * static_cast<double>(f.view_hits)) << label;
+    EXPECT_EQ(f.shots_answered, f.shots_fired) << label;
+    ASSERT_GT(f.reconciliations, 0u) << label;
+    EXPECT_LT(f.error_sum_m / static_cast<double>(f.reconciliations), 0.001) << label;
+    // Remote players run out of snapshots rarely: at most one episode per client every 10 s.
+    EXPECT_LE(static_cast<double>(f.underruns), 8.0 * kSeconds / 10.0) << label;
+  }
 }
 
 }  // namespace
