@@ -15,26 +15,10 @@
 namespace howl {
 namespace {
 
-constexpr size_t kMaxHistory = 128;     // unacknowledged inputs kept (about 2 s at 60 Hz)
-constexpr size_t kMaxSnapshots = 32;    // interpolation buffer
+constexpr size_t kMaxSnapshots = 32;    // baselines and the interpolation buffer
 constexpr size_t kRedundantInputs = 6;  // inputs repeated in each packet
-// Clock offset smoothing: small steps absorb jitter; a jump larger than kClockSnap_s resyncs.
-constexpr double kClockSmoothing = 0.05;
-constexpr double kClockSnap_s = 0.25;
 // How long a leaving client waits for its disconnect to reach the server, milliseconds.
 constexpr uint32_t kLeaveLinger_ms = 100;
-
-float LerpAngle(float a, float b, float t) {
-  constexpr float kPi = std::numbers::pi_v<float>;
-  float d = std::fmod(b - a, 2.0f * kPi);
-  if (d > kPi) d -= 2.0f * kPi;
-  if (d < -kPi) d += 2.0f * kPi;
-  return a + d * t;
-}
-
-glm::vec3 Dequantize(const int16_t q[3]) {
-  return glm::vec3(DequantizeCoord(q[0]), DequantizeCoord(q[1]), DequantizeCoord(q[2]));
-}
 
 }  // namespace
 
@@ -59,7 +43,7 @@ const char* StateText(ConnectionState state) {
 }
 
 ClientSession::ClientSession(const CollisionWorld* world, const Level* level, MoveParams params)
-    : world_(world), level_(level), params_(params) {}
+    : world_(world), level_(level), prediction_(world, params) {}
 
 ClientSession::~ClientSession() {
   if (transport_ == nullptr) return;
@@ -150,7 +134,7 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
   if (auto* welcome = std::get_if<Welcome>(&message)) {
     welcome_ = *welcome;
     player_id_ = welcome->player_id;
-    params_.tick_dt = 1.0f / static_cast<float>(std::max<uint16_t>(welcome->tick_rate, 1));
+    prediction_.SetTickRate(std::max<uint16_t>(welcome->tick_rate, 1));
     fire_cooldown_ticks_ =
         static_cast<uint32_t>(std::ceil(kFireCooldown * static_cast<float>(welcome->tick_rate)));
     names_.clear();
@@ -169,12 +153,7 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
       ++stats_.shots_server;
       last_answered_fire_ = std::max(last_answered_fire_, shot->input_sequence);
       if (shot->hit == HitKind::kTarget || shot->hit == HitKind::kPlayer) ++stats_.hits_server;
-      for (const ViewShot& v : view_shots_) {
-        if (v.sequence == shot->input_sequence && v.hit == shot->hit &&
-            v.index == shot->hit_index) {
-          ++stats_.client_view_hits_confirmed;
-        }
-      }
+      agreement_.OnServerShot(*shot);
     }
     shots_.push_back(*shot);
   } else if (auto* score = std::get_if<ScoreEvent>(&message)) {
@@ -220,13 +199,7 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   }
   ++stats_.snapshots;
   stats_.snapshot_payload_bytes += snap.payload.size();
-  const double sample = static_cast<double>(snap.server_tick) / tick_rate - now_s;
-  if (!clock_synced_ || std::fabs(sample - clock_offset_s_) > kClockSnap_s) {
-    clock_offset_s_ = sample;
-    clock_synced_ = true;
-  } else {
-    clock_offset_s_ += (sample - clock_offset_s_) * kClockSmoothing;
-  }
+  clock_.OnSnapshot(snap.server_tick, tick_rate, now_s);
   frames_.push_back(std::move(frame));
   while (frames_.size() > kMaxSnapshots)
     frames_.pop_front();
@@ -249,52 +222,11 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
     server_state.ground_normal[i] = DequantizeNormal(own->normal[i]);
   }
   server_state.grounded = (own->flags & kSnapGrounded) != 0;
-  const uint32_t last_input = latest_.last_input;
-  while (!history_.empty() && history_.front().cmd.sequence < last_input)
-    history_.pop_front();
-  if (!history_.empty() && history_.front().cmd.sequence == last_input) {
-    if (history_.front().predicted) {
-      const float error_m = glm::length(history_.front().after.position - server_state.position);
-      ++stats_.reconciliations;
-      stats_.prediction_error_sum += error_m;
-      stats_.prediction_error_max = std::max<double>(stats_.prediction_error_max, error_m);
-    }
-    history_.pop_front();
-  }
-  predicted_ = server_state;
-  for (PendingInput& pending : history_) {
-    StepPlayer(*world_, params_, pending.cmd, &predicted_);
-    pending.after = predicted_;
-    pending.predicted = true;
-  }
-  have_baseline_ = true;
+  prediction_.Reconcile(server_state, latest_.last_input);
 }
 
 bool ClientSession::CanFire() const {
   return ticks_since_fire_ >= fire_cooldown_ticks_;
-}
-
-void ClientSession::CheckShotAgainstView(const InputCmd& cmd) {
-  // The same hit-scan the server runs, against what this client shows: remote players and
-  // targets at the interpolated view time.
-  std::vector<ShotTarget> targets;
-  for (size_t i = 0; i < last_view_.targets.size(); ++i) {
-    const bool known = level_ != nullptr && i < level_->targets.size();
-    targets.push_back({last_view_.targets[i].position,
-                       known ? level_->targets[i].radius : TargetSpec::kDefaultTargetRadius});
-  }
-  std::vector<ShotPlayer> players;
-  for (const PlayerView& p : last_view_.players) {
-    if (!p.is_local) players.push_back({p.id, p.position});
-  }
-  ShotResult result;
-  const glm::vec3 origin = MuzzlePosition(predicted_.position, DequantizeYaw(cmd.yaw));
-  if (!ResolveShot(*world_, params_, origin, AimPoint(cmd), targets, players, &result)) return;
-  if (result.hit != HitKind::kTarget && result.hit != HitKind::kPlayer) return;
-  ++stats_.client_view_hits;
-  view_shots_.push_back({cmd.sequence, result.hit, result.index});
-  while (view_shots_.size() > 64)
-    view_shots_.pop_front();
 }
 
 void ClientSession::SendInput(float forward, float right, float yaw, const glm::vec3& aim_point,
@@ -315,13 +247,14 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
     ticks_since_fire_ = 0;
     ++stats_.shots_fired;
   }
-  if (have_baseline_) StepPlayer(*world_, params_, cmd, &predicted_);
+  prediction_.Predict(cmd);
   predicted_yaw_ = DequantizeYaw(cmd.yaw);
   if (firing) stats_.last_fire_sequence = cmd.sequence;
-  if (firing && have_baseline_ && options_.measure_hit_agreement) CheckShotAgainstView(cmd);
-  history_.push_back({cmd, predicted_, have_baseline_});
-  while (history_.size() > kMaxHistory)
-    history_.pop_front();
+  if (firing && prediction_.HasStart() && options_.measure_hit_agreement) {
+    // The same hit-scan the server runs, against what this client shows.
+    agreement_.OnFire(*world_, prediction_.Params(), level_, last_view_,
+                      MuzzlePosition(prediction_.State().position, DequantizeYaw(cmd.yaw)), cmd);
+  }
 
   // Inputs go out every input_send_interval ticks, each packet repeating the newest few so a
   // lost packet costs nothing.
@@ -331,11 +264,8 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   if (cmd.sequence % static_cast<uint32_t>(interval) != 0) return;
   InputPacket packet;
   packet.ack_tick = frames_.empty() ? 0 : frames_.back().tick;
-  const size_t count = std::min(history_.size(), kRedundantInputs);
   std::vector<InputCmd> recent;
-  for (size_t i = history_.size() - count; i < history_.size(); ++i) {
-    recent.push_back(history_[i].cmd);
-  }
+  prediction_.Recent(kRedundantInputs, &recent);
   EncodeInputs(recent, &packet.payload);
   SendMessage(packet);
   transport_->Flush(now_s);
@@ -356,7 +286,19 @@ double ClientSession::InterpolationDelay() const {
 }
 
 double ClientSession::EstimatedServerTick(double now_s) const {
-  return (now_s + clock_offset_s_) * std::max<uint16_t>(welcome_.tick_rate, 1);
+  return clock_.ServerTick(now_s, std::max<uint16_t>(welcome_.tick_rate, 1));
+}
+
+SessionStats ClientSession::Stats() const {
+  SessionStats s = stats_;
+  s.interpolation_underruns = interpolator_.Underruns();
+  s.client_view_hits = agreement_.ViewHits();
+  s.client_view_hits_confirmed = agreement_.Confirmed();
+  const PredictionStats& p = prediction_.Stats();
+  s.reconciliations = p.reconciliations;
+  s.prediction_error_sum = p.error_sum_m;
+  s.prediction_error_max = p.error_max_m;
+  return s;
 }
 
 uint32_t ClientSession::RttMs() const {
@@ -371,11 +313,13 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   PlayerView local;
   local.id = player_id_;
   local.name = name_;
-  local.position = predicted_.position;
-  local.velocity = predicted_.velocity;
+  const MoveState& predicted = prediction_.State();
+  local.position = predicted.position;
+  local.velocity = predicted.velocity;
   local.yaw = predicted_yaw_;
-  local.aim_point = history_.empty() ? predicted_.position : AimPoint(history_.back().cmd);
-  local.grounded = predicted_.grounded;
+  const InputCmd* newest = prediction_.Newest();
+  local.aim_point = newest == nullptr ? predicted.position : AimPoint(*newest);
+  local.grounded = predicted.grounded;
   local.is_local = true;
   local.score = score_;
   local.round_score = round_score_;
@@ -395,80 +339,17 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   view->phase = latest_.phase;
   view->phase_time_left_s = latest_.phase_ms_left / 1000.0;
 
-  // Bracketing snapshots a <= render_tick <= b.
-  const SnapshotFrame* a = &frames_.front();
-  const SnapshotFrame* b = &frames_.front();
-  double t = 0.0;
-  double extrapolate_s = 0.0;
-  if (render_tick >= frames_.back().tick) {
-    a = b = &frames_.back();
-    extrapolate_s = std::min((render_tick - a->tick) / tick_rate, options_.max_extrapolation_s);
-    // One underrun per episode of running past the newest snapshot while a remote player is
-    // moving in it. When nobody moves the server sends only heartbeats and there is nothing to
-    // show between them.
-    bool moving = false;
-    for (const EntityState& e : a->entities) {
-      if (e.id != player_id_ && (e.vel[0] != 0 || e.vel[1] != 0 || e.vel[2] != 0)) moving = true;
-    }
-    const bool underrun = moving && render_tick > a->tick + 1e-6;
-    if (underrun && !in_underrun_) ++stats_.interpolation_underruns;
-    in_underrun_ = underrun;
-  } else if (render_tick > frames_.front().tick) {
-    for (size_t i = 1; i < frames_.size(); ++i) {
-      if (frames_[i].tick >= render_tick) {
-        a = &frames_[i - 1];
-        b = &frames_[i];
-        break;
-      }
-    }
-    // After a quiet gap (the server skips snapshots when nothing moves) the change happened
-    // within the last snapshot interval, so interpolate over that interval only.
-    const double interval =
-        tick_rate / std::max<double>(welcome_.snapshot_rate > 0 ? welcome_.snapshot_rate : 30, 1);
-    const double start = std::max<double>(a->tick, static_cast<double>(b->tick) - interval);
-    t = std::clamp((render_tick - start) / std::max(1e-9, b->tick - start), 0.0, 1.0);
-    in_underrun_ = false;
-  }
-  const float tf = static_cast<float>(t);
-
-  for (const EntityState& eb : b->entities) {
-    if (eb.id == player_id_) continue;
-    const EntityState* ea = &eb;
-    for (const EntityState& candidate : a->entities) {
-      if (candidate.id == eb.id) ea = &candidate;
-    }
-    PlayerView p;
-    p.id = eb.id;
-    const auto name = names_.find(eb.id);
-    p.name = name != names_.end() ? name->second : "?";
-    const glm::vec3 vel_b = Dequantize(eb.vel);
-    p.position = glm::mix(Dequantize(ea->pos), Dequantize(eb.pos), tf) +
-                 vel_b * static_cast<float>(extrapolate_s);
-    p.velocity = glm::mix(Dequantize(ea->vel), vel_b, tf);
-    p.yaw = LerpAngle(DequantizeYaw(ea->yaw), DequantizeYaw(eb.yaw), tf);
-    const glm::vec3 aim_a(DequantizeAim(ea->aim[0]), DequantizeAim(ea->aim[1]),
-                          DequantizeAim(ea->aim[2]));
-    const glm::vec3 aim_b(DequantizeAim(eb.aim[0]), DequantizeAim(eb.aim[1]),
-                          DequantizeAim(eb.aim[2]));
-    p.aim_point = glm::mix(aim_a, aim_b, tf);
-    p.grounded = (eb.flags & kSnapGrounded) != 0;
-    p.score = eb.score;
-    p.round_score = eb.round_score;
-    view->players.push_back(p);
-  }
-  const size_t target_count = std::min(a->targets.size(), b->targets.size());
-  for (size_t i = 0; i < target_count; ++i) {
-    TargetView tv;
-    // With the level, rail targets are placed exactly for the view time (snapshots may be a
-    // heartbeat apart); without it, interpolated between snapshots.
-    if (level_ != nullptr && i < level_->targets.size()) {
-      tv.position = TargetPositionAt(level_->targets[i], render_tick / tick_rate);
-    } else {
-      tv.position = glm::mix(Dequantize(a->targets[i].pos), Dequantize(b->targets[i].pos), tf);
-    }
-    tv.active = ((latest_.active_targets >> i) & 1u) != 0;
-    view->targets.push_back(tv);
-  }
+  InterpolationInput in;
+  in.frames = &frames_;
+  in.render_tick = render_tick;
+  in.tick_rate = static_cast<int>(tick_rate);
+  in.snapshot_rate = welcome_.snapshot_rate;
+  in.own_id = player_id_;
+  in.max_extrapolation_s = options_.max_extrapolation_s;
+  in.level = level_;
+  in.names = &names_;
+  in.active_targets = latest_.active_targets;
+  interpolator_.Sample(in, view);
   last_view_ = *view;
 }
 

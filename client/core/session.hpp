@@ -17,6 +17,11 @@
 
 #include <glm/vec3.hpp>
 
+#include "client/core/clock_sync.hpp"
+#include "client/core/hit_agreement.hpp"
+#include "client/core/interpolation.hpp"
+#include "client/core/prediction.hpp"
+#include "client/core/world_view.hpp"
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
 #include "common/net/transport.hpp"
@@ -49,34 +54,6 @@ struct ConnectOptions {
   int input_send_interval = 0;
   // Runs this client's own hit-scan on every shot it fires, for the hit-agreement statistic.
   bool measure_hit_agreement = false;
-};
-
-// A player as the client shows it this frame.
-struct PlayerView {
-  uint8_t id = 0;
-  std::string name;
-  glm::vec3 position{0.0f};  // feet, world metres
-  glm::vec3 velocity{0.0f};  // m/s
-  float yaw = 0.0f;          // radians
-  glm::vec3 aim_point{0.0f};
-  bool grounded = true;
-  bool is_local = false;
-  uint16_t score = 0;
-  uint16_t round_score = 0;
-};
-
-struct TargetView {
-  glm::vec3 position{0.0f};  // centre, world metres
-  bool active = false;
-};
-
-struct WorldView {
-  std::vector<PlayerView> players;  // the local player first
-  std::vector<TargetView> targets;
-  uint16_t round = 0;
-  RoundPhase phase = RoundPhase::kPlaying;
-  double phase_time_left_s = 0.0;
-  double render_tick = 0.0;  // server tick (fractional) the remote view shows
 };
 
 struct SessionStats {
@@ -132,14 +109,14 @@ class ClientSession {
   uint8_t PlayerId() const { return player_id_; }
   const std::string& Name() const { return name_; }
   const Welcome& ServerInfo() const { return welcome_; }
-  const MoveState& Predicted() const { return predicted_; }
+  const MoveState& Predicted() const { return prediction_.State(); }
   float PredictedYaw() const { return predicted_yaw_; }
   bool CanFire() const;
   uint16_t Score() const { return score_; }
   uint16_t RoundScore() const { return round_score_; }
   const std::map<uint8_t, std::string>& Names() const { return names_; }
   uint32_t RttMs() const;
-  const SessionStats& Stats() const { return stats_; }
+  SessionStats Stats() const;
   // True once the server has answered (with a ShotEvent) every fire input this client sent.
   bool ShotsAnswered() const { return last_answered_fire_ >= stats_.last_fire_sequence; }
   int TickRate() const { return welcome_.tick_rate > 0 ? welcome_.tick_rate : 60; }
@@ -155,21 +132,14 @@ class ClientSession {
   double EstimatedServerTick(double now_s) const;
 
  private:
-  struct PendingInput {
-    InputCmd cmd;
-    MoveState after;         // predicted state after simulating cmd
-    bool predicted = false;  // false if sent before the first snapshot gave a starting state
-  };
   void HandlePacket(std::span<const uint8_t> bytes, double now_s);
   template <class M>
   void SendMessage(const M& message);
   void HandleSnapshot(const Snapshot& snap, double now_s);
-  void CheckShotAgainstView(const InputCmd& cmd);
   void Fail(ConnectionState state, DisconnectReason reason);
 
   const CollisionWorld* world_;
   const Level* level_;
-  MoveParams params_;
   ConnectOptions options_;
   std::unique_ptr<ClientTransport> transport_;
   ConnectionState state_ = ConnectionState::kIdle;
@@ -181,28 +151,19 @@ class ClientSession {
   std::map<uint8_t, std::string> names_;
 
   uint32_t next_sequence_ = 1;
-  std::deque<PendingInput> history_;  // unacknowledged inputs, ascending sequence
-  MoveState predicted_;
+  Prediction prediction_;
   float predicted_yaw_ = 0.0f;
-  bool have_baseline_ = false;
   uint32_t ticks_since_fire_ = 1000;
   uint32_t fire_cooldown_ticks_ = 15;
   uint32_t last_answered_fire_ = 0;  // input sequence of the newest own ShotEvent
 
   std::deque<SnapshotFrame> frames_;  // baselines and interpolation, ascending tick
   SnapshotFrame latest_;
-  // What this client's own hit-scan said when it fired, by input sequence.
-  struct ViewShot {
-    uint32_t sequence = 0;
-    HitKind hit = HitKind::kNothing;
-    uint8_t index = 0;
-  };
-  std::deque<ViewShot> view_shots_;
+  ClockSync clock_;
+  Interpolator interpolator_;
+  HitAgreement agreement_;
   WorldView last_view_;  // the last Sample(), for the client-side hit-scan
-  bool clock_synced_ = false;
-  double clock_offset_s_ = 0.0;  // server time - local time, smoothed
   double last_render_tick_ = 0.0;
-  bool in_underrun_ = false;
   uint16_t score_ = 0;
   uint16_t round_score_ = 0;
 
