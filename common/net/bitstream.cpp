@@ -10,6 +10,12 @@ int32_t UnZigZag(uint32_t v) {
 }
 }  // namespace
 
+int DeltaCodeBits(int32_t delta) {
+  if (delta == 0) return 1;
+  const uint32_t z = ZigZag(delta);
+  return z < (1u << 6) ? 8 : (z < (1u << 11) ? 14 : 35);
+}
+
 void BitWriter::Write(uint32_t value, int bits) {
   for (int i = 0; i < bits; ++i) {
     if ((bit_count_ & 7u) == 0) out_->push_back(0);

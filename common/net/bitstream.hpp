@@ -8,6 +8,9 @@
 
 namespace howl {
 
+// Bits WriteDelta spends on `delta`.
+int DeltaCodeBits(int32_t delta);
+
 class BitWriter {
  public:
   explicit BitWriter(std::vector<uint8_t>* out) : out_(out) { out_->clear(); }

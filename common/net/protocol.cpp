@@ -1,6 +1,6 @@
 #include "common/net/protocol.hpp"
 
-#include "common/net/bitstream.hpp"
+#include "common/net/bit_stream_serialize.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -150,112 +150,84 @@ namespace {
 constexpr int kInAxes = 0, kInYaw = 1, kInAim = 2, kInButtons = 3, kInView = 4;
 }
 
-void EncodeInputs(std::span<const InputCmd> inputs, std::vector<uint8_t>* payload) {
-  BitWriter w(payload);
-  const size_t count = std::min(inputs.size(), kMaxInputsPerPacket);
-  w.Write(static_cast<uint32_t>(count), 4);
+namespace {
+
+// Inputs, once for writing and reading: the first in full, each next one (sequences are
+// consecutive) as the fields that changed from the one before.
+template <class S>
+bool SerializeInputs(S& s, std::vector<InputCmd>& inputs) {
+  constexpr bool kReading = S::kReading;
+  uint32_t count = static_cast<uint32_t>(inputs.size());
+  if (!s.Bits(count, 4)) return false;
+  if (kReading) {
+    if (count == 0 || count > kMaxInputsPerPacket) return false;
+    inputs.assign(count, InputCmd{});
+  }
   for (size_t i = 0; i < count; ++i) {
-    const InputCmd& c = inputs[i];
+    InputCmd& c = inputs[i];
     if (i == 0) {
-      w.Write(c.sequence, 32);
-      w.Write(static_cast<uint8_t>(c.forward), 8);
-      w.Write(static_cast<uint8_t>(c.right), 8);
-      w.Write(c.yaw, 16);
-      for (int k = 0; k < 3; ++k)
-        w.Write(static_cast<uint16_t>(c.aim[k]), 16);
-      w.Write(c.buttons, 8);
-      w.Write(c.view_time, 32);
+      if (!s.Bits(c.sequence, 32) || !SerializeBits(s, c.forward, 8) ||
+          !SerializeBits(s, c.right, 8) || !SerializeBits(s, c.yaw, 16)) {
+        return false;
+      }
+      for (int k = 0; k < 3; ++k) {
+        if (!SerializeBits(s, c.aim[k], 16)) return false;
+      }
+      if (!SerializeBits(s, c.buttons, 8) || !s.Bits(c.view_time, 32)) return false;
       continue;
     }
-    // Sequences are consecutive; each later input says only what changed from the one before.
     const InputCmd& p = inputs[i - 1];
+    if (kReading) {
+      c = p;
+      c.sequence = p.sequence + 1;
+    }
+    // The view time advances one tick per input unless it says otherwise.
+    const uint32_t view_base = p.view_time + kViewTimeScale;
+    if (kReading) c.view_time = view_base;
     uint32_t mask = 0;
-    if (c.forward != p.forward || c.right != p.right) mask |= 1u << kInAxes;
-    if (c.yaw != p.yaw) mask |= 1u << kInYaw;
-    if (c.aim[0] != p.aim[0] || c.aim[1] != p.aim[1] || c.aim[2] != p.aim[2]) {
-      mask |= 1u << kInAim;
+    if (!kReading) {
+      if (c.forward != p.forward || c.right != p.right) mask |= 1u << kInAxes;
+      if (c.yaw != p.yaw) mask |= 1u << kInYaw;
+      if (c.aim[0] != p.aim[0] || c.aim[1] != p.aim[1] || c.aim[2] != p.aim[2]) {
+        mask |= 1u << kInAim;
+      }
+      if (c.buttons != p.buttons) mask |= 1u << kInButtons;
+      if (c.view_time != view_base) mask |= 1u << kInView;
     }
-    if (c.buttons != p.buttons) mask |= 1u << kInButtons;
-    if (c.view_time != p.view_time + kViewTimeScale) mask |= 1u << kInView;
-    w.Write(mask, 5);
-    if (mask & (1u << kInAxes)) {
-      w.Write(static_cast<uint8_t>(c.forward), 8);
-      w.Write(static_cast<uint8_t>(c.right), 8);
+    if (!s.Bits(mask, 5)) return false;
+    if ((mask & (1u << kInAxes)) &&
+        (!SerializeBits(s, c.forward, 8) || !SerializeBits(s, c.right, 8))) {
+      return false;
     }
-    if (mask & (1u << kInYaw)) w.WriteDelta(static_cast<int16_t>(c.yaw - p.yaw));
+    if ((mask & (1u << kInYaw)) && !SerializeWrappingDelta(s, c.yaw, p.yaw)) return false;
     if (mask & (1u << kInAim)) {
-      for (int k = 0; k < 3; ++k)
-        w.WriteDelta(static_cast<int32_t>(c.aim[k]) - p.aim[k]);
+      for (int k = 0; k < 3; ++k) {
+        if (!SerializeDelta16(s, c.aim[k], p.aim[k])) return false;
+      }
     }
-    if (mask & (1u << kInButtons)) w.Write(c.buttons, 8);
-    if (mask & (1u << kInView)) {
-      w.WriteDelta(static_cast<int32_t>(c.view_time - p.view_time - kViewTimeScale));
+    if ((mask & (1u << kInButtons)) && !SerializeBits(s, c.buttons, 8)) return false;
+    if ((mask & (1u << kInView)) && !SerializeWrappingDelta(s, c.view_time, view_base)) {
+      return false;
     }
   }
+  return true;
+}
+
+}  // namespace
+
+void EncodeInputs(std::span<const InputCmd> inputs, std::vector<uint8_t>* payload) {
+  std::vector<InputCmd> first(inputs.begin(),
+                              inputs.begin() + std::min(inputs.size(), kMaxInputsPerPacket));
+  WriteBitStream s(payload);
+  SerializeInputs(s, first);
 }
 
 bool DecodeInputs(std::span<const uint8_t> payload, std::vector<InputCmd>* inputs,
                   const char** error) {
   *error = "corrupt input packet";
-  BitReader r(payload);
-  uint32_t count = 0;
-  if (!r.Read(4, &count) || count == 0 || count > kMaxInputsPerPacket) return false;
-  inputs->assign(count, InputCmd{});
-  uint32_t v = 0;
-  for (size_t i = 0; i < count; ++i) {
-    InputCmd& c = (*inputs)[i];
-    if (i == 0) {
-      if (!r.Read(32, &c.sequence)) return false;
-      if (!r.Read(8, &v)) return false;
-      c.forward = static_cast<int8_t>(static_cast<uint8_t>(v));
-      if (!r.Read(8, &v)) return false;
-      c.right = static_cast<int8_t>(static_cast<uint8_t>(v));
-      if (!r.Read(16, &v)) return false;
-      c.yaw = static_cast<uint16_t>(v);
-      for (int k = 0; k < 3; ++k) {
-        if (!r.Read(16, &v)) return false;
-        c.aim[k] = static_cast<int16_t>(static_cast<uint16_t>(v));
-      }
-      if (!r.Read(8, &v)) return false;
-      c.buttons = static_cast<uint8_t>(v);
-      if (!r.Read(32, &c.view_time)) return false;
-      continue;
-    }
-    const InputCmd& p = (*inputs)[i - 1];
-    c = p;
-    c.sequence = p.sequence + 1;
-    c.view_time = p.view_time + kViewTimeScale;
-    uint32_t mask = 0;
-    if (!r.Read(5, &mask)) return false;
-    if (mask & (1u << kInAxes)) {
-      if (!r.Read(8, &v)) return false;
-      c.forward = static_cast<int8_t>(static_cast<uint8_t>(v));
-      if (!r.Read(8, &v)) return false;
-      c.right = static_cast<int8_t>(static_cast<uint8_t>(v));
-    }
-    int32_t d = 0;
-    if (mask & (1u << kInYaw)) {
-      if (!r.ReadDelta(&d) || d < -32768 || d > 32767) return false;
-      c.yaw = static_cast<uint16_t>(p.yaw + static_cast<uint16_t>(static_cast<int16_t>(d)));
-    }
-    if (mask & (1u << kInAim)) {
-      for (int k = 0; k < 3; ++k) {
-        if (!r.ReadDelta(&d)) return false;
-        const int64_t a = static_cast<int64_t>(p.aim[k]) + d;
-        if (a < -32768 || a > 32767) return false;
-        c.aim[k] = static_cast<int16_t>(a);
-      }
-    }
-    if (mask & (1u << kInButtons)) {
-      if (!r.Read(8, &v)) return false;
-      c.buttons = static_cast<uint8_t>(v);
-    }
-    if (mask & (1u << kInView)) {
-      if (!r.ReadDelta(&d)) return false;
-      c.view_time = p.view_time + kViewTimeScale + static_cast<uint32_t>(d);
-    }
-  }
-  if (!r.AtEnd()) {
+  ReadBitStream s(payload);
+  if (!SerializeInputs(s, *inputs)) return false;
+  if (!s.AtEnd()) {
     *error = "trailing input bits";
     return false;
   }

@@ -2,8 +2,10 @@
 // acknowledged (as Quake 3 does), sending only fields that changed. Positions are predicted from
 // the baseline's velocity, so a player walking straight costs a few bits.
 //
-// The decoder is bounded and rejects garbage: counts are capped, ids must ascend, every value
-// must fit its field, and the payload must end exactly (up to byte padding).
+// One serialize function (SerializeFrame, in the .cpp) writes, reads and measures a frame, so
+// the encoder and decoder cannot disagree. The decoder is bounded and rejects garbage: counts are
+// capped, ids must ascend, every value must fit its field, and the payload must end exactly (up
+// to byte padding).
 #pragma once
 
 #include <cstdint>
@@ -56,6 +58,11 @@ static_assert(kCoordScale / kAimScale == static_cast<float>(kCoordPerAimStep));
 void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseline, uint8_t own_id,
                          int tick_rate, std::vector<uint8_t>* payload,
                          std::span<const TargetSnap> rail_prediction = {});
+
+// Bits EncodeSnapshotFrame would write, without writing them.
+size_t MeasureSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseline,
+                            uint8_t own_id, int tick_rate,
+                            std::span<const TargetSnap> rail_prediction = {});
 
 // Inverse of EncodeSnapshotFrame; `tick` is the snapshot's tick from the message header.
 bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,

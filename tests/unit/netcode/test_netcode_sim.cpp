@@ -27,6 +27,7 @@ struct Figures {
   uint64_t server_shots = 0;
   uint64_t server_snapshot_bytes = 0;
   uint64_t rejected = 0;
+  uint64_t upload_bytes = 0;  // every client's inputs and hello, transport payload bytes
   uint32_t rounds = 0;
   bool all_connected = true;
   bool operator==(const Figures&) const = default;
@@ -90,6 +91,7 @@ class NetcodeSim : public ::testing::Test {
       f.error_max_m = std::max(f.error_max_m, st.prediction_error_max);
       f.underruns += st.interpolation_underruns;
       f.snapshots += st.snapshots;
+      f.upload_bytes += st.bytes_out;
     }
     const ServerStats& ss = match.server().Stats();
     f.server_shots = ss.shots;
@@ -104,7 +106,7 @@ class NetcodeSim : public ::testing::Test {
     std::printf(
         "%s: hit agreement %llu/%llu = %.4f; shots %llu fired, %llu answered, server %llu; "
         "reconciliation error mean %.3f mm max %.1f mm over %llu; underruns %.2f/min per "
-        "client; snapshots %llu, %llu payload bytes; rejected %llu; round %u\n",
+        "client; snapshots %llu, %llu payload bytes; %llu bytes up; rejected %llu; round %u\n",
         label, static_cast<unsigned long long>(f.confirmed),
         static_cast<unsigned long long>(f.view_hits),
         f.view_hits > 0 ? static_cast<double>(f.confirmed) / static_cast<double>(f.view_hits) : 0.0,
@@ -117,6 +119,7 @@ class NetcodeSim : public ::testing::Test {
         static_cast<double>(f.underruns) / bots / (seconds / 60.0),
         static_cast<unsigned long long>(f.snapshots),
         static_cast<unsigned long long>(f.server_snapshot_bytes),
+        static_cast<unsigned long long>(f.upload_bytes),
         static_cast<unsigned long long>(f.rejected), f.rounds);
   }
 
