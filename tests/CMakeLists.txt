@@ -47,5 +47,6 @@ endif()
 add_subdirectory(netsim)
 add_subdirectory(fuzz)
 add_subdirectory(hostile)
+add_subdirectory(check)
 add_subdirectory(integration)
 

@@ -4,10 +4,11 @@
 
 #include <string>
 
-#include "client/app/scene.hpp"
-
 namespace howl {
 
+class FrameHook;
+
+// The player-facing options (the flags of howl, player_flags.hpp).
 struct AppOptions {
   std::string connect;  // HOST:PORT; empty starts a local match
   std::string name = "player";
@@ -16,19 +17,15 @@ struct AppOptions {
   std::string level_path;
   std::string character_path;
   std::string shader_dir;
-  int frames = 0;            // > 0: render this many frames, then exit
-  std::string screenshot;    // PNG written after the last frame
-  bool stats = false;        // print CPU ms per frame split by phase at exit
-  bool script_fire = false;  // the local player shoots a target shortly before the last frame
+  bool stats = false;  // print CPU ms per frame split by phase at exit
   int width = 1280, height = 720;
   bool fullscreen = false;  // overrides the saved setting when set
   bool debug_view = false;  // start with the IK debug view (F1) on
-  // A staged check-mode scene: the local player and the embedded bots walk to set spots before
-  // the --frames count starts.
-  SceneKind scene = SceneKind::kNone;
 };
 
-// Returns the process exit code.
-int RunApp(const AppOptions& options);
+// Runs until the window closes, the player quits or `hook` (may be null; not owned) ends the
+// loop. Returns the process exit code: 1 when an asset, the window or the game fails to start,
+// else the hook's ExitCode() (0 without a hook).
+int RunApp(const AppOptions& options, FrameHook* hook = nullptr);
 
 }  // namespace howl

@@ -18,6 +18,7 @@ constexpr float kMaxPitch = 1.35f;
 constexpr float kMinDistance = 2.0f;  // metres
 constexpr float kMaxDistance = 18.0f;
 constexpr float kNear = 0.05f, kFar = 300.0f;
+constexpr float kFocusHeight = 1.5f;  // metres above the feet the camera orbits
 
 glm::vec3 Forward(float yaw, float pitch) {
   // Looking along +Z at yaw 0 and down by `pitch`.
@@ -88,6 +89,29 @@ void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, float fov_d
     distance = std::max(distance, kMinDistance * 0.25f);
   }
   eye_ = focus + back * distance;
+}
+
+void OrbitCamera::FollowPlayer(const glm::vec3& feet, const glm::vec3& middle, float fov_deg,
+                               const CollisionWorld* world) {
+  if (!placed_) {
+    if (glm::length(glm::vec2(middle.x - feet.x, middle.z - feet.z)) > 0.5f) {
+      yaw_ = std::atan2(middle.x - feet.x, middle.z - feet.z);
+    }
+    placed_ = true;
+  }
+  if (hold_) {
+    yaw_ = hold_yaw_;
+    pitch_ = hold_pitch_;
+    distance_ = hold_distance_;
+  }
+  Follow(feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight, fov_deg, world);
+}
+
+void OrbitCamera::HoldAngle(float yaw, float pitch, float distance) {
+  hold_ = true;
+  hold_yaw_ = yaw;
+  hold_pitch_ = pitch;
+  hold_distance_ = distance;
 }
 
 glm::mat4 OrbitCamera::View() const {

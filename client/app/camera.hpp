@@ -33,6 +33,14 @@ class OrbitCamera {
   // the feet), pulled in front of walls so the player stays visible.
   void Follow(const glm::vec3& focus, float focus_height, float fov_deg,
               const CollisionWorld* world);
+  // The camera's policy for the local player standing at `feet` (world metres): at first sight
+  // it turns from the player toward `middle` (the arena's middle, world metres), then applies a
+  // held angle if there is one, then follows the player's chest.
+  void FollowPlayer(const glm::vec3& feet, const glm::vec3& middle, float fov_deg,
+                    const CollisionWorld* world);
+  // From now on every FollowPlayer looks along `yaw` and `pitch` (radians) from `distance`
+  // metres, whatever the mouse did (a staged scene's view).
+  void HoldAngle(float yaw, float pitch, float distance);
 
   glm::mat4 View() const;
   glm::mat4 Projection(float aspect, float fov_deg) const;
@@ -56,6 +64,9 @@ class OrbitCamera {
   glm::vec3 eye_{0.0f, 3.0f, -6.0f};
   glm::vec2 last_mouse_{0.0f};
   bool dragging_ = false;
+  bool placed_ = false;  // FollowPlayer has seen the player
+  bool hold_ = false;    // HoldAngle was called
+  float hold_yaw_ = 0.0f, hold_pitch_ = 0.0f, hold_distance_ = 0.0f;
 };
 
 // Aim point for a ray: the first level hit, or `max_distance` along the ray.

@@ -66,6 +66,14 @@ struct GameView {
   GameNet net;
 };
 
+// The local player in `view`; null while it is not in the match.
+inline const GamePlayer* LocalPlayer(const GameView& view) {
+  for (const GamePlayer& p : view.players) {
+    if (p.is_local) return &p;
+  }
+  return nullptr;
+}
+
 // What the local player asks for this frame, from the camera and the bindings.
 struct PlayerCommand {
   float forward = 0.0f;  // [-1, 1] along the camera's horizontal facing

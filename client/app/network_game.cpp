@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <chrono>
 
-#include "client/app/scene.hpp"
+#include "client/bot/bot_player.hpp"
 #include "client/core/session.hpp"
 #include "client/local/local_match.hpp"
 #include "common/sim/hitscan.hpp"
@@ -62,20 +62,8 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
       *error = "local match: " + *error;
       return false;
     }
-    SceneDirector* scene = config.scene;
-    for (size_t i = 0; i < local_->bots().size(); ++i) {
-      const int slot = static_cast<int>(i) + 1;
-      if (scene == nullptr || !scene->HasSlot(slot)) continue;
-      // A staged scene walks this bot to its spot; it looks ahead and holds fire so the
-      // targets stay red.
-      local_->bots()[i]->SetSteering([scene, slot](const MoveState& self, BotCommand* cmd) {
-        const SceneMove m = scene->Steer(slot, self.position);
-        cmd->forward = m.forward;
-        cmd->right = m.right;
-        cmd->yaw = m.yaw;
-        cmd->aim_point = MuzzlePosition(self.position, m.yaw) + YawForward(m.yaw) * 10.0f;
-        cmd->fire = false;
-      });
+    for (size_t i = 0; config.bot_steering && i < local_->bots().size(); ++i) {
+      local_->bots()[i]->SetSteering(config.bot_steering(static_cast<int>(i) + 1));
     }
     local_->Join(session_.get(), config.name, ConnectOptions{}, local_clock_s_);
     view_.net.status = "starting the local match";

@@ -3,6 +3,7 @@
 // over the in-memory network, on the game's own clock).
 #pragma once
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -16,7 +17,11 @@ struct Level;
 class CollisionWorld;
 class ClientSession;
 class LocalMatch;
-class SceneDirector;
+struct BotCommand;
+struct MoveState;
+
+// Replaces an embedded bot's command for one tick; `self` is the bot's predicted state.
+using BotSteering = std::function<void(const MoveState& self, BotCommand* command)>;
 
 struct NetworkGameConfig {
   std::string connect;  // HOST:PORT; empty starts the local match
@@ -26,9 +31,10 @@ struct NetworkGameConfig {
   // Seconds between an embedded bot's shots: sparring partners shoot less often than the server
   // allows, so a human still finds targets to hit.
   double bot_fire_interval_s = 2.5;
-  // Steers the embedded bots that have a spot in a staged scene (slot 1 + bot index); they do not
-  // fire. Null for a normal match. Not owned.
-  SceneDirector* scene = nullptr;
+  // Asked once per embedded bot at the start, with its slot (1 + the bot's index; slot 0 is the
+  // local player): the steering that replaces that bot's brain's command each tick, or an empty
+  // one to leave the bot to its brain. Unset: every bot plays by its brain.
+  std::function<BotSteering(int slot)> bot_steering;
 };
 
 class NetworkGame : public Game {

@@ -1,9 +1,11 @@
-"""The real client in a real X server (Xvfb, Mesa's software GL): `howl --frames N --screenshot`
-with the embedded loopback server and bots, twice: the match as it starts, and the staged
+"""The real client in a real X server (Xvfb, Mesa's software GL): the check tool
+`howl-check --frames N --screenshot` (the game's loop driven by tests/check) with the embedded
+loopback server and bots, twice: the match as it starts, and the staged
 `--scene stairs` with the player and two bots standing on the arena's stairs. Each picture is
 checked with the standard library only: not blank, red (inactive) targets, the local player's
 orange wolf and a laser from the scripted shot. The bots shoot rarely (every 15 s, and not at
-all in the scene), so no round ends during the run and the red targets are there to find."""
+all in the scene), so no round ends during the run and the red targets are there to find. The
+game binary `howl` has none of the check-mode flags."""
 
 import os
 import shutil
@@ -88,7 +90,7 @@ def is_laser_cyan(r, g, b):
     return b > 150 and g > 150 and b >= g - 15 and r < g - 40 and r < b - 40
 
 
-def run_client(howl, xvfb, tmp, name, extra):
+def run_client(check, xvfb, tmp, name, extra):
     """Runs one check-mode capture; returns (stdout, rows) of its 1280x720 screenshot."""
     shot = os.path.join(tmp, f"{name}.png")
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
@@ -97,12 +99,12 @@ def run_client(howl, xvfb, tmp, name, extra):
         # LeakSanitizer cannot attribute (their module is gone at exit). Address and UB checks
         # stay on; leaks of the shared code are checked in the server, bot and unit tests.
         env["ASAN_OPTIONS"] += ":detect_leaks=0"
-    cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", howl, "--screenshot", shot, "--script-fire",
+    cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", check, "--screenshot", shot, "--script-fire",
            "--bot-fire-interval", "15", "--stats", "--width", "1280", "--height", "720"] + extra
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=120)
     sys.stdout.write(proc.stdout)
     sys.stderr.write(proc.stderr)
-    expect(proc.returncode == 0, f"{name}: howl exited with {proc.returncode}")
+    expect(proc.returncode == 0, f"{name}: howl-check exited with {proc.returncode}")
     expect("howl stats:" in proc.stdout, f"{name}: --stats printed no figures")
     expect(os.path.exists(shot), f"{name}: no screenshot written")
     keep = os.environ.get("HOWL_KEEP_SCREENSHOT")  # a folder to keep the pictures for a look
@@ -145,20 +147,39 @@ def check_picture(name, rows):
     expect(counts["laser"] >= 12, f"{name}: no laser pixels in the screenshot")
 
 
+def check_game_rejects(howl, tmp):
+    """The check mode is test scaffolding: the game binary refuses its flags before it opens a
+    window (so it needs no X server here)."""
+    shot = os.path.join(tmp, "game.png")
+    for flags in (["--frames", "30"], ["--screenshot", shot], ["--script-fire"],
+                  ["--scene", "stairs"]):
+        env = dict(os.environ, XDG_CONFIG_HOME=tmp)
+        env.pop("DISPLAY", None)
+        proc = subprocess.run([howl] + flags, env=env, capture_output=True, text=True, timeout=30)
+        rc = proc.returncode
+        expect(rc != 0 and rc < 128, f"howl {' '.join(flags)} exits {rc} (non-zero, no crash)")
+        expect("not expected" in proc.stderr and "OpenGL" not in proc.stdout,
+               f"howl {' '.join(flags)}: not refused as an unknown flag: {proc.stderr.strip()}")
+    expect(not os.path.exists(shot), "howl --screenshot wrote a picture")
+
+
 def main():
     args = lib.parse_args()
     howl = os.path.join(args.bin_dir, "howl")
+    check = os.path.join(args.bin_dir, "howl-check")
     expect(os.path.exists(howl), f"{howl} not built")
+    expect(os.path.exists(check), f"{check} not built")
     xvfb = shutil.which("xvfb-run")
     expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
     with tempfile.TemporaryDirectory() as tmp:
+        check_game_rejects(howl, tmp)
         # The match as it starts: the player at its spawn looking into the arena.
-        _, rows = run_client(howl, xvfb, tmp, "match", ["--frames", "120", "--bots", "2"])
+        _, rows = run_client(check, xvfb, tmp, "match", ["--frames", "120", "--bots", "2"])
         check_picture("match", rows)
         # The staged scene: the player and both bots walk (through the server, animated from
         # their predicted and interpolated motion) onto the stairs and stand on different steps
         # before the frames count; the player then shoots a target.
-        out, rows = run_client(howl, xvfb, tmp, "stairs",
+        out, rows = run_client(check, xvfb, tmp, "stairs",
                                ["--scene", "stairs", "--frames", "30", "--bots", "2"])
         expect("scene staged" in out, "stairs: the players did not all reach their steps")
         check_picture("stairs", rows)

@@ -1,4 +1,4 @@
-#include "client/app/scene.hpp"
+#include "tests/check/scene.hpp"
 
 #include <algorithm>
 #include <cmath>

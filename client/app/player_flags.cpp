@@ -1,0 +1,36 @@
+#include "client/app/player_flags.hpp"
+
+#include <string>
+
+namespace howl {
+
+CLI::Option* AddPlayerFlags(CLI::App* cli, AppOptions* opt) {
+  opt->level_path = std::string(HOWL_ASSET_DIR) + "/levels/arena.gltf";
+  opt->character_path = std::string(HOWL_ASSET_DIR) + "/characters/wolf.rig.json";
+  opt->shader_dir = HOWL_SHADER_DIR;
+
+  CLI::Option* connect = cli->add_option(
+      "--connect", opt->connect, "server HOST:PORT; without it a local server and bots start");
+  cli->add_option("--name", opt->name, "player name")->check([](const std::string& s) {
+    return s.empty() || s.size() > 16 ? std::string("names are 1 to 16 bytes") : std::string();
+  });
+  cli->add_option("--bots", opt->bots, "bots in the local match")->check(CLI::Range(0, 63));
+  cli->add_option("--bot-fire-interval", opt->bot_fire_interval_s,
+                  "seconds between an embedded bot's shots")
+      ->check(CLI::Range(0.0, 3600.0));
+  cli->add_option("--level", opt->level_path, "level glTF file")->check(CLI::ExistingFile);
+  cli->add_option("--character", opt->character_path,
+                  "character rig profile (JSON beside its glTF)");
+  cli->add_option("--shaders", opt->shader_dir, "folder with the GLSL shaders")
+      ->check(CLI::ExistingDirectory);
+  cli->add_flag("--stats", opt->stats,
+                "print CPU ms per frame: net, simulation, animation, render");
+  cli->add_option("--width", opt->width, "window width, pixels")->check(CLI::Range(64, 16384));
+  cli->add_option("--height", opt->height, "window height, pixels")->check(CLI::Range(64, 16384));
+  cli->add_flag("--fullscreen", opt->fullscreen, "start fullscreen");
+  cli->add_flag("--debug-view", opt->debug_view,
+                "start with the IK debug view on (F1): targets, poles and chains");
+  return connect;
+}
+
+}  // namespace howl

@@ -1,0 +1,42 @@
+// howl-check: the client in its check mode, for the screenshot tests. The player's flags of howl,
+// plus --frames N (fixed 1/60 s steps, counted once the player is in the match), --screenshot,
+// --script-fire and --scene.
+#include <cstdio>
+#include <string>
+
+#include <CLI/CLI.hpp>
+
+#include "client/app/app.hpp"
+#include "client/app/player_flags.hpp"
+#include "tests/check/check_mode.hpp"
+
+int main(int argc, char** argv) {
+  howl::AppOptions opt;
+  howl::CheckOptions check;
+  CLI::App cli{"howl-check: the howl client run unattended for a number of frames"};
+  CLI::Option* connect = howl::AddPlayerFlags(&cli, &opt);
+  CLI::Option* frames =
+      cli.add_option("--frames", check.frames, "render N frames (fixed 1/60 s steps), then exit")
+          ->check(CLI::PositiveNumber);
+  cli.add_option("--screenshot", check.screenshot,
+                 "write the last frame to this PNG (with --frames)");
+  cli.add_flag("--script-fire", check.script_fire,
+               "the local player shoots the target nearest the view centre near the last frame");
+  std::string scene = "none";
+  cli.add_option("--scene", scene,
+                 "stage a scene before counting --frames: 'stairs' walks the player and two bots "
+                 "onto the stairs (more bots onto the ramp)")
+      ->check(CLI::IsMember({"none", "stairs"}))
+      ->excludes(connect);
+  CLI11_PARSE(cli, argc, argv);
+  howl::ParseScene(scene, &check.scene);
+  if (frames->count() == 0) {
+    std::fprintf(
+        stderr, "howl-check: %s\n",
+        check.screenshot.empty() ? "--frames N is required" : "--screenshot needs --frames N");
+    return 2;
+  }
+  check.bots = opt.bots;
+  howl::CheckMode mode(check);
+  return howl::RunApp(opt, &mode);
+}
