@@ -21,7 +21,8 @@ struct BotOptions {
 
 class BotPlayer {
  public:
-  // Replaces the brain's command for a tick (a staged scene steering this bot); may be empty.
+  // Adjusts or replaces the brain's command for a tick (a caller steering this bot); may be
+  // empty.
   using Steering = std::function<void(const MoveState& self, BotCommand* command)>;
 
   BotPlayer(const CollisionWorld* world, const Level* level, uint32_t seed,
