@@ -32,16 +32,6 @@ bool DecodeAs(SpanReadBuf& buf, Message* out) {
   return true;
 }
 
-bool ValidEnums(const Message& m) {
-  if (const auto* r = std::get_if<RoundEvent>(&m)) {
-    return r->phase == RoundPhase::kPlaying || r->phase == RoundPhase::kIntermission;
-  }
-  if (const auto* e = std::get_if<ShotEvent>(&m)) {
-    return static_cast<uint8_t>(e->hit) <= static_cast<uint8_t>(HitKind::kPlayer);
-  }
-  return true;
-}
-
 }  // namespace
 
 const char* ReasonText(DisconnectReason reason) {
@@ -132,10 +122,6 @@ bool Decode(std::span<const uint8_t> bytes, Message* out, const char** error) {
   }
   if (buf.Remaining() != 0) {
     *error = "trailing bytes";
-    return false;
-  }
-  if (!ValidEnums(*out)) {
-    *error = "invalid enum value";
     return false;
   }
   return true;

@@ -84,6 +84,9 @@ template <class Archive>
 void BoundedString(Archive& ar, std::string& s, size_t max_bytes);
 template <class Archive, class T>
 void BoundedVector(Archive& ar, std::vector<T>& v, size_t max_count);
+// An enum whose values run from 0 to `last`; anything else fails to decode.
+template <class Archive, class E>
+void BoundedEnum(Archive& ar, E& value, E last);
 
 // Thrown by the bounded helpers on a length over its limit; Decode() turns it into false.
 struct DecodeError {
@@ -238,8 +241,9 @@ struct ShotEvent {
   uint8_t hit_index = 0;  // target index or player id
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(shooter, server_tick, input_sequence, origin.x, origin.y, origin.z, end.x, end.y, end.z, hit,
-       hit_index);
+    ar(shooter, server_tick, input_sequence, origin.x, origin.y, origin.z, end.x, end.y, end.z);
+    BoundedEnum(ar, hit, HitKind::kPlayer);
+    ar(hit_index);
   }
 };
 
@@ -263,7 +267,9 @@ struct RoundEvent {
   std::vector<RosterEntry> scores;          // round scores when a round ends
   template <class Ar>
   void serialize(Ar& ar) {
-    ar(round, phase, phase_ms);
+    ar(round);
+    BoundedEnum(ar, phase, RoundPhase::kIntermission);
+    ar(phase_ms);
     BoundedVector(ar, scores, kMaxPlayers);
   }
 };

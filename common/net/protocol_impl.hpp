@@ -27,6 +27,17 @@ void BoundedString(Archive& ar, std::string& s, size_t max_bytes) {
   }
 }
 
+template <class Archive, class E>
+void BoundedEnum(Archive& ar, E& value, E last) {
+  using U = std::underlying_type_t<E>;
+  U raw = static_cast<U>(value);
+  ar(raw);
+  if constexpr (Archive::is_loading::value) {
+    if (raw > static_cast<U>(last)) throw DecodeError{"invalid enum value"};
+    value = static_cast<E>(raw);
+  }
+}
+
 // The count is one byte when max_count < 256, two bytes otherwise. Byte vectors are copied as
 // one block.
 template <class Archive, class T>
