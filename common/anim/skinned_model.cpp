@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <functional>
 
@@ -321,9 +322,11 @@ bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* e
         for (int c = 0; c < 4; ++c) {
           if (!(jv[c] >= 0.0f && jv[c] < static_cast<float>(joint_count))) {
             if (wv[c] != 0.0f) {
+              // The joint index as the file gave it (a float accessor may hold anything).
+              char named[32];
+              std::snprintf(named, sizeof(named), "%.6g", static_cast<double>(jv[c]));
               return Fail(path,
-                          "vertex " + std::to_string(v) + " names joint " +
-                              std::to_string(static_cast<int>(jv[c])) + " of " +
+                          "vertex " + std::to_string(v) + " names joint " + named + " of " +
                               std::to_string(joint_count),
                           error);
             }
