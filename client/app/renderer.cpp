@@ -282,9 +282,10 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
       count(part.index_count);
     }
   }
-  if (!f.spheres.empty()) {
+  // Lit spheres (targets, and the debug view's IK targets and poles).
+  const auto draw_spheres = [&](const std::vector<SphereDraw>& spheres) {
     r.SetCommonLit(r.lit, f);
-    for (const SphereDraw& s : f.spheres) {
+    for (const SphereDraw& s : spheres) {
       r.lit.Set("u_model",
                 glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius)));
       r.lit.Set("u_color", s.color);
@@ -292,7 +293,8 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
       r.sphere_mesh.Draw(gl::Primitive::kTriangles);
       count(r.sphere_mesh.index_count());
     }
-  }
+  };
+  if (!f.spheres.empty()) draw_spheres(f.spheres);
   if (r.has_character && !f.characters.empty()) {
     r.SetCommonLit(r.skinned, f);
     r.skinned.Set("u_use_vertex_color", 1);
@@ -345,15 +347,7 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
     if (!f.debug_spheres.empty()) {
       gl::ClearDepth();
       gl::SetDepthTest(true);
-      r.SetCommonLit(r.lit, f);
-      for (const SphereDraw& s : f.debug_spheres) {
-        r.lit.Set("u_model",
-                  glm::scale(glm::translate(glm::mat4(1.0f), s.center), glm::vec3(s.radius)));
-        r.lit.Set("u_color", s.color);
-        r.lit.Set("u_emissive", s.emissive);
-        r.sphere_mesh.Draw(gl::Primitive::kTriangles);
-        count(r.sphere_mesh.index_count());
-      }
+      draw_spheres(f.debug_spheres);
     }
     gl::SetDepthTest(true);
   }
