@@ -16,8 +16,8 @@ constexpr float kLaserFade_s = 0.2f;   // seconds a laser takes to fade out
 constexpr float kNameTagLift = 0.35f;  // metres above the top of the head
 
 // Fur tints (multiplying the model's colours). The local player is a saturated fox orange that
-// nothing in the arena shares, so you find yourself at a glance (and the screenshot test finds
-// wolves); the others wear natural wolf coats.
+// nothing in the arena shares, so you find yourself at a glance; the others wear natural wolf
+// coats.
 glm::vec3 PlayerTint(const GamePlayer& p) {
   static const glm::vec3 kCoats[] = {{1.0f, 1.0f, 1.0f},   {1.7f, 1.62f, 1.5f},
                                      {0.55f, 0.55f, 0.6f}, {1.45f, 1.05f, 0.75f},
