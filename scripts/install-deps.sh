@@ -8,6 +8,7 @@ packages=(
   libenet-dev libglm-dev libcereal-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libepoxy-dev libimgui-dev libgl-dev
+  libcpp-httplib-dev qstat
   xvfb xauth libgl1-mesa-dri mesa-utils python3
 )
 
