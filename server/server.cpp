@@ -109,10 +109,6 @@ void Server::Log(const std::string& text) const {
   if (config_.log_to_stdout) LogLine("server", text);
 }
 
-void Server::Wait(uint32_t timeout_ms) {
-  if (transport_ != nullptr) transport_->Wait(timeout_ms);
-}
-
 void Server::Broadcast(const std::vector<uint8_t>& bytes, int channel) {
   for (const Client& c : clients_) {
     if (c.Playing()) transport_->Send(c.peer, channel, bytes);

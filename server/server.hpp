@@ -71,8 +71,6 @@ class Server {
   // One fixed tick at `now_s` (seconds on the caller's clock, the same clock every call): the
   // network events that arrived, every player's inputs, shots, rules, then snapshots.
   void Tick(double now_s);
-  // Sleeps until traffic arrives or `timeout_ms` passes (a real socket only).
-  void Wait(uint32_t timeout_ms);
   // Disconnects everyone with `reason` and gives the disconnects `linger_ms` to go out.
   void Shutdown(DisconnectReason reason, uint32_t linger_ms);
 
@@ -93,6 +91,11 @@ class Server {
     kPlaying,   // joined the match
     kLeaving,   // dropped: the disconnect is on its way, nothing more is read from it
   };
+  // A snapshot as one client received it: the shared world frame, and what was its alone.
+  struct SentSnapshot {
+    std::shared_ptr<const SnapshotFrame> world;
+    RecipientState self;
+  };
   struct Client {
     SlotState state = SlotState::kFree;
     PeerId peer = 0;
@@ -103,11 +106,11 @@ class Server {
     MoveState move;
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};
-    uint32_t last_input = 0;         // last simulated input sequence
-    std::deque<InputCmd> queue;      // received, not yet simulated; ascending sequence
-    int input_credit = 0;            // ticks' worth of inputs it may still simulate
-    uint32_t acked_tick = 0;         // newest snapshot the client says it received
-    std::deque<SnapshotFrame> sent;  // the last snapshots sent to it, for delta baselines
+    uint32_t last_input = 0;        // last simulated input sequence
+    std::deque<InputCmd> queue;     // received, not yet simulated; ascending sequence
+    int input_credit = 0;           // ticks' worth of inputs it may still simulate
+    uint32_t acked_tick = 0;        // newest snapshot the client says it received
+    std::deque<SentSnapshot> sent;  // the last snapshots sent to it, for delta baselines
     // The client's sequence is its clock, one per tick; it may not run ahead of the server's
     // clock since its first input by more than a little network slack.
     bool has_first_input = false;
@@ -144,6 +147,7 @@ class Server {
   void ApplyMatchEvents();
   // snapshot_sender.cpp
   void SendSnapshots();
+  // The world quantized, as every client sees it but for its own player's ground normal.
   SnapshotFrame WorldFrame() const;
 
   template <class M>
@@ -171,6 +175,9 @@ class Server {
   double clock_start_s_ = 0.0;
   uint64_t fire_cooldown_ticks_ = 15;
   double snapshot_accumulator_ = 0.0;
+  SnapshotFanout fanout_;
+  std::vector<TargetSnap> rails_;          // the targets where their rails put them, this tick
+  std::vector<uint8_t> snapshot_payload_;  // reused for every client's snapshot
   ServerStats stats_;
 };
 

@@ -1,7 +1,12 @@
-// Snapshots: the world quantized once per snapshot tick, then per client its own view (input
-// ack, own ground normal) delta-encoded against the newest snapshot it acknowledged. When nothing
-// but the ack changed, only a heartbeat goes out.
+// Snapshots: the world quantized once per snapshot tick and shared by every client's history;
+// per client only its own view (input ack, own ground normal) is kept. Each client's snapshot is
+// delta-encoded against the newest one it acknowledged, with what clients holding the same
+// baseline share encoded once (SnapshotFanout). When nothing but the ack changed, only a
+// heartbeat goes out.
 #include "server/server.hpp"
+
+#include <algorithm>
+#include <memory>
 
 namespace howl {
 namespace {
@@ -46,49 +51,49 @@ SnapshotFrame Server::WorldFrame() const {
 }
 
 void Server::SendSnapshots() {
-  const SnapshotFrame frame = WorldFrame();
-  std::vector<TargetSnap> rails;
-  PredictTargets(level_, frame.tick, config_.tick_rate, &rails);
-  const EntityState default_entity{};
+  const auto world = std::make_shared<const SnapshotFrame>(WorldFrame());
+  PredictTargets(level_, world->tick, config_.tick_rate, &rails_);
+  // Targets on their rails do not count as changes: clients compute rail positions themselves.
+  const bool targets_on_rails = world->targets == rails_;
+  fanout_.Begin(*world, config_.tick_rate, rails_);
+  Snapshot msg;
   for (Client& c : clients_) {
     if (!c.Playing()) continue;
-    SnapshotFrame own = frame;
-    own.last_input = c.last_input;
-    for (EntityState& e : own.entities) {
-      for (int i = 0; i < 3; ++i) {
-        e.normal[i] =
-            e.id == c.id ? QuantizeNormal(c.move.ground_normal[i]) : default_entity.normal[i];
-      }
-    }
+    RecipientState self;
+    self.last_input = c.last_input;
+    for (int i = 0; i < 3; ++i)
+      self.own_normal[i] = QuantizeNormal(c.move.ground_normal[i]);
     // When nothing but the input ack changed since the last snapshot to this client, a
     // heartbeat every kQuietSnapshotInterval_s is enough (idle matches cost little).
     if (!c.sent.empty()) {
-      const SnapshotFrame& prev = c.sent.back();
-      // Targets on their rails do not count: clients compute rail positions from the level.
-      const bool targets_on_rails = own.targets == rails;
-      const bool quiet = prev.entities == own.entities &&
-                         (prev.targets == own.targets || targets_on_rails) &&
-                         prev.active_targets == own.active_targets && prev.round == own.round &&
-                         prev.phase == own.phase && prev.phase_ms_left == own.phase_ms_left;
-      if (quiet && static_cast<double>(own.tick - prev.tick) <
+      const SentSnapshot& last = c.sent.back();
+      const SnapshotFrame& prev = *last.world;
+      const bool quiet = prev.entities == world->entities &&
+                         std::equal(self.own_normal, self.own_normal + 3, last.self.own_normal) &&
+                         (prev.targets == world->targets || targets_on_rails) &&
+                         prev.active_targets == world->active_targets &&
+                         prev.round == world->round && prev.phase == world->phase &&
+                         prev.phase_ms_left == world->phase_ms_left;
+      if (quiet && static_cast<double>(world->tick - prev.tick) <
                        kQuietSnapshotInterval_s * config_.tick_rate) {
         continue;
       }
     }
     // The newest snapshot the client acknowledged is the baseline, if it is still kept.
-    const SnapshotFrame* baseline = nullptr;
-    for (const SnapshotFrame& sent : c.sent) {
-      if (sent.tick == c.acked_tick) baseline = &sent;
+    const SentSnapshot* baseline = nullptr;
+    for (const SentSnapshot& sent : c.sent) {
+      if (sent.world->tick == c.acked_tick) baseline = &sent;
     }
-    Snapshot msg;
-    msg.server_tick = own.tick;
-    msg.baseline_tick = baseline != nullptr ? baseline->tick : 0;
-    EncodeSnapshotFrame(own, baseline, c.id, config_.tick_rate, &msg.payload, rails);
+    fanout_.Encode(c.id, self, baseline != nullptr ? baseline->world.get() : nullptr,
+                   baseline != nullptr ? baseline->self : RecipientState{}, &snapshot_payload_);
+    msg.server_tick = world->tick;
+    msg.baseline_tick = baseline != nullptr ? baseline->world->tick : 0;
+    msg.payload.assign(snapshot_payload_.begin(), snapshot_payload_.end());
     if (baseline == nullptr) ++stats_.full_snapshots;
     stats_.snapshot_bytes += msg.payload.size();
     SendTo(c, msg);
     ++stats_.snapshots_sent;
-    c.sent.push_back(std::move(own));
+    c.sent.push_back({world, self});
     while (c.sent.size() > kSnapshotHistory)
       c.sent.pop_front();
   }

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 
 #include "common/core/log.hpp"
 #include "server/server.hpp"
@@ -22,6 +23,7 @@ double CpuSeconds() {
 // catch-up ticks; the server's clock still counts the skipped time.
 constexpr auto kMaxBacklog = std::chrono::milliseconds(250);
 constexpr uint32_t kShutdownLinger_ms = 300;
+constexpr auto kMaxSleep = std::chrono::milliseconds(20);
 
 }  // namespace
 
@@ -34,9 +36,10 @@ void RunTickLoop(Server& server, const std::atomic<bool>& stop) {
   while (!stop.load(std::memory_order_relaxed)) {
     const auto now = Clock::now();
     if (now < next_tick) {
-      const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - now);
-      // Short waits keep the stop flag responsive; the transport wakes early on traffic.
-      server.Wait(static_cast<uint32_t>(std::clamp<int64_t>(wait.count(), 0, 5)));
+      // The socket is left alone until the tick: the tick drains everything that arrived, so
+      // traffic costs one receive per datagram and no wake-up per datagram. Sleeps are bounded
+      // so the stop flag stays responsive at low tick rates.
+      std::this_thread::sleep_until(std::min(next_tick, now + kMaxSleep));
       continue;
     }
     server.Tick(std::chrono::duration<double>(now - start).count());

@@ -29,6 +29,7 @@ class WriteBitStream {
     w_.WriteDelta(d);
     return true;
   }
+  BitWriter& Writer() { return w_; }
 
  private:
   BitWriter w_;

@@ -1,5 +1,7 @@
 #include "common/net/bitstream.hpp"
 
+#include <algorithm>
+
 namespace howl {
 namespace {
 uint32_t ZigZag(int32_t v) {
@@ -17,10 +19,31 @@ int DeltaCodeBits(int32_t delta) {
 }
 
 void BitWriter::Write(uint32_t value, int bits) {
-  for (int i = 0; i < bits; ++i) {
-    if ((bit_count_ & 7u) == 0) out_->push_back(0);
-    if ((value >> i) & 1u) out_->back() |= static_cast<uint8_t>(1u << (bit_count_ & 7u));
-    ++bit_count_;
+  if (bits <= 0) return;
+  // Up to 32 bits at any bit offset span at most five bytes; the buffer always holds every
+  // started byte, so the payload is complete after any call.
+  const uint64_t masked = bits >= 32 ? value : value & ((1u << bits) - 1u);
+  const size_t first = bit_count_ >> 3;
+  const uint64_t shifted = masked << (bit_count_ & 7u);
+  bit_count_ += static_cast<size_t>(bits);
+  const size_t end = (bit_count_ + 7) >> 3;
+  out_->resize(end);
+  uint8_t* bytes = out_->data() + first;
+  for (size_t i = 0; first + i < end; ++i)
+    bytes[i] |= static_cast<uint8_t>(shifted >> (8 * i));
+}
+
+void BitWriter::AppendBits(std::span<const uint8_t> bits, size_t begin_bit, size_t end_bit) {
+  size_t pos = begin_bit;
+  while (pos < end_bit) {
+    const int n = static_cast<int>(std::min<size_t>(32, end_bit - pos));
+    const size_t first = pos >> 3;
+    const size_t last = std::min(bits.size(), (pos + static_cast<size_t>(n) + 7) >> 3);
+    uint64_t window = 0;
+    for (size_t i = 0; first + i < last; ++i)
+      window |= static_cast<uint64_t>(bits[first + i]) << (8 * i);
+    Write(static_cast<uint32_t>(window >> (pos & 7u)), n);
+    pos += static_cast<size_t>(n);
   }
 }
 
@@ -47,13 +70,18 @@ bool BitReader::Read(int bits, uint32_t* value) {
     failed_ = true;
     return false;
   }
-  uint32_t v = 0;
-  for (int i = 0; i < bits; ++i) {
-    const uint32_t bit = (in_[bit_pos_ >> 3] >> (bit_pos_ & 7u)) & 1u;
-    v |= bit << i;
-    ++bit_pos_;
+  if (bits == 0) {
+    *value = 0;
+    return true;
   }
-  *value = v;
+  const size_t first = bit_pos_ >> 3;
+  const size_t end = (bit_pos_ + static_cast<size_t>(bits) + 7) >> 3;
+  uint64_t window = 0;
+  for (size_t i = 0; first + i < end; ++i)
+    window |= static_cast<uint64_t>(in_[first + i]) << (8 * i);
+  window >>= bit_pos_ & 7u;
+  *value = static_cast<uint32_t>(bits >= 32 ? window : window & ((1u << bits) - 1u));
+  bit_pos_ += static_cast<size_t>(bits);
   return true;
 }
 

@@ -20,6 +20,8 @@ class BitWriter {
   // Signed delta in a variable-length code: 1 bit for 0, 8 bits for |d| < 32, 14 bits for
   // |d| < 1024, 35 bits otherwise. Most deltas between snapshots are in the short classes.
   void WriteDelta(int32_t delta);
+  // Appends bits [begin_bit, end_bit) of `bits`, a buffer another BitWriter wrote.
+  void AppendBits(std::span<const uint8_t> bits, size_t begin_bit, size_t end_bit);
   size_t BitCount() const { return bit_count_; }
 
  private:

@@ -103,8 +103,6 @@ class EnetServer final : public ServerTransport {
     enet_peer_disconnect_now(&host_->peers[peer], reason);
   }
   void Flush(double) override { enet_host_flush(host_); }
-  // Events that wake it are kept for the next Receive(), in arrival order.
-  void Wait(uint32_t timeout_ms) override { Pump(host_, timeout_ms, &events_); }
   void Close(uint32_t timeout_ms) override {
     size_t pending = 0;
     for (size_t i = 0; i < host_->peerCount; ++i) {

@@ -192,7 +192,6 @@ class MemoryServer final : public ServerTransport {
     c->slot = -1;
   }
   void Flush(double now_s) override { now_s_ = std::max(now_s_, now_s); }
-  void Wait(uint32_t) override {}
   void Close(uint32_t) override {}
   size_t PeerCapacity() const override { return state_->server_slots.size(); }
   std::string PeerAddress(PeerId peer) const override {

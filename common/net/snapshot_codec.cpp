@@ -94,13 +94,10 @@ void PredictTargets(const Level& level, uint32_t tick, int tick_rate,
 
 namespace {
 
-// The whole frame, once for writing, reading and measuring. Reading fills `f` (whose tick the
-// caller has set) from the baseline and the stream.
+// The frame's header: input ack, round, phase and the active-target mask.
 template <class S>
-bool SerializeFrame(S& s, SnapshotFrame& f, const SnapshotFrame* baseline, uint8_t own_id,
-                    int tick_rate, std::span<const TargetSnap> rails) {
+bool SerializeHeader(S& s, SnapshotFrame& f, const SnapshotFrame* baseline) {
   constexpr bool kReading = S::kReading;
-  const uint32_t age = baseline != nullptr ? f.tick - baseline->tick : 0;
   if (!SerializeWrappingDelta(s, f.last_input, baseline ? baseline->last_input : 0u)) return false;
   if (!SerializeDelta(s, f.round, baseline ? baseline->round : 0, 0, 0xFFFF)) return false;
   bool intermission = f.phase == RoundPhase::kIntermission;
@@ -115,86 +112,90 @@ bool SerializeFrame(S& s, SnapshotFrame& f, const SnapshotFrame* baseline, uint8
     if (baseline == nullptr) return false;
     f.active_targets = baseline->active_targets;
   }
+  return true;
+}
 
-  uint32_t count = static_cast<uint32_t>(f.entities.size());
-  if (!s.Bits(count, 7)) return false;
+// One player after the one with id `prev_id` (-1 for the first), against its state in the
+// baseline (`age` ticks old; `base_override` instead when given). The recipient's own player
+// (id `own_id`) also carries its ground normal.
+template <class S>
+bool SerializeEntity(S& s, EntityState& e, const SnapshotFrame* baseline, uint32_t age,
+                     uint8_t own_id, int prev_id, int tick_rate,
+                     const EntityState* base_override = nullptr) {
+  constexpr bool kReading = S::kReading;
+  // Ids ascend: each is sent as the gap after the previous one.
+  int32_t gap = kReading ? 0 : e.id - prev_id - 1;
+  if (!s.Delta(gap)) return false;
   if (kReading) {
-    if (count > kMaxPlayers) return false;
-    f.entities.resize(count);
+    if (gap < 0 || gap > kMaxEntityId || prev_id + 1 + gap > kMaxEntityId) return false;
+    e.id = static_cast<uint8_t>(prev_id + 1 + gap);
   }
-  int prev_id = -1;
-  for (EntityState& e : f.entities) {
-    // Ids ascend: each is sent as the gap after the previous one.
-    int32_t gap = kReading ? 0 : e.id - prev_id - 1;
-    if (!s.Delta(gap)) return false;
-    if (kReading) {
-      if (gap < 0 || gap > kMaxEntityId || prev_id + 1 + gap > kMaxEntityId) return false;
-      e.id = static_cast<uint8_t>(prev_id + 1 + gap);
-    }
-    prev_id = e.id;
-    const EntityState* found = FindEntity(baseline, e.id);
-    const EntityState& base = found != nullptr ? *found : kZeroEntity;
-    const uint32_t base_age = found != nullptr ? age : 0;
-    // Positions against where the baseline's velocity carried them.
-    int16_t predicted[3];
-    for (int i = 0; i < 3; ++i) {
-      const int64_t p = PredictCoord(base.pos[i], base.vel[i], base_age, tick_rate);
-      predicted[i] = static_cast<int16_t>(FitsInt16(p) ? p : base.pos[i]);
-    }
-    const bool own = e.id == own_id;
-    uint32_t mask = 0;
+  const bool own = e.id == own_id;
+  const EntityState* found = base_override != nullptr ? base_override : FindEntity(baseline, e.id);
+  const EntityState& base = found != nullptr ? *found : kZeroEntity;
+  const uint32_t base_age = found != nullptr ? age : 0;
+  // Positions against where the baseline's velocity carried them.
+  int16_t predicted[3];
+  for (int i = 0; i < 3; ++i) {
+    const int64_t p = PredictCoord(base.pos[i], base.vel[i], base_age, tick_rate);
+    predicted[i] = static_cast<int16_t>(FitsInt16(p) ? p : base.pos[i]);
+  }
+  uint32_t mask = 0;
+  if (!kReading) {
+    if (!SameVec(e.pos, predicted)) mask |= 1u << kFieldPos;
+    if (!SameVec(e.vel, base.vel)) mask |= 1u << kFieldVel;
+    if (e.yaw != base.yaw) mask |= 1u << kFieldYaw;
+    if (!SameVec(e.aim, base.aim)) mask |= 1u << kFieldAim;
+    if (e.score != base.score || e.round_score != base.round_score) mask |= 1u << kFieldScore;
+    if (own && !SameVec(e.normal, base.normal)) mask |= 1u << kFieldNormal;
+  }
+  if (!s.Bits(mask, own ? 6 : 5)) return false;
+  uint8_t grounded = e.flags & kSnapGrounded;
+  if (!SerializeBits(s, grounded, 1)) return false;
+  if (kReading) {
+    const uint8_t id = e.id;
+    e = base;
+    e.id = id;
+    e.flags = grounded;
+    for (int i = 0; i < 3; ++i)
+      e.pos[i] = predicted[i];
+  }
+  if ((mask & (1u << kFieldPos)) && !SerializeDeltaVec(s, e.pos, predicted)) return false;
+  if ((mask & (1u << kFieldVel)) && !SerializeDeltaVec(s, e.vel, base.vel)) return false;
+  if ((mask & (1u << kFieldYaw)) && !SerializeWrappingDelta(s, e.yaw, base.yaw)) return false;
+  if (mask & (1u << kFieldAim)) {
+    // Against the baseline aim or the aim carried along with the player, whichever is cheaper.
+    int32_t carried[3];
+    CarriedAim(base, e.pos, carried);
+    bool use_carried = false;
     if (!kReading) {
-      if (!SameVec(e.pos, predicted)) mask |= 1u << kFieldPos;
-      if (!SameVec(e.vel, base.vel)) mask |= 1u << kFieldVel;
-      if (e.yaw != base.yaw) mask |= 1u << kFieldYaw;
-      if (!SameVec(e.aim, base.aim)) mask |= 1u << kFieldAim;
-      if (e.score != base.score || e.round_score != base.round_score) mask |= 1u << kFieldScore;
-      if (own && !SameVec(e.normal, base.normal)) mask |= 1u << kFieldNormal;
-    }
-    if (!s.Bits(mask, own ? 6 : 5)) return false;
-    uint8_t grounded = e.flags & kSnapGrounded;
-    if (!SerializeBits(s, grounded, 1)) return false;
-    if (kReading) {
-      const uint8_t id = e.id;
-      e = base;
-      e.id = id;
-      e.flags = grounded;
-      for (int i = 0; i < 3; ++i)
-        e.pos[i] = predicted[i];
-    }
-    if ((mask & (1u << kFieldPos)) && !SerializeDeltaVec(s, e.pos, predicted)) return false;
-    if ((mask & (1u << kFieldVel)) && !SerializeDeltaVec(s, e.vel, base.vel)) return false;
-    if ((mask & (1u << kFieldYaw)) && !SerializeWrappingDelta(s, e.yaw, base.yaw)) return false;
-    if (mask & (1u << kFieldAim)) {
-      // Against the baseline aim or the aim carried along with the player, whichever is cheaper.
-      int32_t carried[3];
-      CarriedAim(base, e.pos, carried);
-      bool use_carried = false;
-      if (!kReading) {
-        int plain_bits = 0, carried_bits = 0;
-        for (int i = 0; i < 3; ++i) {
-          plain_bits += DeltaCodeBits(static_cast<int32_t>(e.aim[i]) - base.aim[i]);
-          carried_bits += DeltaCodeBits(static_cast<int32_t>(e.aim[i]) - carried[i]);
-        }
-        use_carried = carried_bits < plain_bits;
+      int plain_bits = 0, carried_bits = 0;
+      for (int i = 0; i < 3; ++i) {
+        plain_bits += DeltaCodeBits(static_cast<int32_t>(e.aim[i]) - base.aim[i]);
+        carried_bits += DeltaCodeBits(static_cast<int32_t>(e.aim[i]) - carried[i]);
       }
-      if (!s.Bool(use_carried)) return false;
-      if (use_carried ? !SerializeDeltaVec(s, e.aim, carried)
-                      : !SerializeDeltaVec(s, e.aim, base.aim)) {
-        return false;
-      }
+      use_carried = carried_bits < plain_bits;
     }
-    if (mask & (1u << kFieldScore)) {
-      if (!SerializeDelta(s, e.score, base.score, 0, 0xFFFF) ||
-          !SerializeDelta(s, e.round_score, base.round_score, 0, 0xFFFF)) {
-        return false;
-      }
-    }
-    if ((mask & (1u << kFieldNormal)) && !SerializeDeltaVec(s, e.normal, base.normal)) {
+    if (!s.Bool(use_carried)) return false;
+    if (use_carried ? !SerializeDeltaVec(s, e.aim, carried)
+                    : !SerializeDeltaVec(s, e.aim, base.aim)) {
       return false;
     }
   }
+  if (mask & (1u << kFieldScore)) {
+    if (!SerializeDelta(s, e.score, base.score, 0, 0xFFFF) ||
+        !SerializeDelta(s, e.round_score, base.round_score, 0, 0xFFFF)) {
+      return false;
+    }
+  }
+  if ((mask & (1u << kFieldNormal)) && !SerializeDeltaVec(s, e.normal, base.normal)) return false;
+  return true;
+}
 
+template <class S>
+bool SerializeTargets(S& s, SnapshotFrame& f, const SnapshotFrame* baseline,
+                      std::span<const TargetSnap> rails) {
+  constexpr bool kReading = S::kReading;
   uint32_t targets = static_cast<uint32_t>(f.targets.size());
   if (!s.Bits(targets, 6)) return false;
   if (kReading) {
@@ -210,6 +211,29 @@ bool SerializeFrame(S& s, SnapshotFrame& f, const SnapshotFrame* baseline, uint8
     if (changed && !SerializeDeltaVec(s, f.targets[i].pos, base.pos)) return false;
   }
   return true;
+}
+
+constexpr int kEntityCountBits = 7;
+
+// The whole frame, once for writing, reading and measuring. Reading fills `f` (whose tick the
+// caller has set) from the baseline and the stream.
+template <class S>
+bool SerializeFrame(S& s, SnapshotFrame& f, const SnapshotFrame* baseline, uint8_t own_id,
+                    int tick_rate, std::span<const TargetSnap> rails) {
+  if (!SerializeHeader(s, f, baseline)) return false;
+  uint32_t count = static_cast<uint32_t>(f.entities.size());
+  if (!s.Bits(count, kEntityCountBits)) return false;
+  if (S::kReading) {
+    if (count > kMaxPlayers) return false;
+    f.entities.resize(count);
+  }
+  const uint32_t age = baseline != nullptr ? f.tick - baseline->tick : 0;
+  int prev_id = -1;
+  for (EntityState& e : f.entities) {
+    if (!SerializeEntity(s, e, baseline, age, own_id, prev_id, tick_rate)) return false;
+    prev_id = e.id;
+  }
+  return SerializeTargets(s, f, baseline, rails);
 }
 
 }  // namespace
@@ -229,6 +253,96 @@ size_t MeasureSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* bas
   SnapshotFrame copy = frame;
   SerializeFrame(s, copy, baseline, own_id, tick_rate, rail_prediction);
   return s.BitCount();
+}
+
+namespace {
+
+// The scalar fields of `from`, without its players and targets.
+void CopyHeader(const SnapshotFrame& from, uint32_t last_input, SnapshotFrame* to) {
+  to->tick = from.tick;
+  to->last_input = last_input;
+  to->round = from.round;
+  to->phase = from.phase;
+  to->phase_ms_left = from.phase_ms_left;
+  to->active_targets = from.active_targets;
+}
+
+// No player has this id, so every player is encoded as another's.
+constexpr uint8_t kNobody = 0xFF;
+static_assert(kNobody > kMaxEntityId);
+
+}  // namespace
+
+void SnapshotFanout::Begin(const SnapshotFrame& world, int tick_rate,
+                           std::span<const TargetSnap> rail_prediction) {
+  world_ = &world;
+  tick_rate_ = tick_rate;
+  rails_ = rail_prediction;
+  shared_used_ = 0;
+}
+
+const SnapshotFanout::Shared& SnapshotFanout::SharedFor(const SnapshotFrame* baseline) {
+  for (size_t i = 0; i < shared_used_; ++i) {
+    if (shared_[i].baseline == baseline) return shared_[i];
+  }
+  if (shared_used_ == shared_.size()) shared_.emplace_back();
+  Shared& sh = shared_[shared_used_++];
+  sh.baseline = baseline;
+  sh.entity_begin.clear();
+  WriteBitStream s(&sh.bits);
+  const uint32_t age = baseline != nullptr ? world_->tick - baseline->tick : 0;
+  int prev_id = -1;
+  for (const EntityState& entity : world_->entities) {
+    sh.entity_begin.push_back(s.Writer().BitCount());
+    EntityState e = entity;
+    SerializeEntity(s, e, baseline, age, kNobody, prev_id, tick_rate_);
+    prev_id = e.id;
+  }
+  sh.entity_begin.push_back(s.Writer().BitCount());
+  SnapshotFrame& targets_only = header_;  // SerializeTargets reads only the targets
+  targets_only.targets = world_->targets;
+  SerializeTargets(s, targets_only, baseline, rails_);
+  sh.bit_count = s.Writer().BitCount();
+  return sh;
+}
+
+void SnapshotFanout::Encode(uint8_t own_id, const RecipientState& self,
+                            const SnapshotFrame* baseline, const RecipientState& baseline_self,
+                            std::vector<uint8_t>* payload) {
+  const Shared& sh = SharedFor(baseline);
+  WriteBitStream s(payload);
+  CopyHeader(*world_, self.last_input, &header_);
+  const SnapshotFrame* header_base = nullptr;
+  if (baseline != nullptr) {
+    CopyHeader(*baseline, baseline_self.last_input, &baseline_header_);
+    header_base = &baseline_header_;
+  }
+  SerializeHeader(s, header_, header_base);
+  uint32_t count = static_cast<uint32_t>(world_->entities.size());
+  s.Bits(count, kEntityCountBits);
+  const std::vector<EntityState>& entities = world_->entities;
+  size_t own = entities.size();
+  for (size_t i = 0; i < entities.size(); ++i) {
+    if (entities[i].id == own_id) own = i;
+  }
+  if (own == entities.size()) {
+    s.Writer().AppendBits(sh.bits, 0, sh.bit_count);
+    return;
+  }
+  s.Writer().AppendBits(sh.bits, 0, sh.entity_begin[own]);
+  EntityState e = entities[own];
+  std::copy(self.own_normal, self.own_normal + 3, e.normal);
+  const EntityState* found = FindEntity(baseline, own_id);
+  EntityState base;
+  if (found != nullptr) {
+    base = *found;
+    std::copy(baseline_self.own_normal, baseline_self.own_normal + 3, base.normal);
+  }
+  const uint32_t age = baseline != nullptr ? world_->tick - baseline->tick : 0;
+  const int prev_id = own > 0 ? entities[own - 1].id : -1;
+  SerializeEntity(s, e, baseline, age, own_id, prev_id, tick_rate_,
+                  found != nullptr ? &base : nullptr);
+  s.Writer().AppendBits(sh.bits, sh.entity_begin[own + 1], sh.bit_count);
 }
 
 bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,

@@ -59,6 +59,47 @@ void EncodeSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseli
                          int tick_rate, std::vector<uint8_t>* payload,
                          std::span<const TargetSnap> rail_prediction = {});
 
+// What a snapshot carries for its recipient alone: its input ack and its own player's ground
+// normal (every other player's normal is sent as the default).
+struct RecipientState {
+  uint32_t last_input = 0;
+  int16_t own_normal[3] = {0, 32767, 0};
+};
+
+// Encodes one world frame (every ground normal at its default) for many recipients, byte for
+// byte as EncodeSnapshotFrame encodes each recipient's own frame. What recipients with the same
+// baseline share, the other players and the targets, is encoded once per baseline and copied as
+// bits; only the header and the recipient's own player are encoded per recipient. Buffers are
+// reused from one snapshot to the next.
+class SnapshotFanout {
+ public:
+  // `world` and `rail_prediction` must outlive the Encode calls that follow.
+  void Begin(const SnapshotFrame& world, int tick_rate,
+             std::span<const TargetSnap> rail_prediction = {});
+  // `baseline` is a world frame this recipient acknowledged, with `baseline_self` as it was
+  // then; nullptr for a full snapshot.
+  void Encode(uint8_t own_id, const RecipientState& self, const SnapshotFrame* baseline,
+              const RecipientState& baseline_self, std::vector<uint8_t>* payload);
+
+ private:
+  // Every player (as seen by others) and the targets, against one baseline.
+  struct Shared {
+    const SnapshotFrame* baseline = nullptr;
+    std::vector<uint8_t> bits;
+    std::vector<size_t> entity_begin;  // bit offset of player i; [size] = start of the targets
+    size_t bit_count = 0;
+  };
+  const Shared& SharedFor(const SnapshotFrame* baseline);
+
+  const SnapshotFrame* world_ = nullptr;
+  int tick_rate_ = 0;
+  std::span<const TargetSnap> rails_;
+  std::vector<Shared> shared_;
+  size_t shared_used_ = 0;
+  SnapshotFrame header_;           // the world's scalar fields with the recipient's ack
+  SnapshotFrame baseline_header_;  // the same for the baseline
+};
+
 // Bits EncodeSnapshotFrame would write, without writing them.
 size_t MeasureSnapshotFrame(const SnapshotFrame& frame, const SnapshotFrame* baseline,
                             uint8_t own_id, int tick_rate,

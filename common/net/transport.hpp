@@ -43,8 +43,6 @@ class ServerTransport {
   virtual void DisconnectNow(PeerId peer, uint32_t reason) = 0;
   // Hands everything queued to the network.
   virtual void Flush(double now_s) = 0;
-  // Sleeps until traffic arrives or `timeout_ms` passes (a real socket); at once otherwise.
-  virtual void Wait(uint32_t timeout_ms) = 0;
   // After Disconnect() of every peer: waits up to `timeout_ms` for the peers to acknowledge.
   virtual void Close(uint32_t timeout_ms) = 0;
   // Connection slots, connected or not; PeerId < PeerCapacity().

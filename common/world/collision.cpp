@@ -79,6 +79,8 @@ void CollisionWorld::Build(const std::vector<glm::vec3>& positions,
     // Degenerate and non-finite triangles cannot be hit and would poison the closest-point math.
     if (!(len > 1e-12f) || !std::isfinite(len)) continue;
     tri.normal = n / len;
+    tri.lo = glm::min(tri.v0, glm::min(tri.v1, tri.v2));
+    tri.hi = glm::max(tri.v0, glm::max(tri.v1, tri.v2));
     tri.index = static_cast<uint32_t>(t);
     tris_.push_back(tri);
   }
@@ -274,8 +276,11 @@ void CollisionWorld::ForEachInBox(const glm::vec3& bmin, const glm::vec3& bmax,
     const Node& node = nodes_[stack[--sp]];
     if (!Overlaps(node.min, node.max, bmin, bmax)) continue;
     if (node.count > 0) {
+      // A leaf's box bounds all its triangles; most of them lie outside the query box.
       for (uint32_t i = node.first; i < node.first + node.count; ++i) {
-        if (!visit(tris_[i])) return;
+        const Tri& tri = tris_[i];
+        if (!Overlaps(tri.lo, tri.hi, bmin, bmax)) continue;
+        if (!visit(tri)) return;
       }
     } else if (sp + 2 <= kMaxStack) {
       stack[sp++] = node.first + 1;

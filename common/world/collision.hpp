@@ -70,9 +70,10 @@ class CollisionWorld {
   struct Tri {
     glm::vec3 v0, v1, v2;
     glm::vec3 normal;  // unit, CCW front face
+    glm::vec3 lo, hi;  // bounding box, world metres
     uint32_t index;    // triangle number in the input (first index / 3)
   };
-  // Calls visit(const Tri&) for every triangle whose node boxes overlap [bmin, bmax] until it
+  // Calls visit(const Tri&) for every triangle whose own box overlaps [bmin, bmax] until it
   // returns false.
   template <typename Visit>
   void ForEachInBox(const glm::vec3& bmin, const glm::vec3& bmax, Visit&& visit) const;

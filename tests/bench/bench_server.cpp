@@ -1,0 +1,71 @@
+// The real server tick at scale: 64 bots walking and shooting in the arena, the server at 128 Hz
+// with 64 Hz snapshots, over the in-memory network (no impairment, so every input and snapshot
+// arrives). Only the server's ticks are timed, on this thread's CPU clock: the bots' sessions run
+// between them, untimed. What the server spends on its transport's events and sends is included,
+// as it is in howl-server; what ENet's sockets add there is measured by the bot report.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "client/local/local_match.hpp"
+#include "tests/bench/bench_arena.hpp"
+
+namespace howl {
+namespace {
+
+constexpr int kTickRate = 128;
+constexpr int kSnapshotRate = 64;
+constexpr double kWarmup_s = 3.0;  // every bot joined and moving before timing starts
+
+void BM_ServerTick(benchmark::State& state) {
+  const bench::Arena& arena = bench::GetArena();
+  const int players = static_cast<int>(state.range(0));
+  LocalMatchConfig config;
+  config.server.level_path = HOWL_SOURCE_DIR "/assets/levels/arena.gltf";
+  config.server.tick_rate = kTickRate;
+  config.server.snapshot_rate = kSnapshotRate;
+  config.server.max_players = static_cast<size_t>(players);
+  config.server.max_per_address = 0;
+  config.server.log_to_stdout = false;
+  config.bots = players;
+  config.seed = 5;
+  LocalMatch match;
+  std::string error;
+  if (!match.Start(config, &arena.world, &arena.level, 0.0, &error)) {
+    state.SkipWithError(error.c_str());
+    return;
+  }
+  long tick = 0;
+  const auto advance = [&] {
+    ++tick;
+    match.Advance(static_cast<double>(tick) / kTickRate);
+  };
+  while (tick < static_cast<long>(kWarmup_s * kTickRate))
+    advance();
+  if (match.server().PlayerCount() != static_cast<size_t>(players)) {
+    state.SkipWithError("not every bot joined");
+    return;
+  }
+  const ServerStats before = match.server().Stats();
+  double server_s = 0.0;
+  for (auto _ : state) {
+    // LocalMatch times its server ticks on the same thread CPU clock; take the difference.
+    const double cpu0 = match.ServerCpuMs();
+    advance();
+    const double spent_s = (match.ServerCpuMs() - cpu0) * 1e-3;
+    server_s += spent_s;
+    state.SetIterationTime(spent_s);
+  }
+  const ServerStats& after = match.server().Stats();
+  const double ticks = static_cast<double>(after.ticks - before.ticks);
+  state.counters["players"] = static_cast<double>(match.server().PlayerCount());
+  state.counters["shots_per_s"] =
+      static_cast<double>(after.shots - before.shots) * kTickRate / ticks;
+  state.counters["snapshot_bytes_per_tick"] =
+      static_cast<double>(after.snapshot_bytes - before.snapshot_bytes) / ticks;
+  state.counters["server_ms_per_tick"] = server_s * 1e3 / ticks;
+}
+BENCHMARK(BM_ServerTick)->Arg(16)->Arg(64)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+}  // namespace
+}  // namespace howl

@@ -1,0 +1,70 @@
+"""Server CPU per tick under load, from real processes: howl-server at 128 Hz with 64 Hz
+snapshots and 64 howl-bots in two processes of 32 over loopback. The server's CPU (user + system,
+from /proc) is read when every bot has joined and again when they leave, so start-up and the
+quiet server before and after do not count.
+
+  python3 tests/bench/server_load.py --bin-dir build/bin --source-dir . [--seconds 30]
+"""
+
+import argparse
+import os
+import re
+import subprocess
+import sys
+import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
+from howl_testlib import free_udp_port, start_server  # noqa: E402
+
+parser = argparse.ArgumentParser()
+parser.add_argument("--bin-dir", required=True)
+parser.add_argument("--source-dir", default=".")
+parser.add_argument("--seconds", type=float, default=30.0)
+parser.add_argument("--players", type=int, default=64)
+parser.add_argument("--tick-rate", type=int, default=128)
+parser.add_argument("--snapshot-rate", type=int, default=64)
+args = parser.parse_args()
+
+CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
+
+
+def cpu_seconds(pid):
+    with open(f"/proc/{pid}/stat") as f:
+        fields = f.read().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime, stime
+
+
+def joined(server):
+    return len(re.findall(r" join id=", server.stdout())) - len(
+        re.findall(r" leave id=", server.stdout()))
+
+
+port = free_udp_port()
+server = start_server(args.bin_dir, port, "--tick-rate", str(args.tick_rate), "--snapshot-rate",
+                      str(args.snapshot_rate), "--max-players", str(args.players),
+                      "--max-per-address", "0")
+bots = []
+try:
+    half = args.players // 2
+    for i, count in enumerate((half, args.players - half)):
+        bots.append(subprocess.Popen(
+            [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--count",
+             str(count), "--duration", str(args.seconds + 5), "--quiet", "--seed", str(i + 1)],
+            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+    deadline = time.monotonic() + 30
+    while joined(server) < args.players:
+        if time.monotonic() > deadline:
+            sys.exit(f"only {joined(server)} of {args.players} bots joined")
+        time.sleep(0.1)
+    cpu0, t0 = cpu_seconds(server.proc.pid), time.monotonic()
+    time.sleep(args.seconds)
+    cpu1, t1 = cpu_seconds(server.proc.pid), time.monotonic()
+    still = joined(server)
+    ticks = (t1 - t0) * args.tick_rate
+    print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
+          f"server CPU {cpu1 - cpu0:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
+          f"{(cpu1 - cpu0) * 1000 / ticks:.3f} ms a tick; {still} players at the end")
+finally:
+    for b in bots:
+        b.wait(timeout=60)
+    server.kill()
