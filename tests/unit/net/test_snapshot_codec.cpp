@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 
 #include "common/net/bitstream.hpp"
@@ -114,6 +115,90 @@ TEST(SnapshotCodec, JoinLeaveAndChangedFields) {
   next.active_targets = 0x3FF;
   const SnapshotFrame out = RoundTrip(next, &base, next.entities[3].id);
   EXPECT_EQ(out, next);
+}
+
+// The server encodes one world frame for every client through SnapshotFanout; each payload must
+// be the bytes EncodeSnapshotFrame gives for that client's own frame (its ack and ground normal
+// folded in), whatever mix of baselines the clients hold, joins and leaves included.
+TEST(SnapshotFanout, SameBytesAsEncodingEachClientsFrame) {
+  std::mt19937 rng(9);
+  // World frames, as the server keeps them: every ground normal at its default.
+  std::vector<SnapshotFrame> worlds{MakeFrame(100, 12, 5)};
+  for (int i = 1; i < 6; ++i) {
+    SnapshotFrame next = Advance(worlds.back(), 2, 60);
+    next.entities[static_cast<size_t>(i)].yaw += 1000;
+    if (i == 3) next.entities.erase(next.entities.begin() + 4);  // a player left
+    if (i == 4) {
+      EntityState joined;
+      joined.id = 120;
+      next.entities.push_back(joined);
+    }
+    worlds.push_back(next);
+  }
+  const SnapshotFrame& world = worlds.back();
+  const std::vector<TargetSnap> rails(world.targets.begin(), world.targets.end());
+  SnapshotFanout fanout;
+  fanout.Begin(world, 60, rails);
+  const auto with_self = [](const SnapshotFrame& w, uint8_t id, const RecipientState& self) {
+    SnapshotFrame f = w;
+    f.last_input = self.last_input;
+    for (EntityState& e : f.entities) {
+      if (e.id == id) std::copy(self.own_normal, self.own_normal + 3, e.normal);
+    }
+    return f;
+  };
+  int compared = 0;
+  for (const EntityState& recipient : worlds[0].entities) {
+    // Every older world frame as the baseline, and none (b == the newest frame's index).
+    for (size_t b = 0; b < worlds.size(); ++b) {
+      const SnapshotFrame* baseline = b + 1 < worlds.size() ? &worlds[b] : nullptr;
+      RecipientState self, base_self;
+      self.last_input = static_cast<uint32_t>(rng() % 1000);
+      base_self.last_input = static_cast<uint32_t>(rng() % 1000);
+      self.own_normal[0] = static_cast<int16_t>(rng() % 2000);
+      base_self.own_normal[2] = static_cast<int16_t>(rng() % 2000);
+      std::vector<uint8_t> shared, expected;
+      fanout.Encode(recipient.id, self, baseline, base_self, &shared);
+      const SnapshotFrame own = with_self(world, recipient.id, self);
+      if (baseline != nullptr) {
+        const SnapshotFrame own_base = with_self(*baseline, recipient.id, base_self);
+        EncodeSnapshotFrame(own, &own_base, recipient.id, 60, &expected, rails);
+      } else {
+        EncodeSnapshotFrame(own, nullptr, recipient.id, 60, &expected, rails);
+      }
+      ASSERT_EQ(shared, expected) << "recipient " << int(recipient.id) << " baseline " << b;
+      ++compared;
+    }
+  }
+  EXPECT_EQ(compared, 12 * 6);
+}
+
+TEST(BitStream, AppendBitsAtAnyOffset) {
+  std::vector<uint8_t> source;
+  BitWriter src(&source);
+  for (uint32_t i = 0; i < 40; ++i)
+    src.Write(i * 2654435761u, static_cast<int>(1 + i % 32));
+  for (size_t shift = 0; shift < 9; ++shift) {
+    for (size_t begin : {size_t{0}, size_t{3}, size_t{17}, size_t{64}}) {
+      const size_t end = src.BitCount() - begin / 2;
+      std::vector<uint8_t> appended, expected;
+      BitWriter a(&appended), e(&expected);
+      a.Write(0x1FF, static_cast<int>(shift));
+      e.Write(0x1FF, static_cast<int>(shift));
+      a.AppendBits(source, begin, end);
+      BitReader r(source);
+      uint32_t skip = 0;
+      for (size_t k = 0; k < begin; ++k)
+        ASSERT_TRUE(r.Read(1, &skip));
+      for (size_t k = begin; k < end; ++k) {
+        uint32_t bit = 0;
+        ASSERT_TRUE(r.Read(1, &bit));
+        e.Write(bit, 1);
+      }
+      EXPECT_EQ(appended, expected) << shift << " " << begin;
+      EXPECT_EQ(a.BitCount(), e.BitCount());
+    }
+  }
 }
 
 TEST(SnapshotCodec, RejectsTruncationAndGarbage) {
