@@ -20,23 +20,27 @@ std::string SanitizeName(const std::string& raw, uint8_t id) {
 
 }  // namespace
 
-void Server::Refuse(PeerId peer, DisconnectReason reason) {
+void Server::Refuse(PeerId peer, DisconnectReason reason, const std::string& detail) {
   ++stats_.refused;
-  Log("refuse addr=" + transport_->PeerAddress(peer) + " reason=\"" + ReasonText(reason) + "\"");
+  Log("refuse addr=" + transport_->PeerAddress(peer) + " reason=\"" + ReasonText(reason) + "\"" +
+      (detail.empty() ? "" : " detail=\"" + detail + "\""));
   // Refusals free the slot at once; the reason still reaches the client.
   transport_->DisconnectNow(peer, static_cast<uint32_t>(reason));
 }
 
 void Server::HandleConnect(PeerId peer, uint32_t data) {
   if (data != ConnectData()) {
-    Refuse(peer, DisconnectReason::kVersionMismatch);
+    // The connect data is the protocol magic (high half) and version (low half).
+    const bool howl_client = (data >> 16) == kProtocolMagic;
+    Refuse(peer, DisconnectReason::kVersionMismatch,
+           (howl_client ? "client version " + std::to_string(data & 0xFFFFu)
+                        : "not a howl client (connect data " + std::to_string(data) + ")") +
+               ", server version " + std::to_string(kProtocolVersion));
     return;
   }
-  const size_t connected =
-      static_cast<size_t>(std::count_if(clients_.begin(), clients_.end(), [](const Client& c) {
-        return c.state != SlotState::kFree;
-      }));
-  if (connected >= config_.max_players || peer >= clients_.size()) {
+  const size_t admitted = static_cast<size_t>(std::count_if(
+      clients_.begin(), clients_.end(), [](const Client& c) { return c.Admitted(); }));
+  if (admitted >= config_.max_players || peer >= clients_.size()) {
     Refuse(peer, DisconnectReason::kServerFull);
     return;
   }
@@ -44,7 +48,7 @@ void Server::HandleConnect(PeerId peer, uint32_t data) {
     const uint64_t host = transport_->PeerHost(peer);
     const size_t same =
         static_cast<size_t>(std::count_if(clients_.begin(), clients_.end(), [&](const Client& c) {
-          return c.state != SlotState::kFree && transport_->PeerHost(c.peer) == host;
+          return c.Admitted() && transport_->PeerHost(c.peer) == host;
         }));
     if (same >= config_.max_per_address) {
       Refuse(peer, DisconnectReason::kTooManyConnections);
@@ -60,10 +64,13 @@ void Server::HandleConnect(PeerId peer, uint32_t data) {
   client.address = transport_->PeerAddress(peer);
 }
 
-void Server::HandleDisconnect(PeerId peer) {
+void Server::HandleDisconnect(PeerId peer, uint32_t reason) {
   if (peer >= clients_.size() || clients_[peer].state == SlotState::kFree) return;
   Client& client = clients_[peer];
-  if (client.Playing()) Leave(client, DisconnectReason::kClientQuit);
+  // The transport reports 0 when it lost the peer rather than being told why it left.
+  if (client.Playing()) {
+    Leave(client, reason == 0 ? DisconnectReason::kTimedOut : DisconnectReason::kClientQuit);
+  }
   client = Client{};
 }
 
@@ -83,8 +90,16 @@ void Server::Drop(Client& client, DisconnectReason reason, const std::string& wh
   Log("drop id=" + std::to_string(client.id) + " addr=" + client.address + " reason=\"" +
       ReasonText(reason) + "\" detail=\"" + why + "\"");
   if (client.Playing()) Leave(client, reason);
+  if (reason == DisconnectReason::kTimedOut) {
+    // A silent peer is most likely gone: nothing would acknowledge a graceful disconnect, so
+    // the transport's slot is freed at once (the reason is still sent, once).
+    transport_->DisconnectNow(client.peer, static_cast<uint32_t>(reason));
+    client = Client{};
+    return;
+  }
   transport_->Disconnect(client.peer, static_cast<uint32_t>(reason));
-  // The slot stays reserved until the transport reports the disconnect; nothing more is read.
+  // The transport slot stays reserved until it reports the disconnect; nothing more is read,
+  // and the player's place is free for someone else already.
   client.state = SlotState::kLeaving;
   client.name.clear();
   client.queue.clear();
@@ -93,7 +108,7 @@ void Server::Drop(Client& client, DisconnectReason reason, const std::string& wh
 void Server::HandleReceive(PeerId peer, std::span<const uint8_t> bytes) {
   if (peer >= clients_.size()) return;
   Client& client = clients_[peer];
-  if (client.state != SlotState::kGreeting && client.state != SlotState::kPlaying) return;
+  if (!client.Admitted()) return;
   Message message;
   const char* error = nullptr;
   if (!Decode(bytes, &message, &error)) {
@@ -169,10 +184,17 @@ void Server::HandleHello(Client& client, const Hello& hello) {
   Log("join id=" + std::to_string(client.id) + " name=" + client.name + " addr=" + client.address);
 }
 
-void Server::ExpireSilentClients() {
+void Server::ExpireSilentClients(double now_s) {
   for (Client& client : clients_) {
-    if (client.state == SlotState::kGreeting &&
-        Now() - client.connected_at_s > config_.hello_timeout_s) {
+    // Playing clients only: a greeting one has the shorter-lived hello timeout. Silence is
+    // counted by the transport, which also hears a live client's keep-alives, so an idle but
+    // connected player is left to the idle timeout.
+    const uint32_t silent_ms = client.Playing() ? transport_->PeerSilentMs(client.peer, now_s) : 0;
+    if (static_cast<double>(silent_ms) > config_.silence_timeout_s * 1000.0) {
+      Drop(client, DisconnectReason::kTimedOut,
+           "nothing heard for " + std::to_string(silent_ms) + " ms");
+    } else if (client.state == SlotState::kGreeting &&
+               Now() - client.connected_at_s > config_.hello_timeout_s) {
       Drop(client, DisconnectReason::kHelloTimeout, "no hello");
     } else if (client.Playing()) {
       const double since_input =

@@ -35,6 +35,9 @@ int main(int argc, char** argv) {
   app.add_option("--hello-timeout", config.hello_timeout_s,
                  "seconds a new connection has to send its hello")
       ->check(CLI::Range(0.1, 60.0));
+  app.add_option("--silence-timeout", config.silence_timeout_s,
+                 "seconds without any packet before a peer is dropped and its slot freed")
+      ->check(CLI::Range(0.5, 600.0));
   app.add_option("--idle-timeout", config.idle_timeout_s,
                  "seconds without input before a player is dropped")
       ->check(CLI::Range(1.0, 86400.0));
@@ -66,6 +69,8 @@ int main(int argc, char** argv) {
   net.port = config.port;
   net.peer_slots = config.max_players + howl::kExtraPeerSlots;
   net.max_per_address = config.max_per_address;
+  // ENet's own timeout for unacknowledged reliable data matches the server's silence timeout.
+  net.peer_timeout_s = config.silence_timeout_s;
   std::unique_ptr<howl::ServerTransport> transport = howl::CreateEnetServer(net, &error);
   howl::Server server;
   if (transport == nullptr || !server.Start(config, std::move(transport), &error)) {

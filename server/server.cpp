@@ -25,6 +25,10 @@ bool ValidateServerConfig(const ServerConfig& c, std::string* error) {
     *error = "--name must be 1 to " + std::to_string(kMaxServerNameBytes) + " characters";
     return false;
   }
+  if (!(c.silence_timeout_s >= 0.5 && c.silence_timeout_s <= 600.0)) {
+    *error = "--silence-timeout must be between 0.5 and 600 seconds";
+    return false;
+  }
   if (c.idle_timeout_s < 1.0) {
     *error = "--idle-timeout must be at least 1 second";
     return false;
@@ -79,6 +83,8 @@ bool Server::Start(const ServerConfig& config, std::unique_ptr<ServerTransport> 
       " level=" + config.level_path + " max_players=" + std::to_string(config.max_players) +
       " tick_rate=" + std::to_string(config.tick_rate) + " snapshot_rate=" +
       std::to_string(config.snapshot_rate) + " targets=" + std::to_string(level_.targets.size()));
+  // Later rounds log their start from the match's events; the first starts with the server.
+  Log("round " + std::to_string(match_->Round()) + " started");
   return true;
 }
 
@@ -133,7 +139,7 @@ void Server::Tick(double now_s) {
         HandleConnect(event.peer, event.data);
         break;
       case NetEvent::Kind::kDisconnect:
-        HandleDisconnect(event.peer);
+        HandleDisconnect(event.peer, event.data);
         break;
       case NetEvent::Kind::kReceive:
         HandleReceive(event.peer, event.bytes);
@@ -142,7 +148,7 @@ void Server::Tick(double now_s) {
         break;
     }
   }
-  ExpireSilentClients();
+  ExpireSilentClients(now_s);
   const double decay = std::pow(0.5, 1.0 / config_.tick_rate);
   for (Client& client : clients_) {
     if (!client.Playing()) continue;

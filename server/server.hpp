@@ -46,8 +46,12 @@ struct ServerConfig {
   // snapshot rates the cap grows with the clients' longer interpolation delay (ViewDelay).
   double max_rewind_s = 0.5;
   double idle_timeout_s = 60.0;  // a joined player sending no input this long is dropped
-  size_t max_per_address = 8;    // connections at once from one IP address (0: no limit)
-  std::string match_log_path;    // JSON lines, one per finished round; "" = none
+  // A connected peer heard from not at all this long is dropped and its slot freed, so a dead
+  // peer is found within 2 s even at a 10 Hz tick. Clients send inputs at 10 Hz or more: 1.75 s
+  // is at least 17 packets lost in a row, which 5% loss does once in 1e22 tries.
+  double silence_timeout_s = 1.75;
+  size_t max_per_address = 8;  // connections at once from one IP address (0: no limit)
+  std::string match_log_path;  // JSON lines, one per finished round; "" = none
 };
 
 // Checks the ranges of every field; returns false with a message naming the bad flag.
@@ -125,17 +129,20 @@ class Server {
     double last_violation_log_s = -10.0;
 
     bool Playing() const { return state == SlotState::kPlaying; }
+    // Counts towards --max-players and the per-address limit. A leaving slot does not: it only
+    // waits for the transport to finish the disconnect, on one of the extra peer slots.
+    bool Admitted() const { return state == SlotState::kGreeting || state == SlotState::kPlaying; }
   };
 
   // admission.cpp
   void HandleConnect(PeerId peer, uint32_t data);
-  void HandleDisconnect(PeerId peer);
+  void HandleDisconnect(PeerId peer, uint32_t reason);
   void HandleReceive(PeerId peer, std::span<const uint8_t> bytes);
   void HandleHello(Client& client, const Hello& hello);
   void Leave(Client& client, DisconnectReason reason);
   void Drop(Client& client, DisconnectReason reason, const std::string& why);
-  void Refuse(PeerId peer, DisconnectReason reason);
-  void ExpireSilentClients();
+  void Refuse(PeerId peer, DisconnectReason reason, const std::string& detail = "");
+  void ExpireSilentClients(double now_s);
   // input_guard.cpp
   void HandleInput(Client& client, const InputPacket& input);
   // Counts a violation; logs at most once per client per second; drops repeat offenders.

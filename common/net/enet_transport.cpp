@@ -125,6 +125,13 @@ class EnetServer final : public ServerTransport {
   }
   uint64_t PeerHost(PeerId peer) const override { return host_->peers[peer].address.host; }
   uint32_t PeerRttMs(PeerId peer) const override { return host_->peers[peer].roundTripTime; }
+  // ENet keeps its own millisecond clock for the peer's receive times; `now_s` is not on it.
+  uint32_t PeerSilentMs(PeerId peer, double) const override {
+    const ENetPeer& p = host_->peers[peer];
+    if (p.state != ENET_PEER_STATE_CONNECTED) return 0;
+    const enet_uint32 now = enet_time_get();
+    return now >= p.lastReceiveTime ? now - p.lastReceiveTime : 0;
+  }
   uint16_t Port() const override { return host_->address.port; }
   TransportStats Stats() const override {
     TransportStats s = HostStats(host_);

@@ -71,6 +71,7 @@ struct MemoryNetwork::State {
     bool pending_lost_client = false;
     double lost_client_at_s = 0.0;
     double last_now_s = 0.0;
+    double last_heard_s = 0.0;     // arrival time of its newest datagram at the server
     bool client_end_alive = true;  // the MemoryClient still points here
   };
 
@@ -205,6 +206,11 @@ class MemoryServer final : public ServerTransport {
     return static_cast<uint32_t>(c->up.model.impairment().latency_ms +
                                  c->down.model.impairment().latency_ms);
   }
+  uint32_t PeerSilentMs(PeerId peer, double now_s) const override {
+    const Connection* c = peer < state_->server_slots.size() ? state_->server_slots[peer] : nullptr;
+    if (c == nullptr) return 0;
+    return static_cast<uint32_t>(std::max(0.0, now_s - c->last_heard_s) * 1000.0);
+  }
   uint16_t Port() const override { return 0; }
   TransportStats Stats() const override {
     TransportStats s;
@@ -230,6 +236,7 @@ class MemoryServer final : public ServerTransport {
         }
       }
       if (next == nullptr) break;
+      next->last_heard_s = next->up.in_flight.front().due;
       // One datagram at a time, so the arrival order across connections is kept.
       state_->ArriveOne(next->up, [&](const Datagram& g) { Deliver(*next, g); });
     }

@@ -58,6 +58,8 @@ const char* ReasonText(DisconnectReason reason) {
       return "client quit";
     case DisconnectReason::kTooManyConnections:
       return "too many connections from this address";
+    case DisconnectReason::kTimedOut:
+      return "connection timed out";
   }
   return "unknown reason";
 }

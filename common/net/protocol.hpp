@@ -52,6 +52,7 @@ enum class DisconnectReason : uint32_t {
   kIdleTimeout = 8,
   kClientQuit = 9,
   kTooManyConnections = 10,
+  kTimedOut = 11,  // nothing heard from the peer for too long
 };
 const char* ReasonText(DisconnectReason reason);
 const char* ReasonText(uint32_t reason);

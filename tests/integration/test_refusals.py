@@ -15,7 +15,9 @@ try:
     check(report is not None and not report["bots"][0]["connected"], "it is not connected")
     check(report["bots"][0].get("failure") == "protocol version mismatch",
           f"its reason is the version mismatch ({report['bots'][0].get('failure')})")
-    server.wait_for_line(r"refuse .*protocol version mismatch", timeout=3)
+    # The log names both versions, so an operator knows which side is out of date.
+    server.wait_for_line(r"refuse .*protocol version mismatch.*client version 999, server version \d+",
+                         timeout=3)
 
     rc, report, bots = run_bots(args.bin_dir, port, 3, 3, "--name", "crowd")
     failures = [b.get("failure") for b in report["bots"] if not b["connected"]]

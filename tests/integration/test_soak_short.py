@@ -1,8 +1,8 @@
 """Soak: howl-server while howl-bot processes of random sizes come and go for --duration seconds
 (default 60, with up to --bots 24 bots at once, reached at least once). Checks that the server
 never crashes, that its memory stays flat after warm-up (VmRSS at the end <= after warm-up +
-10 MB), that every "round N ended" line follows a "round N started" (round 1 starts with the
-server), that every bot process stayed connected, and that the server exits 0 on SIGTERM.
+10 MB), that every "round N ended" line follows a "round N started" (round 1 included),
+that every bot process stayed connected, and that the server exits 0 on SIGTERM.
 By hand, the long version: test_soak_short.py --bin-dir B --source-dir S --bots 64 --duration 600
 """
 
@@ -142,7 +142,7 @@ for line in log.splitlines():
         started.add(n)
     else:
         ended += 1
-        if n != 1 and n not in started:
+        if n not in started:
             bad.append(n)
 print(f"{ended} rounds ended, {len(started)} started")
 # Without a finished round the check below would hold for nothing.
