@@ -40,6 +40,10 @@ class Match {
 
   RoundPhase Phase() const { return phase_; }
   uint16_t Round() const { return round_; }
+  // Rounds whose last target fell, the current one included once it is in its intermission.
+  uint32_t RoundsFinished() const {
+    return static_cast<uint32_t>(round_ - 1) + (phase_ == RoundPhase::kIntermission ? 1u : 0u);
+  }
   uint32_t ActiveMask() const { return active_mask_; }
   bool TargetActive(size_t i) const { return (active_mask_ >> i) & 1u; }
   size_t TargetCount() const { return target_count_; }

@@ -82,6 +82,12 @@ class Server {
   const Level& GetLevel() const { return level_; }
   size_t PlayerCount() const;
   uint64_t CurrentTick() const { return tick_; }
+  // 0 before Start.
+  uint32_t RoundsFinished() const { return match_ != nullptr ? match_->RoundsFinished() : 0; }
+  RoundPhase Phase() const { return match_ != nullptr ? match_->Phase() : RoundPhase::kPlaying; }
+  // Seconds of the intermission left at the next tick's time; 0 while playing, or when the next
+  // tick starts the next round.
+  double IntermissionLeft() const { return match_ != nullptr ? match_->PhaseTimeLeft(Now()) : 0.0; }
   // The counters as one log line, with `wall_s` and `cpu_s` the caller measured.
   std::string StatsLine(double wall_s, double cpu_s) const;
 

@@ -49,6 +49,22 @@ TEST(Match, TenthTargetEndsRoundThenResetsAfterIntermission) {
   EXPECT_EQ(m.ScoreOf(1).round, 0);
 }
 
+TEST(Match, RoundsFinishedCountsFromTheLastTargetOfARound) {
+  Match m(2, 1.0);
+  m.AddPlayer(1);
+  std::vector<MatchEvent> events;
+  EXPECT_EQ(m.RoundsFinished(), 0u);
+  m.OnTargetHit(1, 0, 0.0, &events);
+  EXPECT_EQ(m.RoundsFinished(), 0u);
+  m.OnTargetHit(1, 1, 0.0, &events);
+  EXPECT_EQ(m.RoundsFinished(), 1u);  // in the intermission
+  m.Update(1.0, &events);
+  EXPECT_EQ(m.RoundsFinished(), 1u);  // round 2 playing
+  m.OnTargetHit(1, 0, 2.0, &events);
+  m.OnTargetHit(1, 1, 2.0, &events);
+  EXPECT_EQ(m.RoundsFinished(), 2u);
+}
+
 TEST(Match, IgnoresUnknownShooterAndBadTarget) {
   Match m(10, 5.0);
   m.AddPlayer(1);
