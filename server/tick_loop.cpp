@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <thread>
 
 #include "common/core/log.hpp"
 #include "server/server.hpp"
@@ -23,31 +26,73 @@ double CpuSeconds() {
 constexpr auto kMaxBacklog = std::chrono::milliseconds(250);
 constexpr uint32_t kShutdownLinger_ms = 300;
 
+// Checked after each tick, so the loop ends before the tick that would start the next round.
+bool RoundsDone(const Server& server, uint32_t rounds) {
+  if (rounds == 0 || server.RoundsFinished() < rounds) return false;
+  return server.Phase() == RoundPhase::kPlaying || server.IntermissionLeft() <= 0.0;
+}
+
 }  // namespace
 
-void RunTickLoop(Server& server, const std::atomic<bool>& stop) {
+bool ReadTestStallFromEnvironment(double* seconds, std::string* error) {
+  const char* text = std::getenv("HOWL_TEST_STALL_AFTER_S");
+  if (text == nullptr) return true;
+  char* end = nullptr;
+  const double value = std::strtod(text, &end);
+  if (*text == '\0' || end == nullptr || *end != '\0' || !std::isfinite(value) || value < 0.0) {
+    *error = std::string("HOWL_TEST_STALL_AFTER_S must be a number of seconds >= 0, got \"") +
+             text + "\"";
+    return false;
+  }
+  *seconds = value;
+  return true;
+}
+
+TickLoopEnd RunTickLoop(Server& server, const std::atomic<bool>& stop,
+                        const TickLoopOptions& options) {
   using Clock = std::chrono::steady_clock;
   const auto tick_length = std::chrono::nanoseconds(1'000'000'000LL / server.Config().tick_rate);
   const auto start = Clock::now();
   auto next_tick = start;
   const double cpu_start = CpuSeconds();
+  TickLoopEnd end = TickLoopEnd::kStopped;
+  bool stalled = false;
   while (!stop.load(std::memory_order_relaxed)) {
     const auto now = Clock::now();
+    const double now_s = std::chrono::duration<double>(now - start).count();
+    if (options.test_stall_after_s >= 0.0 && now_s >= options.test_stall_after_s) {
+      if (!stalled && server.Config().log_to_stdout) LogLine("server", "test stall: ticking stops");
+      stalled = true;
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      continue;
+    }
     if (now < next_tick) {
       const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - now);
       // Short waits keep the stop flag responsive; the transport wakes early on traffic.
       server.Wait(static_cast<uint32_t>(std::clamp<int64_t>(wait.count(), 0, 5)));
       continue;
     }
-    server.Tick(std::chrono::duration<double>(now - start).count());
+    server.Tick(now_s);
     next_tick += tick_length;
     if (Clock::now() - next_tick > kMaxBacklog) next_tick = Clock::now();
+    if (options.after_tick && !options.after_tick(now_s)) {
+      end = TickLoopEnd::kHookStopped;
+      break;
+    }
+    if (RoundsDone(server, options.stop_after_rounds)) {
+      if (server.Config().log_to_stdout) {
+        LogLine("server", "rounds done rounds=" + std::to_string(server.RoundsFinished()));
+      }
+      end = TickLoopEnd::kRoundsDone;
+      break;
+    }
   }
   const double wall = std::chrono::duration<double>(Clock::now() - start).count();
   if (server.Config().log_to_stdout) {
     LogLine("server", server.StatsLine(wall, CpuSeconds() - cpu_start));
   }
   server.Shutdown(DisconnectReason::kServerShutdown, kShutdownLinger_ms);
+  return end;
 }
 
 }  // namespace howl
