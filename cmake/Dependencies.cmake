@@ -9,6 +9,10 @@ find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 pkg_check_modules(ENET REQUIRED IMPORTED_TARGET libenet)
 find_package(CLI11 CONFIG REQUIRED)
+# Debian builds cpp-httplib as a shared library (libcpp-httplib.so) rather than header-only, and
+# its class layouts depend on the CPPHTTPLIB_*_SUPPORT macros it was built with: pkg-config
+# carries both the library and those macros.
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 if(HOWL_BUILD_CLIENT)

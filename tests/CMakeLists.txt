@@ -3,7 +3,8 @@
 set(HOWL_UNIT_LIBS_world howl_common)
 set(HOWL_UNIT_LIBS_sim howl_common)
 set(HOWL_UNIT_LIBS_net howl_common)
-set(HOWL_UNIT_LIBS_server howl_server howl_common)
+# The Agones tests stand up an in-process HTTP sidecar, hence httplib itself.
+set(HOWL_UNIT_LIBS_server howl_server howl_agones PkgConfig::HTTPLIB howl_common)
 set(HOWL_UNIT_LIBS_anim howl_anim howl_common)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
 set(HOWL_UNIT_LIBS_netcode howl_local_match)
