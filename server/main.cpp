@@ -1,10 +1,13 @@
 // howl-server: the dedicated headless server. One match, fixed tick, no window.
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
+#include <optional>
 
 #include <CLI/CLI.hpp>
 
 #include "common/net/enet_transport.hpp"
+#include "server/agones/agones_lifecycle.hpp"
 #include "server/server.hpp"
 #include "server/tick_loop.hpp"
 
@@ -50,7 +53,47 @@ int main(int argc, char** argv) {
   bool no_lag_compensation = false;
   app.add_flag("--no-lag-compensation", no_lag_compensation,
                "resolve shots against the present instead of the shooter's view (for comparison)");
+  int rounds = 0;
+  app.add_option("--rounds", rounds, "exit after this many rounds (and the last intermission)")
+      ->check(CLI::Range(1, 65535));
+  bool agones = false;
+  app.add_flag("--agones", agones,
+               "talk to the Agones SDK sidecar (implied by AGONES_SDK_HTTP_PORT; port 9358 "
+               "without it)");
+  std::string agones_api = "v1beta1";
+  app.add_option("--agones-api", agones_api, "Agones counters API: v1beta1 or v1alpha1")
+      ->check(CLI::IsMember({"v1beta1", "v1alpha1"}));
+  std::string agones_counter = "players";
+  app.add_option("--agones-player-counter", agones_counter,
+                 "Agones counter that holds the player count");
   CLI11_PARSE(app, argc, argv);
+
+  std::string error;
+  howl::TickLoopOptions loop;
+  loop.stop_after_rounds = static_cast<uint32_t>(rounds);
+  if (!howl::ReadTestStallFromEnvironment(&loop.test_stall_after_s, &error)) {
+    std::fprintf(stderr, "howl-server: %s\n", error.c_str());
+    return 1;
+  }
+  std::optional<howl::AgonesLifecycleOptions> agones_options;
+  const char* sdk_port = std::getenv("AGONES_SDK_HTTP_PORT");
+  if (agones || sdk_port != nullptr) {
+    howl::AgonesLifecycleOptions o;
+    if (sdk_port != nullptr && !howl::ParseAgonesSdkPort(sdk_port, &o.sdk.port, &error)) {
+      std::fprintf(stderr, "howl-server: %s\n", error.c_str());
+      return 1;
+    }
+    howl::ParseAgonesApi(agones_api, &o.sdk.api);
+    if (!howl::ValidAgonesCounterName(agones_counter)) {
+      std::fprintf(stderr,
+                   "howl-server: --agones-player-counter must be 1-63 characters of "
+                   "[A-Za-z0-9._-], got \"%s\"\n",
+                   agones_counter.c_str());
+      return 1;
+    }
+    o.player_counter = agones_counter;
+    agones_options = o;
+  }
   config.lag_compensation = !no_lag_compensation;
   config.max_per_address = static_cast<size_t>(max_per_address);
   config.port = static_cast<uint16_t>(port);
@@ -60,7 +103,6 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGPIPE, SIG_IGN);
 
-  std::string error;
   howl::EnetServerOptions net;
   net.bind_host = config.bind_host;
   net.port = config.port;
@@ -72,6 +114,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "howl-server: %s\n", error.c_str());
     return 1;
   }
-  howl::RunTickLoop(server, g_stop);
-  return 0;
+  // Only once the port is bound: Ready tells Agones that players may be sent here.
+  std::optional<howl::AgonesLifecycle> lifecycle;
+  if (agones_options) {
+    lifecycle.emplace(*agones_options);
+    lifecycle->OnStarted(config.level_path);
+    loop.after_tick = [&](double now_s) { return lifecycle->OnTick(now_s, server.PlayerCount()); };
+  }
+  const howl::TickLoopEnd end = howl::RunTickLoop(server, g_stop, loop);
+  if (lifecycle) lifecycle->OnStopping();
+  // Only a sidecar that never accepted Ready ends the loop from the hook: the pod is useless.
+  return end == howl::TickLoopEnd::kHookStopped ? 1 : 0;
 }
