@@ -29,11 +29,11 @@ def free_udp_port():
 class Process:
     """A child process whose stdout/stderr lines are collected on background threads."""
 
-    def __init__(self, args, name):
+    def __init__(self, args, name, env=None):
         self.name = name
         self.args = args
         self.proc = subprocess.Popen(args, stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-                                     text=True, bufsize=1)
+                                     text=True, bufsize=1, env=env)
         self.out_lines = []
         self.err_lines = []
         self._threads = [
