@@ -12,6 +12,8 @@ endif()
 option(HOWL_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(HOWL_BUILD_CLIENT "Build the graphical client (needs GLFW, OpenGL, Dear ImGui)" ON)
 option(HOWL_BUILD_FUZZERS "Build libFuzzer harnesses (needs clang)" OFF)
+# Off for a server-only image build (Dockerfile), which then needs no GTest, Benchmark or Python.
+option(HOWL_BUILD_TESTS "Build the tests, benchmarks and test tools (needs GTest, Google Benchmark, Python 3)" ON)
 
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
@@ -31,4 +33,6 @@ add_subdirectory(common)
 add_subdirectory(assets)
 add_subdirectory(server)
 add_subdirectory(client)
-add_subdirectory(tests)
+if(HOWL_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
