@@ -8,7 +8,7 @@
 namespace howl {
 namespace {
 
-const std::string kJson = "application/json";
+constexpr char kJson[] = "application/json";
 
 void SetTimeout(double seconds, auto&& setter) {
   const double whole = std::floor(seconds);
