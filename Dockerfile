@@ -32,8 +32,8 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       libenet7 libtinygltf2d libstb0 libcpp-httplib0.11 libstdc++6 \
  && rm -rf /var/lib/apt/lists/* \
- && groupadd --system --gid 10001 howl \
- && useradd --system --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
+ && groupadd --gid 10001 howl \
+ && useradd --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \
       --shell /usr/sbin/nologin howl
 COPY --from=build /opt/howl/build/bin/howl-server /usr/local/bin/howl-server
 # The server reads only the level (its .gltf and .bin); characters and shaders are the client's.
