@@ -134,6 +134,7 @@ void Server::HandleHello(Client& client, const Hello& hello) {
     }
   }
   client.name = name;
+  client.bot = (hello.flags & kHelloBot) != 0;
   client.state = SlotState::kPlaying;
   const SpawnPoint& spawn = level_.spawns[client.id % level_.spawns.size()];
   client.move = MoveState{};
@@ -166,7 +167,8 @@ void Server::HandleHello(Client& client, const Hello& hello) {
       transport_->Send(other.peer, kChannelReliable, bytes);
     }
   }
-  Log("join id=" + std::to_string(client.id) + " name=" + client.name + " addr=" + client.address);
+  Log("join id=" + std::to_string(client.id) + " name=" + client.name + " addr=" + client.address +
+      (client.bot ? " bot" : ""));
 }
 
 void Server::ExpireSilentClients() {

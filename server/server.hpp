@@ -100,6 +100,7 @@ class Server {
     double connected_at_s = 0.0;  // server time
     std::string name;
     std::string address;
+    bool bot = false;  // its Hello said kHelloBot
     MoveState move;
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};

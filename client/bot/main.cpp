@@ -82,6 +82,7 @@ int main(int argc, char** argv) {
   howl::ConnectOptions options;
   options.hello_version = static_cast<uint16_t>(protocol_version);
   options.connect_timeout_s = connect_timeout;
+  options.bot = true;
   if (protocol_version != howl::kProtocolVersion) {
     options.connect_data =
         (uint32_t{howl::kProtocolMagic} << 16) | static_cast<uint16_t>(protocol_version);

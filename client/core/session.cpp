@@ -96,6 +96,7 @@ void ClientSession::Poll(double now_s) {
         Hello hello;
         hello.version = options_.hello_version;
         hello.name = name_;
+        hello.flags = options_.bot ? kHelloBot : 0;
         SendMessage(hello);
         transport_->Flush(now_s);
         break;

@@ -46,6 +46,8 @@ const char* StateText(ConnectionState state);
 struct ConnectOptions {
   uint32_t connect_data = ConnectData();  // overridable to test version refusal
   uint16_t hello_version = kProtocolVersion;
+  // Announced in the Hello (kHelloBot): the server reports bots apart from people in queries.
+  bool bot = false;
   double connect_timeout_s = 10.0;
   double interpolation_delay_s = 0.1;  // remote players are shown this far behind
   double max_extrapolation_s = 0.1;    // past the newest snapshot, then they stop

@@ -28,10 +28,12 @@ bool LocalMatch::Start(const LocalMatchConfig& config, const CollisionWorld* wor
   server_ = std::make_unique<Server>();
   if (!server_->Start(config.server, network_->Listen(), error)) return false;
   running_ = true;
+  ConnectOptions bot_connect = config.bot_connect;
+  bot_connect.bot = true;
   for (int i = 0; i < config.bots; ++i) {
     auto bot = std::make_unique<BotPlayer>(
         world, level, config.seed * 7919u + 1013u + static_cast<uint32_t>(i), config.bot_options);
-    Join(&bot->session(), "bot-" + std::to_string(i), config.bot_connect, now_s);
+    Join(&bot->session(), "bot-" + std::to_string(i), bot_connect, now_s);
     bots_.push_back(std::move(bot));
   }
   return true;

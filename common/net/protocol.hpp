@@ -20,7 +20,8 @@ namespace howl {
 
 // Rides in ENet's connect data as (kProtocolMagic << 16) | kProtocolVersion, and again in Hello.
 constexpr uint16_t kProtocolMagic = 0x484C;  // "HL"
-constexpr uint16_t kProtocolVersion = 1;
+// 2: Hello carries flags (kHelloBot).
+constexpr uint16_t kProtocolVersion = 2;
 constexpr uint32_t ConnectData() {
   return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion;
 }
@@ -96,15 +97,24 @@ struct DecodeError {
 // ---------------------------------------------------------------------------------------------
 // Messages
 
+// Hello flags. Unknown bits fail to decode, so a later flag needs a protocol version.
+constexpr uint8_t kHelloBot = 1;  // a program plays, not a person (server queries count bots)
+constexpr uint8_t kHelloKnownFlags = kHelloBot;
+
 struct Hello {
   static constexpr MsgType kType = MsgType::kHello;
   uint16_t magic = kProtocolMagic;
   uint16_t version = kProtocolVersion;
   std::string name;
+  uint8_t flags = 0;  // kHelloBot, ...
   template <class Ar>
   void serialize(Ar& ar) {
     ar(magic, version);
     BoundedString(ar, name, kMaxNameBytes);
+    ar(flags);
+    if constexpr (Ar::is_loading::value) {
+      if ((flags & ~kHelloKnownFlags) != 0) throw DecodeError{"unknown hello flags"};
+    }
   }
 };
 

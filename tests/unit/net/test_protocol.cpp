@@ -34,6 +34,20 @@ TEST(Protocol, HelloRoundTrip) {
   EXPECT_EQ(out.magic, kProtocolMagic);
   EXPECT_EQ(out.version, kProtocolVersion);
   EXPECT_EQ(out.name, "wolf");
+  EXPECT_EQ(out.flags, 0);
+  h.flags = kHelloBot;
+  EXPECT_EQ(RoundTrip(h).flags, kHelloBot);
+}
+
+TEST(Protocol, HelloWithUnknownFlagsIsRefused) {
+  Hello h;
+  h.name = "wolf";
+  std::vector<uint8_t> bytes = Encode(h);
+  bytes.back() = 0x80;  // the flags byte comes last
+  Message out;
+  const char* error = nullptr;
+  EXPECT_FALSE(Decode(bytes, &out, &error));
+  ASSERT_NE(error, nullptr);
 }
 
 TEST(Protocol, SnapshotRoundTrip) {
