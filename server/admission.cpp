@@ -1,5 +1,6 @@
 // Connections and the player lifecycle: admission (version, capacity, per-address limit), the
-// Hello that joins a player, leaves and drops, and the hello and idle timeouts.
+// Hello that joins a player, leaves and drops, the hello and idle timeouts, and what queries
+// report about who is playing.
 #include <algorithm>
 
 #include "server/server.hpp"
@@ -169,6 +170,47 @@ void Server::HandleHello(Client& client, const Hello& hello) {
   }
   Log("join id=" + std::to_string(client.id) + " name=" + client.name + " addr=" + client.address +
       (client.bot ? " bot" : ""));
+}
+
+ServerInfo Server::QueryInfo() const {
+  ServerInfo info;
+  info.name = config_.name;
+  const size_t slash = config_.level_path.find_last_of('/');
+  info.map = slash == std::string::npos ? config_.level_path : config_.level_path.substr(slash + 1);
+  const size_t dot = info.map.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) info.map.resize(dot);
+  info.version = std::to_string(kProtocolVersion);
+  info.max_players = static_cast<uint8_t>(std::min<size_t>(config_.max_players, 255));
+  info.game_port = Port();
+  for (const Client& c : clients_) {
+    if (!c.Playing()) continue;
+    ServerInfo::Player p;
+    p.index = c.id;
+    p.name = c.name;
+    p.score = match_ != nullptr ? match_->ScoreOf(c.id).total : 0;
+    p.duration_s = static_cast<float>(std::max(0.0, Now() - c.connected_at_s));
+    p.bot = c.bot;
+    info.player_list.push_back(std::move(p));
+    if (c.bot) ++info.bots;
+  }
+  info.players = static_cast<uint8_t>(info.player_list.size());
+  auto rule = [&](const char* name, const std::string& value) {
+    info.rules.emplace_back(name, value);
+  };
+  rule("protocol_version", std::to_string(kProtocolVersion));
+  rule("tick_rate", std::to_string(config_.tick_rate));
+  rule("snapshot_rate", std::to_string(config_.snapshot_rate));
+  rule("max_per_address", std::to_string(config_.max_per_address));
+  rule("lag_compensation", config_.lag_compensation ? "1" : "0");
+  // Whole milliseconds: rules are text, and this keeps them free of locale and float noise.
+  rule("intermission_ms", std::to_string(static_cast<int64_t>(config_.intermission_s * 1000.0)));
+  if (match_ != nullptr) {
+    rule("round", std::to_string(match_->Round()));
+    rule("intermission", match_->Phase() == RoundPhase::kIntermission ? "1" : "0");
+    rule("targets", std::to_string(match_->TargetCount()));
+    rule("targets_left", std::to_string(match_->TargetsLeft()));
+  }
+  return info;
 }
 
 void Server::ExpireSilentClients() {

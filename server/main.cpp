@@ -4,7 +4,9 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/core/log.hpp"
 #include "common/net/enet_transport.hpp"
+#include "server/query_service.hpp"
 #include "server/server.hpp"
 #include "server/tick_loop.hpp"
 
@@ -61,17 +63,21 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);
 
   std::string error;
+  // The query service reads the server, and the server owns the transport that calls it.
+  howl::Server server;
+  howl::QueryService queries(server);
   howl::EnetServerOptions net;
   net.bind_host = config.bind_host;
   net.port = config.port;
   net.peer_slots = config.max_players + howl::kExtraPeerSlots;
   net.max_per_address = config.max_per_address;
+  net.datagram_handler = queries.Handler();
   std::unique_ptr<howl::ServerTransport> transport = howl::CreateEnetServer(net, &error);
-  howl::Server server;
   if (transport == nullptr || !server.Start(config, std::move(transport), &error)) {
     std::fprintf(stderr, "howl-server: %s\n", error.c_str());
     return 1;
   }
   howl::RunTickLoop(server, g_stop);
+  if (config.log_to_stdout) howl::LogLine("server", queries.StatsLine());
   return 0;
 }

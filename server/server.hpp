@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/net/a2s.hpp"
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
 #include "common/net/transport.hpp"
@@ -81,6 +82,10 @@ class Server {
   const ServerStats& Stats() const { return stats_; }
   const Level& GetLevel() const { return level_; }
   size_t PlayerCount() const;
+  // What server queries report (A2S, LAN discovery): name, level, joined players with bots
+  // counted apart, each player's total and time connected, and the match's rules. Safe to call
+  // at any time, also from inside the transport while Tick() reads the network.
+  ServerInfo QueryInfo() const;
   uint64_t CurrentTick() const { return tick_; }
   // The counters as one log line, with `wall_s` and `cpu_s` the caller measured.
   std::string StatsLine(double wall_s, double cpu_s) const;

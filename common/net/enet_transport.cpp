@@ -3,6 +3,7 @@
 #include <charconv>
 #include <chrono>
 #include <mutex>
+#include <unordered_map>
 
 namespace howl {
 namespace {
@@ -63,6 +64,34 @@ void Pump(ENetHost* host, uint32_t timeout_ms, std::deque<NetEvent>* out) {
   }
 }
 
+// ENet's intercept hook gets only the host, which has no field for user data: the handlers are
+// looked up by host.
+std::mutex g_handlers_mutex;
+std::unordered_map<const ENetHost*, const DatagramHandler*> g_handlers;
+
+int ENET_CALLBACK Intercept(ENetHost* host, ENetEvent*) {
+  const DatagramHandler* handler = nullptr;
+  {
+    std::lock_guard<std::mutex> lock(g_handlers_mutex);
+    const auto it = g_handlers.find(host);
+    if (it != g_handlers.end()) handler = it->second;
+  }
+  if (handler == nullptr) return 0;
+  std::vector<uint8_t> reply;
+  const std::span<const uint8_t> datagram(host->receivedData, host->receivedDataLength);
+  if (!(*handler)(datagram, host->receivedAddress.host, host->receivedAddress.port, &reply)) {
+    return 0;
+  }
+  if (!reply.empty()) {
+    ENetBuffer buffer;
+    buffer.data = reply.data();
+    buffer.dataLength = reply.size();
+    // Unreliable and unacknowledged, as a query reply is; a full send buffer drops it.
+    enet_socket_send(host->socket, &host->receivedAddress, &buffer, 1);
+  }
+  return 1;
+}
+
 TransportStats HostStats(const ENetHost* host) {
   TransportStats s;
   s.bytes_in = host->totalReceivedData;
@@ -73,8 +102,20 @@ TransportStats HostStats(const ENetHost* host) {
 class EnetServer final : public ServerTransport {
  public:
   EnetServer(ENetHost* host, const EnetServerOptions& options)
-      : host_(host), options_(options), half_open_since_(host->peerCount, -1.0) {}
-  ~EnetServer() override { enet_host_destroy(host_); }
+      : host_(host), options_(options), half_open_since_(host->peerCount, -1.0) {
+    if (options_.datagram_handler) {
+      std::lock_guard<std::mutex> lock(g_handlers_mutex);
+      g_handlers[host_] = &options_.datagram_handler;
+      host_->intercept = Intercept;
+    }
+  }
+  ~EnetServer() override {
+    {
+      std::lock_guard<std::mutex> lock(g_handlers_mutex);
+      g_handlers.erase(host_);
+    }
+    enet_host_destroy(host_);
+  }
 
   bool Receive(double now_s, NetEvent* event) override {
     if (events_.empty()) {

@@ -3,7 +3,9 @@
 
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <memory>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -21,6 +23,13 @@ bool InitNetwork();
 bool ParseAddress(const std::string& text, ENetAddress* out, std::string* error);
 std::string AddressToString(const ENetAddress& address);
 
+// Sees a datagram that reached the server's socket before ENet does. Returns true to consume it
+// (ENet never reads it); a non-empty *reply is sent back to the sender from the same socket.
+// `host` is the sender's IPv4 address as ENetAddress holds it (network byte order), `port` its
+// port.
+using DatagramHandler = std::function<bool(std::span<const uint8_t> datagram, uint32_t host,
+                                           uint16_t port, std::vector<uint8_t>* reply)>;
+
 struct EnetServerOptions {
   std::string bind_host;  // "" = every address
   uint16_t port = kDefaultPort;
@@ -30,6 +39,8 @@ struct EnetServerOptions {
   double peer_timeout_s = 10.0;
   // Below this many free slots, half-open handshakes are reset after 1 s instead of 20 s.
   size_t scarce_free_slots = 32;
+  // Server queries on the game port (A2S); none when empty.
+  DatagramHandler datagram_handler;
 };
 
 // A server host bound to bind_host:port. ENet's 32 MB defaults for maximumPacketSize and
