@@ -1,5 +1,5 @@
-# libFuzzer harnesses, one per parser that reads untrusted bytes: the wire protocol (network), the
-# level and character loaders (glTF/GLB files) and the rig profile loader (JSON). Built only in a clang build
+# libFuzzer harnesses, one per parser that reads untrusted bytes: the wire protocol and the server
+# query protocol (network), the level and character loaders (glTF/GLB files) and the rig profile loader (JSON). Built only in a clang build
 # configured with -DHOWL_BUILD_FUZZERS=ON -DHOWL_SANITIZE=ON; see tests/fuzz/README.md.
 if(NOT HOWL_BUILD_FUZZERS)
   return()
@@ -40,11 +40,13 @@ function(howl_add_fuzzer name)
 endfunction()
 
 howl_add_fuzzer(protocol howl_common)
+howl_add_fuzzer(query howl_common)
 howl_add_fuzzer(level howl_common)
 howl_add_fuzzer(rig_profile howl_anim)
 howl_add_fuzzer(skinned_model howl_anim)
 
-# Writes the seed corpora (valid messages of every type, self-contained levels, rig profiles and
+# Writes the seed corpora (valid messages of every type, query requests and replies, self-contained
+# levels, rig profiles and
 # a skinned model).
 add_executable(howl-fuzz-seeds seeds.cpp)
 target_link_libraries(howl-fuzz-seeds PRIVATE howl_common)

@@ -1,6 +1,7 @@
 // howl-fuzz-seeds: writes the seed corpora of the fuzz harnesses into OUT_DIR/<harness>/.
 //   fuzz_protocol:    one valid encoding of every message type, plus edge cases (empty and
 //                     full-length strings and arrays, NaN floats the decoder must carry).
+//   fuzz_query:       each A2S request (with and without a challenge) and each reply.
 //   fuzz_level:       a minimal level and the arena, each as a self-contained .glb and .gltf
 //                     (buffers embedded, so the fuzzer mutates them too).
 //   fuzz_rig_profile: the committed rig profiles, minified, and a minimal one.
@@ -17,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "common/net/a2s.hpp"
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
 #include "tests/fuzz/fuzz_frames.hpp"
@@ -421,6 +423,37 @@ bool WriteRigProfileSeeds(const fs::path& dir, const fs::path& source_dir) {
   return ok;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Server queries
+
+bool WriteQuerySeeds(const fs::path& dir) {
+  auto write = [&](const char* name, const std::vector<uint8_t>& bytes) {
+    return WriteBytes(dir / name, bytes.data(), bytes.size());
+  };
+  howl::ServerInfo info;
+  info.name = "howl";
+  info.map = "arena";
+  info.version = std::to_string(howl::kProtocolVersion);
+  info.players = 2;
+  info.max_players = 16;
+  info.bots = 2;
+  info.game_port = howl::kDefaultPort;
+  info.player_list = {{0, "bot-0", 4, 30.5f, true}, {1, "bot-1", 2, 29.0f, true}};
+  info.rules = {{"tick_rate", "60"}, {"snapshot_rate", "30"}, {"round", "2"}};
+  bool ok =
+      write("info_request", howl::BuildQueryRequest(howl::QueryKind::kInfo, howl::kNoChallenge));
+  ok &=
+      write("info_request_challenge", howl::BuildQueryRequest(howl::QueryKind::kInfo, 0x12345678));
+  ok &= write("players_request",
+              howl::BuildQueryRequest(howl::QueryKind::kPlayers, howl::kNoChallenge));
+  ok &= write("rules_request", howl::BuildQueryRequest(howl::QueryKind::kRules, 0x12345678));
+  ok &= write("challenge_reply", howl::BuildChallengeReply(0x12345678));
+  ok &= write("info_reply", howl::BuildInfoReply(info));
+  ok &= write("players_reply", howl::BuildPlayersReply(info));
+  ok &= write("rules_reply", howl::BuildRulesReply(info));
+  return ok;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -432,9 +465,10 @@ int main(int argc, char** argv) {
   const fs::path source_dir = HOWL_SOURCE_DIR;
   bool ok = true;
   for (const char* harness :
-       {"fuzz_protocol", "fuzz_level", "fuzz_rig_profile", "fuzz_skinned_model"})
+       {"fuzz_protocol", "fuzz_query", "fuzz_level", "fuzz_rig_profile", "fuzz_skinned_model"})
     fs::create_directories(out / harness);
   ok &= WriteProtocolSeeds(out / "fuzz_protocol");
+  ok &= WriteQuerySeeds(out / "fuzz_query");
   ok &= WriteLevelSeeds(out / "fuzz_level", source_dir);
   ok &= WriteRigProfileSeeds(out / "fuzz_rig_profile", source_dir);
   ok &= WriteSkinnedModelSeeds(out / "fuzz_skinned_model");
