@@ -49,6 +49,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--match-log", config.match_log_path,
                  "append each finished round to this JSON-lines file (fsynced)");
+  bool no_discovery = false;
+  app.add_flag("--no-discovery", no_discovery, "do not answer LAN discovery pings");
+  int discovery_port = howl::kDiscoveryPort;
+  app.add_option("--discovery-port", discovery_port,
+                 "UDP port for LAN discovery pings, shared with other servers on this host")
+      ->check(CLI::Range(1, 65535));
   bool no_lag_compensation = false;
   app.add_flag("--no-lag-compensation", no_lag_compensation,
                "resolve shots against the present instead of the shooter's view (for comparison)");
@@ -57,6 +63,13 @@ int main(int argc, char** argv) {
   config.max_per_address = static_cast<size_t>(max_per_address);
   config.port = static_cast<uint16_t>(port);
   config.max_players = static_cast<size_t>(max_players);
+  if (!no_discovery && discovery_port == port) {
+    std::fprintf(stderr,
+                 "howl-server: --discovery-port %d is the game port; pick another or pass "
+                 "--no-discovery\n",
+                 discovery_port);
+    return 1;
+  }
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
@@ -77,7 +90,17 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "howl-server: %s\n", error.c_str());
     return 1;
   }
-  howl::RunTickLoop(server, g_stop);
+  if (!no_discovery) {
+    // A server without discovery still plays: players can connect by address.
+    if (queries.OpenDiscovery(static_cast<uint16_t>(discovery_port), &error)) {
+      if (config.log_to_stdout) {
+        howl::LogLine("server", "discovery port=" + std::to_string(discovery_port));
+      }
+    } else {
+      howl::LogLine("server", "discovery off: " + error);
+    }
+  }
+  howl::RunTickLoop(server, g_stop, [&queries] { queries.Poll(); });
   if (config.log_to_stdout) howl::LogLine("server", queries.StatsLine());
   return 0;
 }

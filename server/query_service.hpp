@@ -1,14 +1,17 @@
 // howl-server's answers to datagrams from strangers: Valve's server queries (A2S_INFO,
 // A2S_PLAYER, A2S_RULES) on the game port, seen through the ENet transport's datagram handler
-// before ENet reads them. The policy (challenges, rate limits) is common/net/query_responder.hpp;
-// this adds the server's facts and the wall clock, so the Server itself still reads no clock.
+// before ENet reads them, and LAN discovery pings on their own shared port. The policies
+// (challenges, rate limits) are common/net/query_responder.hpp and discovery.hpp; this adds the
+// sockets, the server's facts and the wall clock, so the Server itself still reads no clock.
 #pragma once
 
 #include <chrono>
 #include <string>
 
+#include "common/net/discovery.hpp"
 #include "common/net/enet_transport.hpp"
 #include "common/net/query_responder.hpp"
+#include "common/net/udp_socket.hpp"
 
 namespace howl {
 
@@ -20,14 +23,25 @@ class QueryService {
   explicit QueryService(const Server& server);
   // For EnetServerOptions::datagram_handler.
   DatagramHandler Handler();
-  // "query answered=... challenged=... ignored=... limited=...", logged at exit.
+  // Binds the discovery port on every address, shared with the other servers on this host (each
+  // hears every broadcast ping). False with *error.
+  bool OpenDiscovery(uint16_t port, std::string* error);
+  // Answers the discovery pings that have arrived, at most kMaxPingsPerPoll of them; the tick
+  // loop calls it between ticks.
+  void Poll();
+  // "query answered=... challenged=... ignored=... limited=... discovery_answered=...
+  // discovery_dropped=...", logged at exit.
   std::string StatsLine() const;
+
+  static constexpr int kMaxPingsPerPoll = 64;
 
  private:
   double Now() const;
 
   const Server& server_;
   QueryResponder responder_;
+  DiscoveryResponder discovery_;
+  UdpSocket discovery_socket_;
   std::chrono::steady_clock::time_point start_;
 };
 

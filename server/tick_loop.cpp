@@ -25,13 +25,15 @@ constexpr uint32_t kShutdownLinger_ms = 300;
 
 }  // namespace
 
-void RunTickLoop(Server& server, const std::atomic<bool>& stop) {
+void RunTickLoop(Server& server, const std::atomic<bool>& stop,
+                 const std::function<void()>& between_ticks) {
   using Clock = std::chrono::steady_clock;
   const auto tick_length = std::chrono::nanoseconds(1'000'000'000LL / server.Config().tick_rate);
   const auto start = Clock::now();
   auto next_tick = start;
   const double cpu_start = CpuSeconds();
   while (!stop.load(std::memory_order_relaxed)) {
+    if (between_ticks) between_ticks();
     const auto now = Clock::now();
     if (now < next_tick) {
       const auto wait = std::chrono::duration_cast<std::chrono::milliseconds>(next_tick - now);
