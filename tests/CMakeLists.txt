@@ -5,10 +5,12 @@ set(HOWL_UNIT_LIBS_sim howl_common)
 set(HOWL_UNIT_LIBS_net howl_common)
 set(HOWL_UNIT_LIBS_server howl_server howl_common)
 set(HOWL_UNIT_LIBS_anim howl_anim howl_common)
+# The client's core without GL: favourites and the server browser (over loopback sockets).
+set(HOWL_UNIT_LIBS_client howl_client_core)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
 set(HOWL_UNIT_LIBS_netcode howl_local_match)
 set(HOWL_UNIT_AREAS_WITH_ASSET_TESTS world anim)
-foreach(area world sim net server anim netcode)
+foreach(area world sim net server anim client netcode)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
   if(sources)
     add_executable(howl-unit-${area} ${sources})
