@@ -8,6 +8,7 @@
 
 #include "client/app/camera.hpp"
 #include "client/app/character_set.hpp"
+#include "client/app/find_games.hpp"
 #include "client/app/frame_builder.hpp"
 #include "client/app/frame_hook.hpp"
 #include "client/app/frame_stats.hpp"
@@ -19,6 +20,7 @@
 #include "client/app/platform.hpp"
 #include "client/app/renderer.hpp"
 #include "client/app/settings.hpp"
+#include "client/core/favourites.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 
@@ -114,6 +116,12 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   auto game = std::make_unique<NetworkGame>(level, world);
   if (!game->Start(net, &error)) return Fail(error);
   if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
+  FindGamesScreen find_games;
+  BrowserOptions browser;
+  browser.discovery_port = opt.discovery_port;
+  browser.lan_addresses = opt.lan_addresses;
+  find_games.Init(browser, FavouritesPath());
+  if (opt.find_games) find_games.Open(platform.TimeS());
 
   const glm::vec3 arena_middle = (level.bounds_min + level.bounds_max) * 0.5f;
   bool debug_view = opt.debug_view;
@@ -144,11 +152,16 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       hud.OfferKey(input.last_key_pressed);
     } else {
       const ToggleKeys toggles = MapToggleKeys(input, settings.keys);
-      if (toggles.menu) hud.SetMenuOpen(!hud.menu_open());
+      // Esc backs out of the Find games screen before it opens the menu.
+      if (toggles.menu && find_games.IsOpen()) {
+        find_games.Close();
+      } else if (toggles.menu) {
+        hud.SetMenuOpen(!hud.menu_open());
+      }
       if (toggles.debug_view) debug_view = !debug_view;
       if (toggles.net_graph) hud.ToggleNetGraph();
     }
-    const bool playing = !hud.menu_open();
+    const bool playing = !hud.menu_open() && !find_games.IsOpen();
     const bool mouse_free = playing && !hud.WantsMouse();
     camera.Update(input, settings.camera, window_px, mouse_free, dt);
 
@@ -209,9 +222,26 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     hud_in.times = times;
     hud_in.tags = BuildNameTags(view, poses, camera, window_px, fov_deg);
     const HudActions actions = hud.Build(hud_in, &settings);
+    const std::string join = find_games.Build(now);
     hud.Render();
     times.render_ms = MsSince(t0);
     ApplyHudActions(actions, settings, settings_path, &platform, game.get());
+    if (actions.find_games) find_games.Open(now);
+    if (!join.empty()) {
+      // The new game starts before the old one is left, so a join that cannot start keeps the
+      // player where they were.
+      NetworkGameConfig remote = net;
+      remote.connect = join;
+      remote.bot_steering = nullptr;
+      auto next = std::make_unique<NetworkGame>(level, world);
+      if (next->Start(remote, &error)) {
+        game->Disconnect();
+        game = std::move(next);
+        find_games.Close();
+      } else {
+        find_games.SetError("cannot join " + join + ": " + error);
+      }
+    }
 
     const FrameEnd end = hook->AfterDraw(fb);
     if (end == FrameEnd::kAbort) return hook->ExitCode();

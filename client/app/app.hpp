@@ -2,7 +2,11 @@
 // renderer and HUD, in update-then-draw order.
 #pragma once
 
+#include <cstdint>
 #include <string>
+#include <vector>
+
+#include "common/net/discovery.hpp"
 
 namespace howl {
 
@@ -19,8 +23,11 @@ struct AppOptions {
   std::string shader_dir;
   bool stats = false;  // print CPU ms per frame split by phase at exit
   int width = 1280, height = 720;
-  bool fullscreen = false;  // overrides the saved setting when set
-  bool debug_view = false;  // start with the IK debug view (F1) on
+  bool fullscreen = false;                   // overrides the saved setting when set
+  bool debug_view = false;                   // start with the IK debug view (F1) on
+  bool find_games = false;                   // start with the Find games screen open
+  uint16_t discovery_port = kDiscoveryPort;  // where the Find games screen pings for LAN servers
+  std::vector<std::string> lan_addresses;    // broadcast addresses it pings; empty: every LAN's
 };
 
 // Runs until the window closes, the player quits or `hook` (may be null; not owned) ends the

@@ -204,6 +204,10 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
       menu_open_ = false;
       actions->resume = true;
     }
+    if (ImGui::Button("Find games", button)) {
+      menu_open_ = false;
+      actions->find_games = true;
+    }
     if (ImGui::Button("Settings", button)) settings_open_ = true;
     if (ImGui::Button("Disconnect", button)) actions->disconnect = true;
     if (ImGui::Button("Quit", button)) actions->quit = true;

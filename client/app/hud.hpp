@@ -39,6 +39,7 @@ struct HudActions {
   bool resume = false;
   bool disconnect = false;
   bool quit = false;
+  bool find_games = false;        // open the Find games screen
   bool settings_changed = false;  // apply (fullscreen, vsync) and save
 };
 

@@ -30,6 +30,14 @@ CLI::Option* AddPlayerFlags(CLI::App* cli, AppOptions* opt) {
   cli->add_flag("--fullscreen", opt->fullscreen, "start fullscreen");
   cli->add_flag("--debug-view", opt->debug_view,
                 "start with the IK debug view on (F1): targets, poles and chains");
+  cli->add_flag("--find-games", opt->find_games, "start with the Find games screen open");
+  cli->add_option("--discovery-port", opt->discovery_port,
+                  "UDP port the Find games screen pings for LAN servers")
+      ->check(CLI::Range(1, 65535));
+  cli->add_option("--lan-address", opt->lan_addresses,
+                  "broadcast address to ping for LAN servers (repeatable; default: "
+                  "127.255.255.255 and every interface's broadcast address)")
+      ->check(CLI::ValidIPV4);
   return connect;
 }
 
