@@ -219,6 +219,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     hud_in.cursor_px = cursor;
     hud_in.show_scoreboard = playing && input.KeyDown(settings.keys.scoreboard);
     hud_in.debug_view = debug_view;
+    hud_in.screen_open = find_games.IsOpen();
     hud_in.times = times;
     hud_in.tags = BuildNameTags(view, poses, camera, window_px, fov_deg);
     const HudActions actions = hud.Build(hud_in, &settings);

@@ -47,6 +47,23 @@ void FindGamesScreen::Refresh(double now_s) {
   if (!ready_) return;
   browser_.Refresh(favourites_, now_s);
   selected_.clear();
+  reported_ = false;
+}
+
+void FindGamesScreen::Report() {
+  int lan = 0, favourites = 0, answered = 0;
+  for (const BrowserEntry& e : browser_.Entries()) {
+    if (e.source == BrowserSource::kLan) ++lan;
+    if (e.source != BrowserSource::kFavourite) continue;
+    ++favourites;
+    if (e.state == BrowserState::kAnswered) ++answered;
+  }
+  // One line per search on stdout, as the client's other notes: what the screen shows, for a
+  // player's log and for the screenshot test.
+  std::printf("howl: find games: %d on this network, %d of %d favourites answered\n", lan, answered,
+              favourites);
+  std::fflush(stdout);
+  reported_ = true;
 }
 
 bool FindGamesScreen::IsFavourite(const std::string& address) const {
@@ -64,6 +81,7 @@ void FindGamesScreen::SaveFavourites() {
 std::string FindGamesScreen::Build(double now_s) {
   if (!open_) return {};
   if (ready_) browser_.Poll(now_s);
+  if (ready_ && !reported_ && !browser_.Busy()) Report();
   std::string join;
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
@@ -78,7 +96,10 @@ std::string FindGamesScreen::Build(double now_s) {
   if (browser_.Busy()) {
     ImGui::TextDisabled("searching...");
   } else {
-    ImGui::TextDisabled("%d found", static_cast<int>(browser_.Entries().size()));
+    int answered = 0;
+    for (const BrowserEntry& e : browser_.Entries())
+      answered += e.state == BrowserState::kAnswered ? 1 : 0;
+    ImGui::TextDisabled("%d answered", answered);
   }
   if (!error_.empty()) ImGui::TextColored(ImVec4(1.0f, 0.45f, 0.4f, 1.0f), "%s", error_.c_str());
 
@@ -86,7 +107,9 @@ std::string FindGamesScreen::Build(double now_s) {
   const ImGuiTableFlags table_flags = ImGuiTableFlags_RowBg | ImGuiTableFlags_ScrollY |
                                       ImGuiTableFlags_BordersInnerH |
                                       ImGuiTableFlags_SizingStretchProp;
-  if (ImGui::BeginTable("servers", 5, table_flags, ImVec2(0, 300))) {
+  // The table takes the height the address row below leaves.
+  const float below = ImGui::GetFrameHeightWithSpacing() + ImGui::GetStyle().WindowPadding.y;
+  if (ImGui::BeginTable("servers", 5, table_flags, ImVec2(0, -below))) {
     ImGui::TableSetupScrollFreeze(0, 1);
     ImGui::TableSetupColumn("Name", ImGuiTableColumnFlags_WidthStretch, 3.0f);
     ImGui::TableSetupColumn("Level", ImGuiTableColumnFlags_WidthStretch, 2.0f);

@@ -28,6 +28,7 @@ class FindGamesScreen {
 
  private:
   void Refresh(double now_s);
+  void Report();
   void SaveFavourites();
   bool IsFavourite(const std::string& address) const;
 
@@ -39,6 +40,7 @@ class FindGamesScreen {
   std::vector<std::string> favourites_;
   char direct_[256] = {};
   std::string selected_;  // address of the selected row
+  bool reported_ = true;  // the last search's result has been printed
 };
 
 }  // namespace howl

@@ -167,7 +167,7 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
 
   if (net_graph_) BuildNetGraph(in);
   if (menu_open_) BuildMenu(&actions, settings);
-  if (!menu_open_) DrawCrosshair(fg, in.cursor_px);
+  if (!menu_open_ && !in.screen_open) DrawCrosshair(fg, in.cursor_px);
   return actions;
 }
 

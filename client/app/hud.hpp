@@ -32,6 +32,7 @@ struct HudInput {
   glm::vec2 cursor_px{0.0f};
   bool show_scoreboard = false;  // binding held
   bool debug_view = false;
+  bool screen_open = false;  // another screen (Find games) has the mouse: no crosshair
   FrameTimes times;
 };
 

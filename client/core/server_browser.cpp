@@ -29,6 +29,11 @@ uint16_t ParseVersion(const std::string& text) {
   return static_cast<uint16_t>(value);
 }
 
+// A round trip from two readings of the real-time clock, which may step: never below zero.
+double RoundTripMs(double sent_s, double arrival_s) {
+  return std::max(0.0, (arrival_s - sent_s) * 1000.0);
+}
+
 bool SameAddress(const ENetAddress& a, const ENetAddress& b) {
   return a.host == b.host && a.port == b.port;
 }
@@ -107,7 +112,7 @@ bool ServerBrowser::Open(const BrowserOptions& options, std::string* error) {
 
 void ServerBrowser::SendPings(double now_s) {
   const uint32_t nonce = next_nonce_++;
-  pings_.push_back({nonce, now_s});
+  pings_.push_back({nonce, now_s, UdpSocket::Now()});
   const std::vector<uint8_t> ping = BuildDiscoveryPing(nonce);
   for (const ENetAddress& to : lan_)
     socket_.SendTo(to, ping);
@@ -116,6 +121,7 @@ void ServerBrowser::SendPings(double now_s) {
 void ServerBrowser::SendQuery(Query* query, double now_s) {
   socket_.SendTo(query->to, BuildQueryRequest(QueryKind::kInfo, query->challenge));
   query->sent_s = now_s;
+  query->sent_at_s = UdpSocket::Now();
 }
 
 void ServerBrowser::StartQuery(BrowserSource source, const std::string& address, double now_s) {
@@ -167,7 +173,7 @@ void ServerBrowser::QueryDirect(const std::string& address, double now_s) {
 }
 
 void ServerBrowser::HandleDatagram(std::span<const uint8_t> bytes, const ENetAddress& from,
-                                   double now_s) {
+                                   double now_s, double arrival_s) {
   DiscoveryAnswer answer;
   if (ParseDiscoveryAnswer(bytes, &answer)) {
     const auto ping = std::find_if(pings_.begin(), pings_.end(),
@@ -191,7 +197,7 @@ void ServerBrowser::HandleDatagram(std::span<const uint8_t> bytes, const ENetAdd
     entry.info.game_port = answer.game_port;
     entry.info.version = std::to_string(answer.protocol_version);
     entry.protocol_version = answer.protocol_version;
-    entry.ping_ms = (now_s - ping->sent_s) * 1000.0;
+    entry.ping_ms = RoundTripMs(ping->sent_at_s, arrival_s);
     lan_instances_.push_back(answer.instance);
     entries_.push_back(std::move(entry));
     return;
@@ -212,7 +218,7 @@ void ServerBrowser::HandleDatagram(std::span<const uint8_t> bytes, const ENetAdd
       entry.protocol_version = ParseVersion(info.version);
       entry.info = info;
       entry.state = BrowserState::kAnswered;
-      entry.ping_ms = (now_s - q.sent_s) * 1000.0;
+      entry.ping_ms = RoundTripMs(q.sent_at_s, arrival_s);
       q.done = true;
     }
   }
@@ -221,10 +227,11 @@ void ServerBrowser::HandleDatagram(std::span<const uint8_t> bytes, const ENetAdd
 void ServerBrowser::Poll(double now_s) {
   std::vector<uint8_t> bytes;
   ENetAddress from{};
+  double arrival_s = 0.0;
   for (int i = 0; i < kMaxDatagramsPerPoll; ++i) {
-    const UdpSocket::Received got = socket_.Receive(&bytes, &from);
+    const UdpSocket::Received got = socket_.Receive(&bytes, &from, &arrival_s);
     if (got == UdpSocket::Received::kNothing) break;
-    if (got == UdpSocket::Received::kDatagram) HandleDatagram(bytes, from, now_s);
+    if (got == UdpSocket::Received::kDatagram) HandleDatagram(bytes, from, now_s, arrival_s);
   }
   for (Query& q : queries_) {
     if (q.done) continue;

@@ -4,7 +4,9 @@
 // what it finds.
 //
 // Usage: Open() once; Refresh() to start over, QueryDirect() for a typed address; Poll(now) as
-// often as convenient until !Busy(). `now` is the caller's clock in seconds.
+// often as convenient until !Busy(). `now` is the caller's clock in seconds, for resends and
+// timeouts; round trips run from each send to the answer's arrival as the socket stamps it
+// (UdpSocket), so they do not count how long an answer waited for the caller's next poll.
 #pragma once
 
 #include <cstdint>
@@ -77,16 +79,19 @@ class ServerBrowser {
     uint32_t challenge = kNoChallenge;
     double started_s = 0.0;
     double sent_s = 0.0;
+    double sent_at_s = 0.0;  // UdpSocket::Now() at the last send
     bool done = false;
   };
   struct Ping {  // one discovery ping sent, by nonce
     uint32_t nonce = 0;
     double sent_s = 0.0;
+    double sent_at_s = 0.0;  // UdpSocket::Now()
   };
   void StartQuery(BrowserSource source, const std::string& address, double now_s);
   void SendQuery(Query* query, double now_s);
   void SendPings(double now_s);
-  void HandleDatagram(std::span<const uint8_t> bytes, const ENetAddress& from, double now_s);
+  void HandleDatagram(std::span<const uint8_t> bytes, const ENetAddress& from, double now_s,
+                      double arrival_s);
 
   BrowserOptions options_;
   UdpSocket socket_;

@@ -1,8 +1,21 @@
 #include "common/net/udp_socket.hpp"
 
+#include <ctime>
+
+#ifdef __linux__
+#include <linux/sockios.h>
+#include <sys/ioctl.h>
+#endif
+
 #include "common/net/enet_transport.hpp"
 
 namespace howl {
+
+double UdpSocket::Now() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+}
 
 UdpSocket::~UdpSocket() {
   if (socket_ != ENET_SOCKET_NULL) enet_socket_destroy(socket_);
@@ -32,6 +45,11 @@ bool UdpSocket::Open(uint16_t port, bool share_port, bool broadcast, std::string
   }
   ENetAddress bound{};
   port_ = enet_socket_get_address(socket_, &bound) == 0 ? bound.port : port;
+#ifdef __linux__
+  // The first stamp request turns on receive timestamps for the socket (and finds none yet).
+  timespec ts{};
+  ioctl(socket_, SIOCGSTAMPNS, &ts);
+#endif
   return true;
 }
 
@@ -43,7 +61,8 @@ bool UdpSocket::SendTo(const ENetAddress& to, std::span<const uint8_t> bytes) {
   return enet_socket_send(socket_, &to, &buffer, 1) == static_cast<int>(bytes.size());
 }
 
-UdpSocket::Received UdpSocket::Receive(std::vector<uint8_t>* bytes, ENetAddress* from) {
+UdpSocket::Received UdpSocket::Receive(std::vector<uint8_t>* bytes, ENetAddress* from,
+                                       double* arrival_s) {
   if (socket_ == ENET_SOCKET_NULL) return Received::kNothing;
   bytes->resize(kMaxDatagramBytes);
   ENetBuffer buffer;
@@ -59,6 +78,15 @@ UdpSocket::Received UdpSocket::Receive(std::vector<uint8_t>* bytes, ENetAddress*
     return Received::kError;
   }
   bytes->resize(static_cast<size_t>(n));
+  if (arrival_s != nullptr) {
+    *arrival_s = Now();
+#ifdef __linux__
+    timespec ts{};
+    if (ioctl(socket_, SIOCGSTAMPNS, &ts) == 0) {
+      *arrival_s = static_cast<double>(ts.tv_sec) + static_cast<double>(ts.tv_nsec) * 1e-9;
+    }
+#endif
+  }
   return Received::kDatagram;
 }
 

@@ -30,9 +30,14 @@ class UdpSocket {
 
   enum class Received { kNothing, kDatagram, kError };
   // The next waiting datagram, at most kMaxDatagramBytes (larger ones are dropped and reported
-  // as kError, as are transient socket errors).
-  Received Receive(std::vector<uint8_t>* bytes, ENetAddress* from);
+  // as kError, as are transient socket errors). `arrival_s`, when given: when the datagram
+  // reached this machine, seconds on Now()'s clock (the kernel's receive time on Linux, so a
+  // round trip does not count the time it waited to be read).
+  Received Receive(std::vector<uint8_t>* bytes, ENetAddress* from, double* arrival_s = nullptr);
   static constexpr size_t kMaxDatagramBytes = 2048;
+
+  // Seconds on the clock arrival times use (the real-time clock: the kernel stamps with it).
+  static double Now();
 
  private:
   ENetSocket socket_ = ENET_SOCKET_NULL;
