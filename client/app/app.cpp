@@ -238,6 +238,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       if (next->Start(remote, &error)) {
         game->Disconnect();
         game = std::move(next);
+        stats.AddUndrawn(game->EmbeddedServerCpuMs());  // the new game's server CPU starts at 0
         find_games.Close();
       } else {
         find_games.SetError("cannot join " + join + ": " + error);
