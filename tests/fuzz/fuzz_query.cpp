@@ -1,7 +1,7 @@
-// libFuzzer harness for the server query protocol (common/net/a2s.hpp, query_responder.hpp):
-// the same bytes as a datagram reaching the game port (QueryResponder::Handle, as howl-server
-// runs it before ENet) and as a reply reaching the client's server browser (the Parse*Reply
-// functions).
+// libFuzzer harness for the server query protocols (common/net/a2s.hpp, query_responder.hpp,
+// discovery.hpp): the same bytes as a datagram reaching the game port (QueryResponder::Handle, as
+// howl-server runs it before ENet) or the discovery port (DiscoveryResponder::Handle), and as a
+// reply reaching the client's server browser (the Parse*Reply functions, ParseDiscoveryAnswer).
 //
 // Beyond "never crashes":
 // - a parsed request rebuilds to exactly the bytes it came from;
@@ -9,7 +9,9 @@
 //   request gets none;
 // - a challenge reply, which goes to an address nobody has proved, is never larger than the
 //   datagram that caused it;
-// - a parsed reply, built again, parses again, and fits one datagram.
+// - a parsed reply, built again, parses again, and fits one datagram;
+// - a discovery ping is answered with no more bytes than it has, anything else not at all, and a
+//   parsed ping or answer rebuilds to exactly its bytes.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -19,6 +21,7 @@
 #include <vector>
 
 #include "common/net/a2s.hpp"
+#include "common/net/discovery.hpp"
 #include "common/net/query_responder.hpp"
 
 namespace {
@@ -93,6 +96,24 @@ void CheckReplies(std::span<const uint8_t> bytes) {
   howl::ParseChallengeReply(bytes, &challenge);
 }
 
+void CheckDiscovery(std::span<const uint8_t> bytes) {
+  auto same = [&](const std::vector<uint8_t>& again) {
+    return again.size() == bytes.size() &&
+           std::memcmp(again.data(), bytes.data(), bytes.size()) == 0;
+  };
+  uint32_t nonce = 0;
+  const bool is_ping = howl::ParseDiscoveryPing(bytes, &nonce);
+  if (is_ping && !same(howl::BuildDiscoveryPing(nonce))) Fail("a parsed ping does not rebuild");
+  howl::DiscoveryAnswer answer;
+  if (howl::ParseDiscoveryAnswer(bytes, &answer) && !same(howl::BuildDiscoveryAnswer(answer)))
+    Fail("a parsed discovery answer does not rebuild");
+  howl::DiscoveryResponder responder(3, 2, howl::RateLimiter::Limits{});
+  std::vector<uint8_t> reply;
+  responder.Handle(bytes, 0x0100007F, 10.0, SampleInfo, &reply);
+  if (is_ping != !reply.empty()) Fail("a discovery ping unanswered, or garbage answered");
+  if (reply.size() > bytes.size()) Fail("a discovery answer larger than its ping");
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
@@ -100,5 +121,6 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   CheckRequest(bytes);
   CheckResponder(bytes);
   CheckReplies(bytes);
+  CheckDiscovery(bytes);
   return 0;
 }

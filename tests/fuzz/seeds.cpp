@@ -1,7 +1,8 @@
 // howl-fuzz-seeds: writes the seed corpora of the fuzz harnesses into OUT_DIR/<harness>/.
 //   fuzz_protocol:    one valid encoding of every message type, plus edge cases (empty and
 //                     full-length strings and arrays, NaN floats the decoder must carry).
-//   fuzz_query:       each A2S request (with and without a challenge) and each reply.
+//   fuzz_query:       each A2S request (with and without a challenge) and each reply, and a
+//                     discovery ping and answer.
 //   fuzz_level:       a minimal level and the arena, each as a self-contained .glb and .gltf
 //                     (buffers embedded, so the fuzzer mutates them too).
 //   fuzz_rig_profile: the committed rig profiles, minified, and a minimal one.
@@ -19,6 +20,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/net/a2s.hpp"
+#include "common/net/discovery.hpp"
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
 #include "tests/fuzz/fuzz_frames.hpp"
@@ -451,6 +453,10 @@ bool WriteQuerySeeds(const fs::path& dir) {
   ok &= write("info_reply", howl::BuildInfoReply(info));
   ok &= write("players_reply", howl::BuildPlayersReply(info));
   ok &= write("rules_reply", howl::BuildRulesReply(info));
+  ok &= write("discovery_ping", howl::BuildDiscoveryPing(0x12345678));
+  howl::DiscoveryAnswer answer = howl::AnswerFromInfo(info, 0x0123456789ABCDEFull, 2);
+  answer.nonce = 0x12345678;
+  ok &= write("discovery_answer", howl::BuildDiscoveryAnswer(answer));
   return ok;
 }
 
