@@ -6,8 +6,10 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/core/log.hpp"
 #include "common/net/enet_transport.hpp"
 #include "server/agones/agones_lifecycle.hpp"
+#include "server/query_service.hpp"
 #include "server/server.hpp"
 #include "server/tick_loop.hpp"
 
@@ -53,6 +55,12 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--match-log", config.match_log_path,
                  "append each finished round to this JSON-lines file (fsynced)");
+  bool no_discovery = false;
+  app.add_flag("--no-discovery", no_discovery, "do not answer LAN discovery pings");
+  int discovery_port = howl::kDiscoveryPort;
+  app.add_option("--discovery-port", discovery_port,
+                 "UDP port for LAN discovery pings, shared with other servers on this host")
+      ->check(CLI::Range(1, 65535));
   bool no_lag_compensation = false;
   app.add_flag("--no-lag-compensation", no_lag_compensation,
                "resolve shots against the present instead of the shooter's view (for comparison)");
@@ -101,11 +109,21 @@ int main(int argc, char** argv) {
   config.max_per_address = static_cast<size_t>(max_per_address);
   config.port = static_cast<uint16_t>(port);
   config.max_players = static_cast<size_t>(max_players);
+  if (!no_discovery && discovery_port == port) {
+    std::fprintf(stderr,
+                 "howl-server: --discovery-port %d is the game port; pick another or pass "
+                 "--no-discovery\n",
+                 discovery_port);
+    return 1;
+  }
 
   std::signal(SIGINT, OnSignal);
   std::signal(SIGTERM, OnSignal);
   std::signal(SIGPIPE, SIG_IGN);
 
+  // The query service reads the server, and the server owns the transport that calls it.
+  howl::Server server;
+  howl::QueryService queries(server);
   howl::EnetServerOptions net;
   net.bind_host = config.bind_host;
   net.port = config.port;
@@ -113,12 +131,23 @@ int main(int argc, char** argv) {
   net.max_per_address = config.max_per_address;
   // ENet's own timeout for unacknowledged reliable data matches the server's silence timeout.
   net.peer_timeout_s = config.silence_timeout_s;
+  net.datagram_handler = queries.Handler();
   std::unique_ptr<howl::ServerTransport> transport = howl::CreateEnetServer(net, &error);
-  howl::Server server;
   if (transport == nullptr || !server.Start(config, std::move(transport), &error)) {
     std::fprintf(stderr, "howl-server: %s\n", error.c_str());
     return 1;
   }
+  if (!no_discovery) {
+    // A server without discovery still plays: players can connect by address.
+    if (queries.OpenDiscovery(static_cast<uint16_t>(discovery_port), &error)) {
+      if (config.log_to_stdout) {
+        howl::LogLine("server", "discovery port=" + std::to_string(discovery_port));
+      }
+    } else {
+      howl::LogLine("server", "discovery off: " + error);
+    }
+  }
+  loop.between_ticks = [&queries] { queries.Poll(); };
   // Only once the port is bound: Ready tells Agones that players may be sent here.
   std::optional<howl::AgonesLifecycle> lifecycle;
   if (agones_options) {
@@ -127,6 +156,7 @@ int main(int argc, char** argv) {
     loop.after_tick = [&](double now_s) { return lifecycle->OnTick(now_s, server.PlayerCount()); };
   }
   const howl::TickLoopEnd end = howl::RunTickLoop(server, g_stop, loop);
+  if (config.log_to_stdout) howl::LogLine("server", queries.StatsLine());
   if (lifecycle) lifecycle->OnStopping();
   // Only a sidecar that never accepted Ready ends the loop from the hook: the pod is useless.
   return end == howl::TickLoopEnd::kHookStopped ? 1 : 0;

@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "common/net/a2s.hpp"
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
 #include "common/net/transport.hpp"
@@ -83,6 +84,10 @@ class Server {
   const ServerStats& Stats() const { return stats_; }
   const Level& GetLevel() const { return level_; }
   size_t PlayerCount() const;
+  // What server queries report (A2S, LAN discovery): name, level, joined players with bots
+  // counted apart, each player's total and time connected, and the match's rules. Safe to call
+  // at any time, also from inside the transport while Tick() reads the network.
+  ServerInfo QueryInfo() const;
   uint64_t CurrentTick() const { return tick_; }
   // 0 before Start.
   uint32_t RoundsFinished() const { return match_ != nullptr ? match_->RoundsFinished() : 0; }
@@ -113,6 +118,7 @@ class Server {
     double connected_at_s = 0.0;  // server time
     std::string name;
     std::string address;
+    bool bot = false;  // its Hello said kHelloBot
     MoveState move;
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};

@@ -26,6 +26,7 @@ double CpuSeconds() {
 constexpr auto kMaxBacklog = std::chrono::milliseconds(250);
 constexpr uint32_t kShutdownLinger_ms = 300;
 constexpr auto kMaxSleep = std::chrono::milliseconds(20);
+constexpr auto kPollSleep = std::chrono::milliseconds(5);
 
 // Checked after each tick, so the loop ends before the tick that would start the next round.
 bool RoundsDone(const Server& server, uint32_t rounds) {
@@ -67,11 +68,14 @@ TickLoopEnd RunTickLoop(Server& server, const std::atomic<bool>& stop,
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
+    if (options.between_ticks) options.between_ticks();
     if (now < next_tick) {
-      // The socket is left alone until the tick: the tick drains everything that arrived, so
-      // traffic costs one receive per datagram and no wake-up per datagram. Sleeps are bounded
-      // so the stop flag stays responsive at low tick rates.
-      std::this_thread::sleep_until(std::min(next_tick, now + kMaxSleep));
+      // The game socket is left alone until the tick: the tick drains everything that arrived,
+      // so traffic costs one receive per datagram and no wake-up per datagram. Sleeps are
+      // bounded so the stop flag stays responsive at low tick rates, and shorter still when
+      // something polls between ticks.
+      std::this_thread::sleep_until(
+          std::min(next_tick, now + (options.between_ticks ? kPollSleep : kMaxSleep)));
       continue;
     }
     server.Tick(now_s);

@@ -21,6 +21,9 @@ struct TickLoopOptions {
   // Test only: after this many seconds the loop stops ticking and only sleeps (it still obeys
   // `stop`), standing in for a hung server (< 0: never). Set from HOWL_TEST_STALL_AFTER_S.
   double test_stall_after_s = -1.0;
+  // Called between ticks, at least every 5 ms while the loop sleeps (the LAN discovery
+  // socket's poll).
+  std::function<void()> between_ticks;
 };
 
 enum class TickLoopEnd : uint8_t {

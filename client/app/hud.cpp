@@ -167,7 +167,7 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
 
   if (net_graph_) BuildNetGraph(in);
   if (menu_open_) BuildMenu(&actions, settings);
-  if (!menu_open_) DrawCrosshair(fg, in.cursor_px);
+  if (!menu_open_ && !in.screen_open) DrawCrosshair(fg, in.cursor_px);
   return actions;
 }
 
@@ -203,6 +203,10 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
     if (ImGui::Button("Resume", button)) {
       menu_open_ = false;
       actions->resume = true;
+    }
+    if (ImGui::Button("Find games", button)) {
+      menu_open_ = false;
+      actions->find_games = true;
     }
     if (ImGui::Button("Settings", button)) settings_open_ = true;
     if (ImGui::Button("Disconnect", button)) actions->disconnect = true;
