@@ -17,7 +17,10 @@ constexpr double kLostPeerTimeout_s = 10.0;
 constexpr int kMaxAttempts = 64;
 constexpr uint64_t kLoopbackHost = 0x0100007f;
 
-enum class Kind : uint8_t { kData, kConnect, kAccept, kDisconnect, kDisconnectAck };
+// kKeepAlive stands in for ENet's pings: a client that sends nothing else for kKeepAlive_s
+// sends one, so the server hears from every live peer (PeerSilentMs).
+enum class Kind : uint8_t { kData, kConnect, kAccept, kDisconnect, kDisconnectAck, kKeepAlive };
+constexpr double kKeepAlive_s = 0.5;
 
 struct Datagram {
   double due = 0.0;    // arrival, seconds on the caller's clock
@@ -82,7 +85,8 @@ struct MemoryNetwork::State {
     Datagram g;
     g.kind = kind;
     g.channel = channel;
-    g.seq = d.next_seq[channel]++;
+    // Keep-alives are outside the channels' sequencing, so they never make data look stale.
+    g.seq = kind == Kind::kKeepAlive ? 0 : d.next_seq[channel]++;
     g.data = data;
     g.bytes.assign(bytes.begin(), bytes.end());
     d.bytes_sent += bytes.size();
@@ -111,6 +115,7 @@ struct MemoryNetwork::State {
     std::pop_heap(d.in_flight.begin(), d.in_flight.end(), Later{});
     Datagram g = std::move(d.in_flight.back());
     d.in_flight.pop_back();
+    if (g.kind == Kind::kKeepAlive) return;  // heard, and nothing more
     if (g.channel == kChannelUnreliable) {
       if (g.seq <= d.last_unreliable) return;
       d.last_unreliable = g.seq;
@@ -304,6 +309,7 @@ class MemoryServer final : public ServerTransport {
         return;
       }
       case Kind::kAccept:
+      case Kind::kKeepAlive:
         return;
     }
   }
@@ -327,6 +333,10 @@ class MemoryClient final : public ClientTransport {
 
   bool Receive(double now_s, NetEvent* event) override {
     c_->last_now_s = std::max(c_->last_now_s, now_s);
+    if (c_->client_open && now_s - last_sent_s_ >= kKeepAlive_s) {
+      state_->Send(c_->up, now_s, Kind::kKeepAlive, kChannelUnreliable, 0, {}, false);
+      last_sent_s_ = now_s;
+    }
     if (c_->client_events.empty() && !c_->client_closed) {
       state_->Arrive(c_->down, now_s, [&](const Datagram& g) { Deliver(g); });
       if (c_->pending_lost_client && now_s >= c_->lost_client_at_s && !c_->client_closed) {
@@ -343,6 +353,7 @@ class MemoryClient final : public ClientTransport {
     if (!c_->client_open) return;
     state_->Send(c_->up, c_->last_now_s, Kind::kData, channel, 0, bytes,
                  channel == kChannelReliable);
+    last_sent_s_ = c_->last_now_s;
   }
   void Disconnect(uint32_t reason) override {
     if (c_->client_closed) return;
@@ -370,6 +381,7 @@ class MemoryClient final : public ClientTransport {
   }
 
  private:
+  double last_sent_s_ = 0.0;  // caller clock of the newest datagram this end sent
   void Close(NetEvent::Kind kind, uint32_t data) {
     NetEvent e;
     e.kind = kind;
@@ -406,6 +418,7 @@ class MemoryClient final : public ClientTransport {
         Close(NetEvent::Kind::kDisconnect, 0);
         return;
       case Kind::kConnect:
+      case Kind::kKeepAlive:
         return;
     }
   }
