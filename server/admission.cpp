@@ -62,6 +62,7 @@ void Server::HandleConnect(PeerId peer, uint32_t data) {
   client.peer = peer;
   client.id = static_cast<uint8_t>(peer);
   client.connected_at_s = Now();
+  client.last_packet_s = tick_now_s_;
   client.address = transport_->PeerAddress(peer);
 }
 
@@ -110,6 +111,7 @@ void Server::HandleReceive(PeerId peer, std::span<const uint8_t> bytes) {
   if (peer >= clients_.size()) return;
   Client& client = clients_[peer];
   if (!client.Admitted()) return;
+  client.last_packet_s = tick_now_s_;
   Message message;
   const char* error = nullptr;
   if (!Decode(bytes, &message, &error)) {
@@ -230,13 +232,19 @@ ServerInfo Server::QueryInfo() const {
 
 void Server::ExpireSilentClients(double now_s) {
   for (Client& client : clients_) {
-    // Playing clients only: a greeting one has the shorter-lived hello timeout. Silence is
-    // counted by the transport, which also hears a live client's keep-alives, so an idle but
-    // connected player is left to the idle timeout.
-    const uint32_t silent_ms = client.Playing() ? transport_->PeerSilentMs(client.peer, now_s) : 0;
-    if (static_cast<double>(silent_ms) > config_.silence_timeout_s * 1000.0) {
+    // Playing clients only: a greeting one has the hello timeout. A peer is heard through its
+    // messages (inputs, at 10 Hz or more) or through the transport's keep-alives (ENet's ping
+    // acknowledgements, about twice a second), so an idle but connected player is left to the
+    // idle timeout, and a lossy link that delays one kind still delivers the other.
+    const double since_packet_ms = (now_s - client.last_packet_s) * 1000.0;
+    const double silent_ms =
+        client.Playing()
+            ? std::min(since_packet_ms,
+                       static_cast<double>(transport_->PeerSilentMs(client.peer, now_s)))
+            : 0.0;
+    if (silent_ms > config_.silence_timeout_s * 1000.0) {
       Drop(client, DisconnectReason::kTimedOut,
-           "nothing heard for " + std::to_string(silent_ms) + " ms");
+           "nothing heard for " + std::to_string(static_cast<int>(silent_ms)) + " ms");
     } else if (client.state == SlotState::kGreeting &&
                Now() - client.connected_at_s > config_.hello_timeout_s) {
       Drop(client, DisconnectReason::kHelloTimeout, "no hello");

@@ -132,6 +132,7 @@ void Server::Tick(double now_s) {
       static_cast<uint64_t>(std::floor((now_s - clock_start_s_) * config_.tick_rate + 1e-6));
   clock_ticks_ = std::max(clock_ticks_, clock);
 
+  tick_now_s_ = now_s;
   NetEvent event;
   while (transport_->Receive(now_s, &event)) {
     switch (event.kind) {

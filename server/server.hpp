@@ -133,6 +133,7 @@ class Server {
     uint32_t first_sequence = 0;
     uint64_t first_input_clock = 0;
     double last_input_s = 0.0;
+    double last_packet_s = 0.0;  // caller clock of its newest message, or of the connect
     uint32_t last_fire_sequence = 0;
     bool has_fired = false;
     uint32_t violations[static_cast<size_t>(Violation::kCount)] = {};
@@ -189,6 +190,7 @@ class Server {
   LagCompensation history_;
   MatchLog match_log_;
   uint64_t tick_ = 0;
+  double tick_now_s_ = 0.0;   // the caller's clock at the current tick
   uint64_t clock_ticks_ = 0;  // ticks of caller time since the first tick, stalls included
   bool started_clock_ = false;
   double clock_start_s_ = 0.0;

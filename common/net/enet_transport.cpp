@@ -166,7 +166,8 @@ class EnetServer final : public ServerTransport {
   }
   uint64_t PeerHost(PeerId peer) const override { return host_->peers[peer].address.host; }
   uint32_t PeerRttMs(PeerId peer) const override { return host_->peers[peer].roundTripTime; }
-  // ENet keeps its own millisecond clock for the peer's receive times; `now_s` is not on it.
+  // ENet stamps lastReceiveTime when an acknowledgement arrives (its pings draw one when the
+  // peer has been quiet), on its own millisecond clock; `now_s` is not on it.
   uint32_t PeerSilentMs(PeerId peer, double) const override {
     const ENetPeer& p = host_->peers[peer];
     if (p.state != ENET_PEER_STATE_CONNECTED) return 0;

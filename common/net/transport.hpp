@@ -50,9 +50,9 @@ class ServerTransport {
   virtual std::string PeerAddress(PeerId peer) const = 0;  // "ip:port", for logs
   virtual uint64_t PeerHost(PeerId peer) const = 0;        // same value for the same machine
   virtual uint32_t PeerRttMs(PeerId peer) const = 0;
-  // Milliseconds since anything at all (data, acknowledgements, the transport's keep-alive
-  // pings) last arrived from the peer, as of `now_s`. A live peer is heard from at least twice a
-  // second even when its application sends nothing.
+  // Milliseconds since the transport last heard the peer's keep-alive (ENet: since its last
+  // acknowledgement, which its pings draw about twice a second; in memory: since any datagram),
+  // as of `now_s`. A live peer is heard this way even when its application sends nothing.
   virtual uint32_t PeerSilentMs(PeerId peer, double now_s) const = 0;
   virtual uint16_t Port() const = 0;  // bound UDP port; 0 when there is none
   virtual TransportStats Stats() const = 0;

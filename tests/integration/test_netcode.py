@@ -64,11 +64,9 @@ if not SANITIZED:
     check(t["interpolation_underruns_per_min"] < 30, "remote players rarely run out of snapshots")
 
 # "Stays connected": the bots join over the 250 ms link, then 25% loss each way starts. (Joining
-# through 25% loss can take ENet's doubling retransmission timeouts tens of seconds.) At 25% loss
-# the server has been seen to hear nothing from a client for just over the default 1.75 s
-# silence timeout, so this link needs the operator's longer --silence-timeout.
-rc, report, log, net = play(125, 30, 25, 15, bots=4, netsim_flags=("--loss-after", "4"),
-                            server_flags=("--silence-timeout", "10"))
+# through 25% loss can take ENet's doubling retransmission timeouts tens of seconds.) The default
+# silence timeout holds: the bots' inputs keep them heard.
+rc, report, log, net = play(125, 30, 25, 15, bots=4, netsim_flags=("--loss-after", "4"))
 for b in report["bots"]:
     if not b["connected"]:
         print(f"{b['name']}: {b.get('failure')}; server log: " +
