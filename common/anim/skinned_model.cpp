@@ -106,12 +106,14 @@ class AccessorReader {
       glm::value_ptr(m)[c] = ReadComponent(src + c * component_size_);
     return m;
   }
+  // Reads the element's first component as an unsigned integer of the component's own size,
+  // so it never reads past the element whatever the accessor claims to hold.
   uint32_t ReadIndex(size_t i) const {
     const unsigned char* src = data_ + i * stride_;
-    switch (acc_->componentType) {
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
+    switch (component_size_) {
+      case 1:
         return *src;
-      case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
+      case 2: {
         uint16_t v;
         std::memcpy(&v, src, 2);
         return v;
@@ -348,6 +350,12 @@ bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* e
       if (prim.indices >= 0) {
         AccessorReader idx;
         if (!idx.Init(model, prim.indices, &what)) return Fail(path, what, error);
+        const int type = idx.ComponentType();
+        if (idx.Components() != 1 || (type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+                                      type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT &&
+                                      type != TINYGLTF_COMPONENT_TYPE_UNSIGNED_INT)) {
+          return Fail(path, "indices must be unsigned scalars", error);
+        }
         for (size_t i = 0; i < idx.Count(); ++i) {
           const uint32_t k = idx.ReadIndex(i);
           if (k >= count) return Fail(path, "index " + std::to_string(k) + " out of range", error);
