@@ -129,6 +129,8 @@ struct AnimDebug {
   std::vector<ChainDebug> chains;
   std::vector<glm::vec3> feet;  // solved foot joint positions, world metres, per leg
   float aim_error_rad = 0.0f;   // angle between the muzzle's forward and the aim point
+  bool support_held = false;    // the support hand holds its grip this frame
+  float grip_error_m = 0.0f;    // support hand joint to its grip point while held, metres
   int ik_iterations = 0;        // FABRIK passes this frame, all chains together
 };
 

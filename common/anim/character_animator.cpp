@@ -170,6 +170,8 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
   const CharacterRig& rig = *rig_;
   const RigProfile& prof = rig.profile();
   debug_.ik_iterations = 0;
+  debug_.support_held = false;
+  debug_.grip_error_m = 0.0f;
 
   GaitJob gait;
   gait.profile = &prof.gait;
@@ -256,6 +258,9 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
         const SocketProfile& grip = prof.support_grip;
         const glm::vec3 target = glm::vec3(Global(grip.joint) * glm::vec4(grip.offset, 1.0f));
         SolveChain(*support, target, kEndInherit, nullptr, chain_index);
+        debug_.support_held = true;
+        debug_.grip_error_m =
+            glm::length(Translation(joint_character_[support->joints.back()]) - target);
       }
       ++chain_index;
     }

@@ -404,4 +404,30 @@ int CollisionWorld::OverlapCapsule(const Capsule& capsule, Contact* out, int max
   return written;
 }
 
+float CollisionWorld::PointDepth(const glm::vec3& point, float search) const {
+  if (nodes_.empty() || !(search > 0.0f)) return 0.0f;
+  const glm::vec3 pad(search);
+  float nearest = search;
+  bool inside = false;
+  // Faces sharing the nearest point (an edge or corner of a solid) must all face away from the
+  // point for it to be inside: at a convex edge the point can be behind one face's plane and
+  // still outside.
+  constexpr float kTie = 1e-4f;
+  ForEachInBox(point - pad, point + pad, [&](const Tri& tri) {
+    const glm::vec3 q = geometry::ClosestPointTriangle(point, tri.v0, tri.v1, tri.v2);
+    const float d = glm::length(point - q);
+    if (d > nearest + kTie) return true;
+    const bool behind = glm::dot(point - tri.v0, tri.normal) < 0.0f;
+    if (d < nearest - kTie) {
+      nearest = d;
+      inside = behind;
+    } else {
+      nearest = std::min(nearest, d);
+      inside = inside && behind;
+    }
+    return true;
+  });
+  return inside ? nearest : 0.0f;
+}
+
 }  // namespace howl

@@ -60,6 +60,13 @@ class CollisionWorld {
   // ones when there are more; returns the number written.
   int OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const;
 
+  // How far `point` lies inside closed geometry: the distance to the nearest surface when the
+  // point is behind every face that is nearest to it (within 0.1 mm), else 0. Only surfaces
+  // within `search` metres are considered: a point deeper than that reports 0, so pick `search`
+  // above the depth that matters. Meant for closed, outward-facing meshes (the level's solids);
+  // metres.
+  float PointDepth(const glm::vec3& point, float search) const;
+
   uint32_t TriangleCount() const { return static_cast<uint32_t>(tris_.size()); }
 
   // Unit CCW face normal of triangle `triangle` (first index / 3, as in the hit structs);

@@ -108,6 +108,20 @@ TEST(CollisionRaycast, MatchesBruteForceOnManyBoxes) {
   EXPECT_GT(hits, 100);
 }
 
+TEST(CollisionPointDepth, InsideOutsideAndAtConvexEdges) {
+  const CollisionWorld w = UnitBox();
+  EXPECT_NEAR(w.PointDepth({0.0f, 0.95f, 0.0f}, 0.5f), 0.05f, 1e-5f);  // under the top face
+  EXPECT_NEAR(w.PointDepth({0.7f, 0.0f, 0.8f}, 0.5f), 0.2f, 1e-5f);    // nearest the +Z face
+  EXPECT_NEAR(w.PointDepth({0.0f, 0.0f, 0.0f}, 1.5f), 1.0f, 1e-5f);    // the centre
+  EXPECT_EQ(w.PointDepth({0.0f, 0.0f, 0.0f}, 0.5f), 0.0f);             // no face within the search
+  EXPECT_EQ(w.PointDepth({0.0f, 1.05f, 0.0f}, 0.5f), 0.0f);            // above the top face
+  // Outside, diagonally off the edge y = 1, z = 1: behind neither face there.
+  EXPECT_EQ(w.PointDepth({0.0f, 1.03f, 1.03f}, 0.5f), 0.0f);
+  // Outside but behind the top face's plane, beside the +Z face: nearest is the +Z face.
+  EXPECT_EQ(w.PointDepth({0.0f, 0.98f, 1.02f}, 0.5f), 0.0f);
+  EXPECT_EQ(CollisionWorld().PointDepth({0.0f, 0.0f, 0.0f}, 0.5f), 0.0f);
+}
+
 TEST(Geometry, SegmentTriangleDistanceCases) {
   const glm::vec3 a(0, 0, 0), b(2, 0, 0), c(0, 0, 2);
   // Crossing the interior.
