@@ -158,7 +158,8 @@ void Server::HandleHello(Client& client, const Hello& hello) {
   client.move = MoveState{};
   client.move.position = spawn.position;
   client.yaw = spawn.yaw;
-  client.aim_point = MuzzlePosition(spawn.position, spawn.yaw) + YawForward(spawn.yaw) * 10.0f;
+  client.aim_point = ComputeGunPose(spawn.position, spawn.yaw, spawn.position).pivot +
+                     YawForward(spawn.yaw) * 10.0f;
   match_->AddPlayer(client.id);
 
   Welcome welcome;

@@ -27,7 +27,8 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
     Reject(client, Violation::kFireTooFast);
     return;
   }
-  const glm::vec3 origin = MuzzlePosition(client.move.position, client.yaw);
+  const GunPose gun = ComputeGunPose(client.move.position, client.yaw, AimPoint(cmd));
+  const glm::vec3 origin = gun.muzzle;
   // Lag compensation: moving targets and other players as the shooter saw them, at the view
   // time it reported, never further back than max_rewind_s. Static geometry is not rewound.
   double view_tick = static_cast<double>(tick_);
@@ -48,7 +49,7 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
   std::vector<ShotPlayer> players;
   history_.Rewind(view_tick, tick_, client.id, present, &players);
   ShotResult result;
-  if (!ResolveShot(world_, move_params_, origin, AimPoint(cmd), targets, players, &result)) return;
+  if (!ResolveShot(world_, move_params_, gun, targets, players, &result)) return;
   client.has_fired = true;
   client.last_fire_sequence = cmd.sequence;
   ++stats_.shots;

@@ -170,11 +170,13 @@ int main(int argc, char** argv) {
                     {"max_iterations", 10},
                     {"reach", 0.85}};
   rig["muzzle"] = {{"joint", "hand_R"}, {"offset", {0.0, 0.04, 0.362}}, {"forward", {0, 0, 1}}};
-  rig["support_arm"] = {{"joints", {"upperarm_L", "forearm_L", "hand_L"}},
+  // The support hand cups the gun under and just ahead of the trigger hand; the clavicle in its
+  // chain gives the reach across the chest for aims off to the right.
+  rig["support_arm"] = {{"joints", {"clavicle_L", "upperarm_L", "forearm_L", "hand_L"}},
                         {"pole", {0.4, -0.5, -0.2}},
                         {"tolerance", 0.001},
                         {"max_iterations", 10},
-                        {"grip", {{"joint", "hand_R"}, {"offset", {0.0, 0.0, 0.12}}}}};
+                        {"grip", {{"joint", "hand_R"}, {"offset", {0.0, -0.03, 0.07}}}}};
   rig["tail"] = {
       {"joints", {"tail_0", "tail_1", "tail_2", "tail_3", "tail_4", "tail_5", "tail_6", "tail_7"}},
       {"tolerance", 0.001},
@@ -183,6 +185,11 @@ int main(int argc, char** argv) {
       {"damping", 9.0},
       {"max_stretch", 0.35},
       {"gravity", 3.0}};
+  // The upper body takes 45% of the aim's turn, bringing the shoulders round to the gun.
+  rig["spine"] = {{"joints", {"spine", "chest"}},
+                  {"weights", {0.2, 0.25}},
+                  {"max_yaw_deg", 45.0},
+                  {"max_pitch_deg", 35.0}};
   rig["look"] = {{"joints", {"neck", "head"}},
                  {"weights", {0.4, 0.6}},
                  {"max_yaw_deg", 75.0},

@@ -90,10 +90,10 @@ void NetworkGame::Tick(const PlayerCommand& command, double now) {
     std::vector<ShotTarget> targets;
     for (const GameTarget& t : view_.targets)
       targets.push_back({t.position, t.radius});
-    const glm::vec3 origin = MuzzlePosition(s.Predicted().position, command.yaw);
+    const GunPose gun = ComputeGunPose(s.Predicted().position, command.yaw, command.aim_point);
     ShotResult result;
-    if (ResolveShot(world_, MoveParams{}, origin, command.aim_point, targets, {}, &result)) {
-      AddLaser(s.PlayerId(), origin, result.end, result.hit != HitKind::kNothing);
+    if (ResolveShot(world_, MoveParams{}, gun, targets, {}, &result)) {
+      AddLaser(s.PlayerId(), gun.muzzle, result.end, result.hit != HitKind::kNothing);
     }
   }
   s.SendInput(command.forward, command.right, command.yaw, command.aim_point, fire, now);

@@ -73,12 +73,14 @@ BotCommand BotBrain::Think(const WorldView& view, const MoveState& self, bool ca
   }
 
   // Aiming: the nearest inactive target the muzzle can see.
-  const glm::vec3 muzzle = MuzzlePosition(pos, yaw_);
   int best = -1;
   float best_dist = kShotRange;
   for (size_t i = 0; i < view.targets.size(); ++i) {
     if (view.targets[i].active) continue;
-    const glm::vec3 d = view.targets[i].position - muzzle;
+    // The muzzle as it will be once the bot faces the target and aims at it.
+    const glm::vec3 t = view.targets[i].position;
+    const glm::vec3 muzzle = ComputeGunPose(pos, YawTowards(t - pos), t).muzzle;
+    const glm::vec3 d = t - muzzle;
     const float dist = glm::length(d);
     if (dist < 1e-3f || dist >= best_dist) continue;
     RayHit hit;
@@ -101,7 +103,7 @@ BotCommand BotBrain::Think(const WorldView& view, const MoveState& self, bool ca
   } else {
     target_ = -1;
     if (glm::length(walk_dir) > 0.0f) yaw_ = YawTowards(walk_dir);
-    cmd.aim_point = MuzzlePosition(pos, yaw_) + YawForward(yaw_) * 20.0f;
+    cmd.aim_point = ComputeGunPose(pos, yaw_, pos).pivot + YawForward(yaw_) * 20.0f;
   }
   cmd.yaw = yaw_;
   cmd.forward = glm::dot(walk_dir, YawForward(yaw_));

@@ -13,7 +13,7 @@ constexpr size_t kMaxRemembered = 64;
 }  // namespace
 
 void HitAgreement::OnFire(const CollisionWorld& world, const MoveParams& params, const Level* level,
-                          const WorldView& view, const glm::vec3& origin, const InputCmd& cmd) {
+                          const WorldView& view, const GunPose& gun, const InputCmd& cmd) {
   std::vector<ShotTarget> targets;
   for (size_t i = 0; i < view.targets.size(); ++i) {
     const bool known = level != nullptr && i < level->targets.size();
@@ -25,7 +25,7 @@ void HitAgreement::OnFire(const CollisionWorld& world, const MoveParams& params,
     if (!p.is_local) players.push_back({p.id, p.position});
   }
   ShotResult result;
-  if (!ResolveShot(world, params, origin, AimPoint(cmd), targets, players, &result)) return;
+  if (!ResolveShot(world, params, gun, targets, players, &result)) return;
   if (result.hit != HitKind::kTarget && result.hit != HitKind::kPlayer) return;
   ++view_hits_;
   shots_.push_back({cmd.sequence, result.hit, result.index});

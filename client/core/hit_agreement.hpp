@@ -10,6 +10,7 @@
 
 #include "client/core/world_view.hpp"
 #include "common/net/protocol.hpp"
+#include "common/sim/gun_pose.hpp"
 #include "common/sim/movement.hpp"
 
 namespace howl {
@@ -19,10 +20,10 @@ struct Level;
 
 class HitAgreement {
  public:
-  // The shot of `cmd`, fired from `origin` (world metres), against the players and targets in
-  // `view`; `level` gives the targets' radii.
+  // The shot of `cmd`, fired from `gun` (world), against the players and targets in `view`;
+  // `level` gives the targets' radii.
   void OnFire(const CollisionWorld& world, const MoveParams& params, const Level* level,
-              const WorldView& view, const glm::vec3& origin, const InputCmd& cmd);
+              const WorldView& view, const GunPose& gun, const InputCmd& cmd);
   // The server's verdict on one of our shots.
   void OnServerShot(const ShotEvent& shot);
 

@@ -253,8 +253,9 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   if (firing) stats_.last_fire_sequence = cmd.sequence;
   if (firing && prediction_.HasStart() && options_.measure_hit_agreement) {
     // The same hit-scan the server runs, against what this client shows.
-    agreement_.OnFire(*world_, prediction_.Params(), level_, last_view_,
-                      MuzzlePosition(prediction_.State().position, DequantizeYaw(cmd.yaw)), cmd);
+    agreement_.OnFire(
+        *world_, prediction_.Params(), level_, last_view_,
+        ComputeGunPose(prediction_.State().position, DequantizeYaw(cmd.yaw), AimPoint(cmd)), cmd);
   }
 
   // Inputs go out every input_send_interval ticks, each packet repeating the newest few so a

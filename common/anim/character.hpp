@@ -13,7 +13,7 @@
 //     anim.Update(in);                            // no allocation
 //     upload anim.SkinningMatrices()              // world x joint x inverse bind, per joint
 //     draw rig.model().mesh with them (positions in bind space, JOINTS_0 / WEIGHTS_0)
-//     gun: anim.MuzzleWorld(); F1 view: anim.Debug()
+//     gun: anim.MuzzleWorld(), where ComputeGunPose (common/sim) puts it; F1 view: anim.Debug()
 //
 // Spaces: character space is +Y up, +Z forward, metres, origin on the ground between the feet
 // (the rig profile maps the file's model space onto it). World = CharacterToWorld() * character.
@@ -131,6 +131,7 @@ struct AnimDebug {
   float aim_error_rad = 0.0f;   // angle between the muzzle's forward and the aim point
   bool support_held = false;    // the support hand holds its grip this frame
   float grip_error_m = 0.0f;    // support hand joint to its grip point while held, metres
+  float aim_hand_gap_m = 0.0f;  // how far the aim arm fell short of the hand on the gun, metres
   int ik_iterations = 0;        // FABRIK passes this frame, all chains together
 };
 
@@ -163,7 +164,11 @@ class CharacterAnimator {
   const glm::mat4& Global(int joint);
   void SolveChain(const ChainRuntime& chain, const glm::vec3& target, int end_mode,
                   const glm::mat3* end_rotation, uint32_t debug_index);
-  void PoseLook(const glm::vec3& aim_character);
+  // Turns `chain` toward `aim` (character space) by its weights on top of `base_share`;
+  // returns the chain's total weight.
+  float PoseTurn(const LookProfile& chain, const glm::vec3& aim, float base_share);
+  // The gun where ComputeGunPose puts it, the aim hand on it, the support hand on its grip.
+  void PoseGunArms(const AnimateInput& in, const glm::mat4& world_to_character);
 
   const CharacterRig* rig_;
   std::vector<glm::mat4> joint_character_, joint_world_, skinning_;
@@ -173,6 +178,7 @@ class CharacterAnimator {
   float body_offset_ = 0.0f;
   bool gait_initialized_ = false;
   TailSpringState tail_state_;
+  bool support_held_ = true;
   glm::mat4 character_to_world_{1.0f};
   glm::mat4 muzzle_world_{1.0f};
   AnimDebug debug_;

@@ -14,6 +14,7 @@
 #include "common/anim/bone_math.hpp"
 #include "common/anim/fabrik.hpp"
 #include "common/core/finite.hpp"
+#include "common/sim/gun_pose.hpp"
 
 namespace howl {
 namespace {
@@ -62,6 +63,7 @@ void CharacterAnimator::Reset() {
   gait_initialized_ = false;
   tail_state_ = TailSpringState{};
   body_offset_ = 0.0f;
+  support_held_ = true;
 }
 
 const glm::mat4& CharacterAnimator::Global(int joint) {
@@ -131,9 +133,8 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
   }
 }
 
-void CharacterAnimator::PoseLook(const glm::vec3& aim) {
-  const LookProfile& look = rig_->profile().look;
-  // Look from the head's rest position under the current body.
+float CharacterAnimator::PoseTurn(const LookProfile& look, const glm::vec3& aim, float base_share) {
+  // Turn from the chain end's rest position under the current body (the eye for the look).
   const int first_parent = rig_->skeleton().parents[look.joints.front()];
   glm::mat4 g = first_parent >= 0 ? Global(first_parent) : rig_->profile().model_to_character;
   for (int j : look.joints)
@@ -155,14 +156,67 @@ void CharacterAnimator::PoseLook(const glm::vec3& aim) {
     const int parent = rig_->skeleton().parents[j];
     const glm::mat4 parent_g = parent >= 0 ? Global(parent) : rig_->profile().model_to_character;
     const glm::vec3 pos = Translation(parent_g * rig_->skeleton().rest_local[j]);
-    // The joint keeps its rest orientation relative to the body, turned by its share.
-    const glm::mat3 linear = glm::mat3_cast(glm::slerp(glm::quat(1, 0, 0, 0), total, share)) *
+    // The joint keeps its rest orientation relative to the character, turned by its share; a
+    // chain above a turned spine starts from the spine's share, so it never turns back.
+    const float turned = base_share + (1.0f - base_share) * share;
+    const glm::mat3 linear = glm::mat3_cast(glm::slerp(glm::quat(1, 0, 0, 0), total, turned)) *
                              glm::mat3(rig_->rest_character()[j]);
     glm::mat4& out = joint_character_[j];
     out = glm::mat4(linear);
     out[3] = glm::vec4(pos, 1.0f);
     computed_[j] = 1;
   }
+  return share;
+}
+
+void CharacterAnimator::PoseGunArms(const AnimateInput& in, const glm::mat4& world_to_character) {
+  const CharacterRig& rig = *rig_;
+  const RigProfile& prof = rig.profile();
+  const ChainRuntime* arm = rig.aim_arm();
+  const uint32_t arm_index = static_cast<uint32_t>(rig.legs().size());
+  // The gun first, where the simulation has it; then the hand that holds it.
+  const GunPose gun = ComputeGunPose(in.root_position, in.yaw, in.aim_point);
+  const glm::mat3 to_character_linear(world_to_character);
+  const glm::vec3 muzzle = glm::vec3(world_to_character * glm::vec4(gun.muzzle, 1.0f));
+  const glm::vec3 forward = glm::normalize(to_character_linear * gun.forward);
+  const glm::vec3 gun_up = glm::normalize(to_character_linear * gun.up);
+
+  const SocketProfile& mz = prof.muzzle;
+  const int hand = arm->joints.back();
+  const glm::mat4& rest_hand = rig.rest_character()[hand];
+  const glm::mat4& rest_mz = rig.rest_character()[mz.joint];
+  const glm::vec3 rest_forward = glm::normalize(glm::mat3(rest_mz) * mz.forward);
+  const glm::vec3 rest_offset =
+      glm::vec3(rest_mz * glm::vec4(mz.offset, 1.0f)) - Translation(rest_hand);
+  const glm::vec3 up(0, 1, 0);
+  glm::vec3 rest_up = up - rest_forward * glm::dot(up, rest_forward);
+  rest_up = glm::length(rest_up) > 1e-4f ? glm::normalize(rest_up) : glm::vec3(0, 0, 1);
+  // Rotation taking the gun's rest frame onto the simulation's gun.
+  const glm::mat3 hand_rot = BasisRotation(rest_forward, rest_up, forward, gun_up);
+  const glm::vec3 hand_target = muzzle - hand_rot * rest_offset;
+  SolveChain(*arm, hand_target, kEndExplicit, &hand_rot, arm_index);
+  // The hand holds the gun where the gun is, even where the arm falls short of it.
+  glm::mat4& h = joint_character_[hand];
+  debug_.aim_hand_gap_m = glm::length(Translation(h) - hand_target);
+  h = glm::mat4(hand_rot * glm::mat3(rest_hand));
+  h[3] = glm::vec4(hand_target, 1.0f);
+
+  const ChainRuntime* support = rig.support_arm();
+  if (!support) return;
+  const SocketProfile& grip = prof.support_grip;
+  const glm::vec3 target = glm::vec3(Global(grip.joint) * glm::vec4(grip.offset, 1.0f));
+  const int parent = rig.skeleton().parents[support->joints.front()];
+  const glm::mat4 parent_g = parent >= 0 ? Global(parent) : prof.model_to_character;
+  const glm::vec3 root = Translation(parent_g * rig.skeleton().rest_local[support->joints.front()]);
+  // A hand that cannot reach lets go and hangs at rest, as a person's would, rather than
+  // stretching; it takes hold again once the grip is comfortably within reach.
+  const float distance = glm::length(target - root);
+  if (support_held_ && distance > support->length * 0.999f) support_held_ = false;
+  if (!support_held_ && distance < support->length * 0.97f) support_held_ = true;
+  if (!support_held_) return;
+  SolveChain(*support, target, kEndInherit, nullptr, arm_index + 1);
+  debug_.support_held = true;
+  debug_.grip_error_m = glm::length(Translation(joint_character_[support->joints.back()]) - target);
 }
 
 bool CharacterAnimator::Update(const AnimateInput& in) {
@@ -172,6 +226,7 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
   debug_.ik_iterations = 0;
   debug_.support_held = false;
   debug_.grip_error_m = 0.0f;
+  debug_.aim_hand_gap_m = 0.0f;
 
   GaitJob gait;
   gait.profile = &prof.gait;
@@ -196,8 +251,12 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
   std::fill(computed_.begin(), computed_.end(), 0);
   const glm::vec3 aim = to_character(in.aim_point);
 
+  // The spine takes its share of the aim before the arms, carrying the shoulders round; the
+  // head turns the rest of the way.
+  float spine_share = 0.0f;
+  if (prof.has_spine && in.aim) spine_share = PoseTurn(prof.spine, aim, 0.0f);
   if (prof.has_look) {
-    PoseLook(in.aim ? aim : glm::vec3(0.0f, 1.5f, 10.0f));
+    PoseTurn(prof.look, in.aim ? aim : glm::vec3(0.0f, 1.5f, 10.0f), spine_share);
   }
 
   uint32_t chain_index = 0;
@@ -205,66 +264,9 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
     SolveChain(rig.legs()[i], to_character(feet_[i].position), kEndRest, nullptr, chain_index++);
   }
 
-  if (const ChainRuntime* arm = rig.aim_arm()) {
-    if (in.aim) {
-      const SocketProfile& mz = prof.muzzle;
-      const int hand = arm->joints.back();
-      const glm::mat4& rest_hand = rig.rest_character()[hand];
-      const glm::mat4& rest_mz = rig.rest_character()[mz.joint];
-      const glm::vec3 rest_forward = glm::normalize(glm::mat3(rest_mz) * mz.forward);
-      const glm::vec3 rest_offset =
-          glm::vec3(rest_mz * glm::vec4(mz.offset, 1.0f)) - Translation(rest_hand);
-      const glm::vec3 up(0, 1, 0);
-      const glm::vec3 rest_up = glm::normalize(up - rest_forward * glm::dot(up, rest_forward));
-      // Hand rotation pointing the muzzle at the aim point from where the muzzle is, gun
-      // upright (its rest up kept in the vertical plane of the aim line).
-      auto orient = [&](const glm::vec3& hand_pos, const glm::mat3& current) {
-        const glm::vec3 muzzle = hand_pos + current * rest_offset;
-        const glm::vec3 to = aim - muzzle;
-        const float len = glm::length(to);
-        if (len < 1e-4f) return current;
-        const glm::vec3 d = to / len;
-        const glm::vec3 u = up - d * glm::dot(up, d);
-        if (glm::length(u) < 1e-4f) {
-          return glm::mat3_cast(FromTo(rest_forward, d));
-        }
-        return BasisRotation(rest_forward, rest_up, d, glm::normalize(u));
-      };
-      const int parent = rig.skeleton().parents[arm->joints.front()];
-      const glm::vec3 shoulder =
-          Translation(Global(parent) * rig.skeleton().rest_local[arm->joints.front()]);
-      glm::vec3 ray = aim - shoulder;
-      const float ray_len = glm::length(ray);
-      ray = ray_len > 1e-4f ? ray / ray_len : glm::vec3(0, 0, 1);
-      const glm::vec3 hand_target =
-          shoulder + ray * std::min(prof.aim_arm.reach * arm->length, ray_len);
-      glm::mat3 hand_rot(1.0f);
-      for (int it = 0; it < 3; ++it)
-        hand_rot = orient(hand_target, hand_rot);
-      SolveChain(*arm, hand_target, kEndExplicit, &hand_rot,
-                 static_cast<uint32_t>(rig.legs().size()));
-      // Re-aim from where the hand actually ended (within the chain's tolerance).
-      const glm::vec3 hand_pos = Translation(joint_character_[hand]);
-      for (int it = 0; it < 2; ++it)
-        hand_rot = orient(hand_pos, hand_rot);
-      glm::mat4& h = joint_character_[hand];
-      const glm::vec3 keep = Translation(h);
-      h = glm::mat4(hand_rot * glm::mat3(rest_hand));
-      h[3] = glm::vec4(keep, 1.0f);
-    }
-    chain_index = static_cast<uint32_t>(rig.legs().size()) + 1;
-    if (const ChainRuntime* support = rig.support_arm()) {
-      if (in.aim) {
-        const SocketProfile& grip = prof.support_grip;
-        const glm::vec3 target = glm::vec3(Global(grip.joint) * glm::vec4(grip.offset, 1.0f));
-        SolveChain(*support, target, kEndInherit, nullptr, chain_index);
-        debug_.support_held = true;
-        debug_.grip_error_m =
-            glm::length(Translation(joint_character_[support->joints.back()]) - target);
-      }
-      ++chain_index;
-    }
-  }
+  chain_index = static_cast<uint32_t>(rig.legs().size());
+  if (rig.aim_arm() && in.aim && prof.has_muzzle) PoseGunArms(in, world_to_character);
+  chain_index += (rig.aim_arm() ? 1 : 0) + (rig.support_arm() ? 1 : 0);
 
   if (const ChainRuntime* tail = rig.tail()) {
     const int parent = rig.skeleton().parents[tail->joints.front()];

@@ -120,6 +120,38 @@ struct Parser {
     return true;
   }
 
+  // A chain that turns toward the aim (look, spine). The look's weights sum to 1: the head ends
+  // up facing the aim. The spine's sum to at most 1: the share of the aim the body takes.
+  bool TurnChain(const json& l, const std::string& where, bool full_turn, LookProfile* lp) {
+    if (!l.is_object()) return Fail(where + " must be an object");
+    if (!JointList(l, "joints", &lp->joints, where, 1)) return false;
+    float max_yaw_deg = glm::degrees(lp->max_yaw), max_pitch_deg = glm::degrees(lp->max_pitch);
+    if (!Number(l, "max_yaw_deg", &max_yaw_deg, where, 0.0f, 180.0f) ||
+        !Number(l, "max_pitch_deg", &max_pitch_deg, where, 0.0f, 90.0f)) {
+      return false;
+    }
+    lp->max_yaw = glm::radians(max_yaw_deg);
+    lp->max_pitch = glm::radians(max_pitch_deg);
+    const float default_sum = full_turn ? 1.0f : 0.5f;
+    lp->weights.assign(lp->joints.size(), default_sum / static_cast<float>(lp->joints.size()));
+    if (!l.contains("weights")) return true;
+    const json& w = l["weights"];
+    if (!w.is_array() || w.size() != lp->joints.size()) {
+      return Fail(where + ": 'weights' needs one number per joint");
+    }
+    float sum = 0.0f;
+    for (size_t i = 0; i < w.size(); ++i) {
+      if (!w[i].is_number() || !(w[i].get<float>() >= 0.0f)) {
+        return Fail(where + ": 'weights' must be non-negative numbers");
+      }
+      lp->weights[i] = w[i].get<float>();
+      sum += lp->weights[i];
+    }
+    if (full_turn && std::abs(sum - 1.0f) > 1e-3f) return Fail(where + ": 'weights' must sum to 1");
+    if (!full_turn && sum > 1.0f + 1e-3f) return Fail(where + ": 'weights' must sum to at most 1");
+    return true;
+  }
+
   bool Socket(const json& j, const std::string& where, SocketProfile* out) {
     if (!j.is_object() || !j.contains("joint")) return Fail(where + " needs a 'joint'");
     if (!Joint(j["joint"], &out->joint, where)) return false;
@@ -280,34 +312,13 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
       return false;
     }
   }
+  if (j.contains("spine")) {
+    r.has_spine = true;
+    if (!p.TurnChain(j["spine"], "spine", false, &r.spine)) return false;
+  }
   if (j.contains("look")) {
     r.has_look = true;
-    const json& l = j["look"];
-    LookProfile& lp = r.look;
-    if (!p.JointList(l, "joints", &lp.joints, "look", 1)) return false;
-    float max_yaw_deg = glm::degrees(lp.max_yaw), max_pitch_deg = glm::degrees(lp.max_pitch);
-    if (!p.Number(l, "max_yaw_deg", &max_yaw_deg, "look", 0.0f, 180.0f) ||
-        !p.Number(l, "max_pitch_deg", &max_pitch_deg, "look", 0.0f, 90.0f)) {
-      return false;
-    }
-    lp.max_yaw = glm::radians(max_yaw_deg);
-    lp.max_pitch = glm::radians(max_pitch_deg);
-    lp.weights.assign(lp.joints.size(), 1.0f / static_cast<float>(lp.joints.size()));
-    if (l.contains("weights")) {
-      const json& w = l["weights"];
-      if (!w.is_array() || w.size() != lp.joints.size()) {
-        return p.Fail("look: 'weights' needs one number per joint");
-      }
-      float sum = 0.0f;
-      for (size_t i = 0; i < w.size(); ++i) {
-        if (!w[i].is_number() || w[i].get<float>() < 0.0f) {
-          return p.Fail("look: 'weights' must be non-negative numbers");
-        }
-        lp.weights[i] = w[i].get<float>();
-        sum += lp.weights[i];
-      }
-      if (std::abs(sum - 1.0f) > 1e-3f) return p.Fail("look: 'weights' must sum to 1");
-    }
+    if (!p.TurnChain(j["look"], "look", true, &r.look)) return false;
   }
 
   // A joint driven by two chains would be solved twice with different goals.
@@ -326,6 +337,7 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
   if (r.has_aim_arm && !claim(r.aim_arm.chain.joints, "aim_arm")) return false;
   if (r.has_support_arm && !claim(r.support_arm.chain.joints, "support_arm")) return false;
   if (r.has_tail && !claim(r.tail.chain.joints, "tail")) return false;
+  if (r.has_spine && !claim(r.spine.joints, "spine")) return false;
   if (r.has_look && !claim(r.look.joints, "look")) return false;
 
   *out = std::move(r);

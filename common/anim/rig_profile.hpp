@@ -81,11 +81,14 @@ struct SocketProfile {
   glm::vec3 forward{0.0f, 0.0f, 1.0f};  // joint local space, unit
 };
 
+// A chain that turns toward the aim point: the head's look, or the spine's share of the aim.
 struct LookProfile {
-  std::vector<int> joints;     // neck ... head, root first
-  std::vector<float> weights;  // share of the look rotation each joint takes, summing to 1
-  float max_yaw = 1.2f;        // radians left/right of the body's facing
-  float max_pitch = 0.7f;      // radians up/down
+  std::vector<int> joints;  // neck ... head (or lower spine ... chest), root first
+  // Share of the rotation each joint takes, cumulative along the chain: summing to 1 for the
+  // look, to at most 1 for the spine (the fraction of the aim the upper body turns).
+  std::vector<float> weights;
+  float max_yaw = 1.2f;    // radians left/right of the body's facing
+  float max_pitch = 0.7f;  // radians up/down
 };
 
 struct RigProfile {
@@ -107,6 +110,8 @@ struct RigProfile {
   SocketProfile support_grip;  // where the support hand holds
   bool has_tail = false;
   TailProfile tail;
+  bool has_spine = false;
+  LookProfile spine;  // turns before the arms aim, carrying the shoulders toward the aim
   bool has_look = false;
   LookProfile look;
   bool has_muzzle = false;

@@ -8,11 +8,6 @@
 
 namespace howl {
 
-glm::vec3 MuzzlePosition(const glm::vec3& feet, float yaw) {
-  return feet + YawRight(yaw) * kMuzzleOffset.x + glm::vec3(0.0f, kMuzzleOffset.y, 0.0f) +
-         YawForward(yaw) * kMuzzleOffset.z;
-}
-
 bool RaySphere(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& centre, float radius,
                float* t) {
   const glm::vec3 m = origin - centre;
@@ -93,6 +88,13 @@ bool ResolveShot(const CollisionWorld& world, const MoveParams& move, const glm:
   best.end = origin + dir * best.distance;
   *result = best;
   return true;
+}
+
+bool ResolveShot(const CollisionWorld& world, const MoveParams& move, const GunPose& gun,
+                 std::span<const ShotTarget> targets, std::span<const ShotPlayer> players,
+                 ShotResult* result) {
+  return ResolveShot(world, move, gun.muzzle, gun.muzzle + gun.forward * kShotRange, targets,
+                     players, result);
 }
 
 }  // namespace howl

@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "common/net/protocol.hpp"
+#include "common/sim/gun_pose.hpp"
 #include "common/sim/movement.hpp"
 
 namespace howl {
@@ -17,12 +18,6 @@ class CollisionWorld;
 
 constexpr float kShotRange = 100.0f;    // metres
 constexpr float kFireCooldown = 0.25f;  // seconds between shots, enforced by the server
-// Muzzle relative to the feet in the player's yaw frame (x right, y up, z forward), metres:
-// where the wolf's right hand holds the gun.
-constexpr glm::vec3 kMuzzleOffset{0.28f, 1.32f, 0.45f};
-
-glm::vec3 MuzzlePosition(const glm::vec3& feet, float yaw);
-
 struct ShotTarget {
   glm::vec3 centre{0.0f};
   float radius = 0.0f;
@@ -45,6 +40,11 @@ struct ShotResult {
 bool ResolveShot(const CollisionWorld& world, const MoveParams& move, const glm::vec3& origin,
                  const glm::vec3& aim_point, std::span<const ShotTarget> targets,
                  std::span<const ShotPlayer> players, ShotResult* result);
+
+// The shot of a gun: from its muzzle along its barrel, kShotRange long.
+bool ResolveShot(const CollisionWorld& world, const MoveParams& move, const GunPose& gun,
+                 std::span<const ShotTarget> targets, std::span<const ShotPlayer> players,
+                 ShotResult* result);
 
 // Ray against sphere / capsule; distance along the unit `dir` to the first intersection.
 bool RaySphere(const glm::vec3& origin, const glm::vec3& dir, const glm::vec3& centre, float radius,

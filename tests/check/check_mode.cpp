@@ -58,8 +58,8 @@ void CheckMode::Prepare(const CollisionWorld& world, NetworkGameConfig* config,
       cmd->forward = m.forward;
       cmd->right = m.right;
       cmd->yaw = m.yaw;
-      cmd->aim_point =
-          MuzzlePosition(self.position, m.yaw) + YawForward(m.yaw) * kSceneBotLookAhead;
+      cmd->aim_point = ComputeGunPose(self.position, m.yaw, self.position).pivot +
+                       YawForward(m.yaw) * kSceneBotLookAhead;
       cmd->fire = false;
     };
   };

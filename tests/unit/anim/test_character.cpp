@@ -17,6 +17,7 @@
 
 #include "common/anim/character.hpp"
 #include "common/anim/fabrik.hpp"
+#include "common/sim/gun_pose.hpp"
 #include "common/world/collision.hpp"
 
 namespace howl {
@@ -354,6 +355,64 @@ TEST(Animator, GunPointsExactlyAtTheAimPoint) {
   }
   std::printf("aim: worst muzzle angle error %.4f deg over 500 aim points\n", glm::degrees(worst));
   EXPECT_LT(glm::degrees(worst), 0.1f);
+}
+
+// The gun is where the simulation puts it (ComputeGunPose from the feet, yaw and aim point),
+// whatever the body does, so the laser every client draws starts where the server's ray does.
+TEST(Animator, MuzzleIsTheSimulationsGun) {
+  CharacterAnimator anim(&Wolf());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  float worst = 0.0f;
+  for (int i = 0; i < 300; ++i) {
+    AnimateInput in = Still({u(rng) * 20.0f, 1.4f + u(rng) * 4.0f, 2.0f + 20.0f * (u(rng) + 1)});
+    in.root_position = glm::vec3(u(rng), u(rng) * 0.3f, u(rng));
+    in.yaw = u(rng) * 0.5f;
+    ASSERT_TRUE(anim.Update(in));
+    const GunPose gun = ComputeGunPose(in.root_position, in.yaw, in.aim_point);
+    const glm::mat4& m = anim.MuzzleWorld();
+    worst = std::max(worst, glm::length(glm::vec3(m[3]) - gun.muzzle));
+    EXPECT_GT(glm::dot(glm::vec3(m[2]), gun.forward), std::cos(glm::radians(0.1f)));
+  }
+  std::printf("muzzle: worst distance from the simulation's gun %.3f mm\n", worst * 1e3f);
+  EXPECT_LT(worst, 1e-3f);
+}
+
+// Two hands on the gun over the aim range: pitch -45..45 degrees, the aim up to 30 degrees to
+// either side of the facing, near and far.
+TEST(Animator, SupportHandHoldsTheGripAcrossTheAimRange) {
+  CharacterAnimator anim(&Wolf());
+  float worst_grip = 0.0f, worst_gap = 0.0f;
+  int frames = 0, let_go = 0;
+  for (float dist : {3.0f, 10.0f, 40.0f}) {
+    for (int yaw_deg = -30; yaw_deg <= 30; yaw_deg += 10) {
+      for (int pitch_deg = -45; pitch_deg <= 45; pitch_deg += 5) {
+        const float yaw = glm::radians(static_cast<float>(yaw_deg));
+        const float pitch = glm::radians(static_cast<float>(pitch_deg));
+        const GunPose level = ComputeGunPose(glm::vec3(0.0f), 0.0f, glm::vec3(0, 0, 100));
+        const glm::vec3 aim =
+            level.pivot + glm::vec3(std::sin(yaw) * std::cos(pitch), std::sin(pitch),
+                                    std::cos(yaw) * std::cos(pitch)) *
+                              dist;
+        for (int settle = 0; settle < 3; ++settle)
+          ASSERT_TRUE(anim.Update(Still(aim)));
+        ++frames;
+        const AnimDebug& d = anim.Debug();
+        worst_gap = std::max(worst_gap, d.aim_hand_gap_m);
+        if (!d.support_held) {
+          ++let_go;
+          std::printf("  let go at yaw %d pitch %d dist %.0f\n", yaw_deg, pitch_deg, dist);
+          continue;
+        }
+        worst_grip = std::max(worst_grip, d.grip_error_m);
+      }
+    }
+  }
+  std::printf("grip: %d aims, %d let go, worst grip error %.2f mm, worst aim-hand gap %.2f mm\n",
+              frames, let_go, worst_grip * 1e3f, worst_gap * 1e3f);
+  EXPECT_EQ(let_go, 0);
+  EXPECT_LE(worst_grip, 0.01f);
+  EXPECT_LE(worst_gap, 0.005f);
 }
 
 TEST(Animator, HeadLooksAtTheAimPointWithinLimits) {

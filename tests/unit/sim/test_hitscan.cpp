@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <glm/geometric.hpp>
+
 #include <cmath>
 #include <vector>
 
@@ -66,12 +68,30 @@ TEST(Hitscan, RangeAndDegenerateAim) {
   EXPECT_FALSE(ResolveShot(world, move, {0, 1, 0}, {NAN, 1, 0}, {}, {}, &r));
 }
 
-TEST(Hitscan, MuzzleIsAtTheRightHand) {
-  // Facing +Z, the right hand is toward -X.
-  const glm::vec3 m = MuzzlePosition({0, 0, 0}, 0.0f);
-  EXPECT_NEAR(m.x, -kMuzzleOffset.x, 1e-5f);
-  EXPECT_NEAR(m.y, kMuzzleOffset.y, 1e-5f);
-  EXPECT_NEAR(m.z, kMuzzleOffset.z, 1e-5f);
+TEST(GunPose, PointsFromThePivotAtTheAimPointWithinTheMountsLimits) {
+  const GunMount& mount = kPlayerGunMount;
+  const glm::vec3 feet(2.0f, 0.5f, -1.0f);
+  const float yaw = 0.7f;
+  // Ahead, up and to the right: the barrel lies on the pivot-to-aim line, so a shot along it
+  // passes through the aim point.
+  const glm::vec3 pivot = feet + YawRight(yaw) * mount.pivot.x + glm::vec3(0, mount.pivot.y, 0) +
+                          YawForward(yaw) * mount.pivot.z;
+  const glm::vec3 aim = pivot + YawForward(yaw) * 8.0f + YawRight(yaw) * 2.0f + glm::vec3(0, 3, 0);
+  const GunPose g = ComputeGunPose(feet, yaw, aim);
+  EXPECT_LT(glm::length(g.pivot - pivot), 1e-5f);
+  EXPECT_LT(glm::length(g.forward - glm::normalize(aim - pivot)), 1e-5f);
+  EXPECT_LT(glm::length(g.muzzle - (pivot + g.forward * mount.reach)), 1e-5f);
+  EXPECT_NEAR(glm::dot(g.up, g.forward), 0.0f, 1e-5f);
+  EXPECT_GT(g.up.y, 0.0f);
+  EXPECT_NEAR(glm::dot(glm::cross(g.forward, g.up), glm::vec3(0, 1, 0)), 0.0f, 1e-5f);
+  // Straight up and straight behind are clamped to the limits.
+  const GunPose high = ComputeGunPose(feet, yaw, pivot + glm::vec3(0, 50, 0));
+  EXPECT_NEAR(std::asin(high.forward.y), mount.max_pitch, 1e-4f);
+  const GunPose back = ComputeGunPose(feet, yaw, pivot - YawForward(yaw) * 5.0f + YawRight(yaw));
+  EXPECT_NEAR(std::acos(glm::dot(back.forward, YawForward(yaw))), mount.max_yaw, 1e-4f);
+  // Undefined aim: straight ahead.
+  const GunPose none = ComputeGunPose(feet, yaw, glm::vec3(NAN, 0, 0));
+  EXPECT_LT(glm::length(none.forward - YawForward(yaw)), 1e-5f);
 }
 
 }  // namespace
