@@ -37,16 +37,14 @@ void AddTargets(const GameView& view, RenderFrame* frame) {
   }
 }
 
-// Each laser as a beam from the shooter's animated gun (the simulation's muzzle when the shooter
-// is gone), with a muzzle glow and, where it hit, a spark.
-void AddLasers(const GameView& view, const std::vector<CharacterPose>& poses, RenderFrame* frame) {
+// Each laser as a beam from the muzzle it was fired from (where the animated gun was, since the
+// gun is placed by the same ComputeGunPose), with a muzzle glow and, where it hit, a spark. The
+// beam stays where it was fired while the shooter moves on.
+void AddLasers(const GameView& view, RenderFrame* frame) {
   for (const GameLaser& l : view.lasers) {
     const float fade = std::clamp(1.0f - l.age_s / kLaserFade_s, 0.0f, 1.0f);
     if (fade <= 0.0f) continue;
-    glm::vec3 from = l.from;
-    for (size_t i = 0; i < view.players.size(); ++i) {
-      if (view.players[i].id == l.shooter_id) from = poses[i].muzzle;
-    }
+    const glm::vec3 from = l.from;
     frame->beams.push_back({from, l.to, glm::vec4(0.0f, 0.75f, 1.0f, fade), 0.07f});
     frame->glows.push_back({from, 0.25f * fade, glm::vec4(0.4f, 0.95f, 1.0f, fade)});
     if (!l.hit) continue;
@@ -95,7 +93,7 @@ void BuildRenderFrame(const GameView& view, const std::vector<CharacterPose>& po
   frame->glows.clear();
   frame->beams.clear();
   AddTargets(view, frame);
-  AddLasers(view, poses, frame);
+  AddLasers(view, frame);
   frame->debug = debug_view;
   frame->debug_spheres.clear();
   frame->debug_lines.clear();

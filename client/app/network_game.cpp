@@ -85,18 +85,19 @@ void NetworkGame::Tick(const PlayerCommand& command, double now) {
   ClientSession& s = *session_;
   if (!s.InMatch()) return;
   const bool fire = pending_fire_ && s.CanFire();
-  if (fire) {
-    // Our own laser shows at once, predicted; the server's echo of it is skipped.
+  s.SendInput(command.forward, command.right, command.yaw, command.aim_point, fire, now);
+  GunPose gun;
+  if (s.FiredGun(&gun)) {
+    // Our own laser shows at once, from the gun the server will fire from once it has this
+    // input (the prediction after it); the server's echo of it is skipped.
     std::vector<ShotTarget> targets;
     for (const GameTarget& t : view_.targets)
       targets.push_back({t.position, t.radius});
-    const GunPose gun = ComputeGunPose(s.Predicted().position, command.yaw, command.aim_point);
     ShotResult result;
     if (ResolveShot(world_, MoveParams{}, gun, targets, {}, &result)) {
       AddLaser(s.PlayerId(), gun.muzzle, result.end, result.hit != HitKind::kNothing);
     }
   }
-  s.SendInput(command.forward, command.right, command.yaw, command.aim_point, fire, now);
   if (fire) pending_fire_ = false;
 }
 
@@ -126,8 +127,13 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   session_->Poll(now);
   ClientSession& s = *session_;
   for (const ShotEvent& e : s.TakeShots()) {
-    if (e.shooter == s.PlayerId()) continue;
-    AddLaser(e.shooter, e.origin, e.end, e.hit != HitKind::kNothing);
+    if (e.shooter != s.PlayerId()) pending_lasers_.push_back(e);
+  }
+  // A view that stopped advancing (a stalled link) must not hoard them.
+  constexpr size_t kMaxPendingLasers = 256;
+  if (pending_lasers_.size() > kMaxPendingLasers) {
+    pending_lasers_.erase(pending_lasers_.begin(),
+                          pending_lasers_.end() - static_cast<std::ptrdiff_t>(kMaxPendingLasers));
   }
   s.TakeScores();
   s.TakeRounds();
@@ -145,6 +151,13 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   WorldView w;
   s.Sample(now, &w);
   view_.time_s = w.render_tick / s.TickRate();
+  // Another player's laser shows when the view of that player reaches the tick it fired on, so
+  // the beam leaves the gun as it is drawn; it starts where the server's ray did.
+  std::erase_if(pending_lasers_, [&](const ShotEvent& e) {
+    if (static_cast<double>(e.server_tick) > w.render_tick) return false;
+    AddLaser(e.shooter, e.origin, e.end, e.hit != HitKind::kNothing);
+    return true;
+  });
   view_.players.clear();
   for (const PlayerView& p : w.players) {
     GamePlayer g;

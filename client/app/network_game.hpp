@@ -10,6 +10,7 @@
 
 #include "client/app/game_view.hpp"
 #include "client/core/tick_clock.hpp"
+#include "common/net/protocol.hpp"
 
 namespace howl {
 
@@ -64,6 +65,7 @@ class NetworkGame : public Game {
   std::unique_ptr<ClientSession> session_;
   std::string address_;
   GameView view_;
+  std::vector<ShotEvent> pending_lasers_;  // others' shots the view has not reached yet
   double wall_start_s_ = 0.0;
   double local_clock_s_ = 0.0;  // the local match's clock, advanced by Update's dt
   TickClock ticks_;

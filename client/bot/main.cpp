@@ -166,6 +166,8 @@ int main(int argc, char** argv) {
   double total_in = 0, total_out = 0, total_payload = 0;
   uint64_t view_hits = 0, view_confirmed = 0, underruns = 0, reconciliations = 0;
   double error_sum = 0.0, error_max = 0.0;
+  uint64_t beams_checked = 0;
+  double beam_error_max = 0.0;
   uint64_t unanswered = 0;
   for (auto& bot : bots) {
     howl::ClientSession& s = bot->session();
@@ -198,6 +200,8 @@ int main(int argc, char** argv) {
     b["prediction_error_mean_m"] =
         st.reconciliations > 0 ? st.prediction_error_sum / st.reconciliations : 0.0;
     b["prediction_error_max_m"] = st.prediction_error_max;
+    b["beam_origins_checked"] = st.beam_origins_checked;
+    b["beam_origin_error_max_m"] = st.beam_origin_error_max;
     out["bots"].push_back(b);
     total_score += s.Score();
     total_shots += st.shots_server;
@@ -212,6 +216,8 @@ int main(int argc, char** argv) {
     reconciliations += st.reconciliations;
     error_sum += st.prediction_error_sum;
     error_max = std::max(error_max, st.prediction_error_max);
+    beams_checked += st.beam_origins_checked;
+    beam_error_max = std::max(beam_error_max, st.beam_origin_error_max);
   }
   const double n = static_cast<double>(bots.size());
   out["totals"] = {
@@ -235,6 +241,9 @@ int main(int argc, char** argv) {
       {"prediction_error_mean_m",
        reconciliations > 0 ? error_sum / static_cast<double>(reconciliations) : 0.0},
       {"prediction_error_max_m", error_max},
+      // Each own laser's start (the predicted gun) against the server's ray origin.
+      {"beam_origins_checked", beams_checked},
+      {"beam_origin_error_max_m", beam_error_max},
       {"duration_s", elapsed}};
   for (auto& bot : bots)
     bot->session().Disconnect();

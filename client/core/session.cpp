@@ -17,6 +17,8 @@ namespace {
 
 constexpr size_t kMaxSnapshots = 32;    // baselines and the interpolation buffer
 constexpr size_t kRedundantInputs = 6;  // inputs repeated in each packet
+// Own shots remembered for the server's answer: at the 0.25 s cooldown, 16 s of them.
+constexpr size_t kMaxFiredShots = 64;
 // How long a leaving client waits for its disconnect to reach the server, milliseconds.
 constexpr uint32_t kLeaveLinger_ms = 100;
 
@@ -155,6 +157,13 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
       last_answered_fire_ = std::max(last_answered_fire_, shot->input_sequence);
       if (shot->hit == HitKind::kTarget || shot->hit == HitKind::kPlayer) ++stats_.hits_server;
       agreement_.OnServerShot(*shot);
+      for (const FiredShot& f : fired_) {
+        if (f.sequence != shot->input_sequence) continue;
+        const double error = glm::length(f.origin - shot->origin);
+        ++stats_.beam_origins_checked;
+        stats_.beam_origin_error_sum += error;
+        stats_.beam_origin_error_max = std::max(stats_.beam_origin_error_max, error);
+      }
     }
     shots_.push_back(*shot);
   } else if (auto* score = std::get_if<ScoreEvent>(&message)) {
@@ -251,11 +260,18 @@ void ClientSession::SendInput(float forward, float right, float yaw, const glm::
   prediction_.Predict(cmd);
   predicted_yaw_ = DequantizeYaw(cmd.yaw);
   if (firing) stats_.last_fire_sequence = cmd.sequence;
+  fired_last_input_ = firing;
+  if (firing) {
+    // The server fires after this input's movement, from the dequantized yaw and aim point.
+    fired_gun_ =
+        ComputeGunPose(prediction_.State().position, DequantizeYaw(cmd.yaw), AimPoint(cmd));
+    fired_.push_back({cmd.sequence, fired_gun_.muzzle});
+    while (fired_.size() > kMaxFiredShots)
+      fired_.pop_front();
+  }
   if (firing && prediction_.HasStart() && options_.measure_hit_agreement) {
     // The same hit-scan the server runs, against what this client shows.
-    agreement_.OnFire(
-        *world_, prediction_.Params(), level_, last_view_,
-        ComputeGunPose(prediction_.State().position, DequantizeYaw(cmd.yaw), AimPoint(cmd)), cmd);
+    agreement_.OnFire(*world_, prediction_.Params(), level_, last_view_, fired_gun_, cmd);
   }
 
   // Inputs go out every input_send_interval ticks, each packet repeating the newest few so a
@@ -353,6 +369,12 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   in.active_targets = latest_.active_targets;
   interpolator_.Sample(in, view);
   last_view_ = *view;
+}
+
+bool ClientSession::FiredGun(GunPose* gun) const {
+  if (!fired_last_input_) return false;
+  *gun = fired_gun_;
+  return true;
 }
 
 std::vector<ShotEvent> ClientSession::TakeShots() {

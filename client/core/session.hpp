@@ -77,6 +77,11 @@ struct SessionStats {
   double prediction_error_max = 0.0;
   uint64_t bytes_in = 0;
   uint64_t bytes_out = 0;
+  // Our lasers start at the gun as this client predicted it when firing; these compare that
+  // with the origin the server fired from, for each of our shots it resolved (metres).
+  uint64_t beam_origins_checked = 0;
+  double beam_origin_error_max = 0.0;
+  double beam_origin_error_sum = 0.0;
 };
 
 class ClientSession {
@@ -122,6 +127,9 @@ class ClientSession {
   // True once the server has answered (with a ShotEvent) every fire input this client sent.
   bool ShotsAnswered() const { return last_answered_fire_ >= stats_.last_fire_sequence; }
   int TickRate() const { return welcome_.tick_rate > 0 ? welcome_.tick_rate : 60; }
+  // The gun of the newest fire input SendInput sent, at the predicted state the server will
+  // fire it from (after that input's movement); false if the last SendInput did not fire.
+  bool FiredGun(GunPose* gun) const;
   // Events since the last call (lasers, points, rounds), oldest first.
   std::vector<ShotEvent> TakeShots();
   std::vector<ScoreEvent> TakeScores();
@@ -168,6 +176,14 @@ class ClientSession {
   double last_render_tick_ = 0.0;
   uint16_t score_ = 0;
   uint16_t round_score_ = 0;
+
+  struct FiredShot {
+    uint32_t sequence = 0;
+    glm::vec3 origin{0.0f};  // predicted muzzle, world metres
+  };
+  std::deque<FiredShot> fired_;  // our newest shots, awaiting the server's ShotEvent
+  bool fired_last_input_ = false;
+  GunPose fired_gun_;
 
   std::vector<ShotEvent> shots_;
   std::vector<ScoreEvent> scores_;

@@ -29,6 +29,8 @@ struct Figures {
   uint64_t rejected = 0;
   uint64_t upload_bytes = 0;  // every client's inputs and hello, transport payload bytes
   uint32_t rounds = 0;
+  uint64_t beams_checked = 0;  // own lasers compared with the server's ray origin
+  double beam_error_max_m = 0.0;
   bool all_connected = true;
   bool operator==(const Figures&) const = default;
 };
@@ -92,6 +94,8 @@ class NetcodeSim : public ::testing::Test {
       f.underruns += st.interpolation_underruns;
       f.snapshots += st.snapshots;
       f.upload_bytes += st.bytes_out;
+      f.beams_checked += st.beam_origins_checked;
+      f.beam_error_max_m = std::max(f.beam_error_max_m, st.beam_origin_error_max);
     }
     const ServerStats& ss = match.server().Stats();
     f.server_shots = ss.shots;
@@ -106,7 +110,8 @@ class NetcodeSim : public ::testing::Test {
     std::printf(
         "%s: hit agreement %llu/%llu = %.4f; shots %llu fired, %llu answered, server %llu; "
         "reconciliation error mean %.3f mm max %.1f mm over %llu; underruns %.2f/min per "
-        "client; snapshots %llu, %llu payload bytes; %llu bytes up; rejected %llu; round %u\n",
+        "client; snapshots %llu, %llu payload bytes; %llu bytes up; rejected %llu; round %u; "
+        "beam origins %llu, worst %.2f mm from the server's\n",
         label, static_cast<unsigned long long>(f.confirmed),
         static_cast<unsigned long long>(f.view_hits),
         f.view_hits > 0 ? static_cast<double>(f.confirmed) / static_cast<double>(f.view_hits) : 0.0,
@@ -120,7 +125,8 @@ class NetcodeSim : public ::testing::Test {
         static_cast<unsigned long long>(f.snapshots),
         static_cast<unsigned long long>(f.server_snapshot_bytes),
         static_cast<unsigned long long>(f.upload_bytes),
-        static_cast<unsigned long long>(f.rejected), f.rounds);
+        static_cast<unsigned long long>(f.rejected), f.rounds,
+        static_cast<unsigned long long>(f.beams_checked), 1000.0 * f.beam_error_max_m);
   }
 
   static inline std::string level_path_;
@@ -141,6 +147,10 @@ TEST_F(NetcodeSim, SixteenPlayersAtOneFiftyMillisecondsAndFivePercentLoss) {
   EXPECT_EQ(f.rejected, 0u) << "honest clients make no violations";
   ASSERT_GT(f.reconciliations, 0u);
   EXPECT_LT(f.error_sum_m / static_cast<double>(f.reconciliations), 0.001);
+  // Every laser a shooter draws starts at the gun it predicted, within 1 cm of where the server
+  // fired from; others' lasers start at the server's origin itself.
+  EXPECT_EQ(f.beams_checked, f.shots_answered);
+  EXPECT_LE(f.beam_error_max_m, 0.01);
 }
 
 TEST_F(NetcodeSim, SameSeedSameFigures) {
