@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
   double total_in = 0, total_out = 0, total_payload = 0;
   uint64_t view_hits = 0, view_confirmed = 0, underruns = 0, reconciliations = 0;
   double error_sum = 0.0, error_max = 0.0;
-  uint64_t beams_checked = 0;
+  uint64_t beams_checked = 0, beams_off = 0;
   double beam_error_max = 0.0;
   uint64_t unanswered = 0;
   for (auto& bot : bots) {
@@ -201,6 +201,7 @@ int main(int argc, char** argv) {
         st.reconciliations > 0 ? st.prediction_error_sum / st.reconciliations : 0.0;
     b["prediction_error_max_m"] = st.prediction_error_max;
     b["beam_origins_checked"] = st.beam_origins_checked;
+    b["beam_origins_off_by_more_than_1cm"] = st.beam_origins_off;
     b["beam_origin_error_max_m"] = st.beam_origin_error_max;
     out["bots"].push_back(b);
     total_score += s.Score();
@@ -217,6 +218,7 @@ int main(int argc, char** argv) {
     error_sum += st.prediction_error_sum;
     error_max = std::max(error_max, st.prediction_error_max);
     beams_checked += st.beam_origins_checked;
+    beams_off += st.beam_origins_off;
     beam_error_max = std::max(beam_error_max, st.beam_origin_error_max);
   }
   const double n = static_cast<double>(bots.size());
@@ -243,6 +245,7 @@ int main(int argc, char** argv) {
       {"prediction_error_max_m", error_max},
       // Each own laser's start (the predicted gun) against the server's ray origin.
       {"beam_origins_checked", beams_checked},
+      {"beam_origins_off_by_more_than_1cm", beams_off},
       {"beam_origin_error_max_m", beam_error_max},
       {"duration_s", elapsed}};
   for (auto& bot : bots)

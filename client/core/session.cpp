@@ -161,6 +161,7 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
         if (f.sequence != shot->input_sequence) continue;
         const double error = glm::length(f.origin - shot->origin);
         ++stats_.beam_origins_checked;
+        if (error > 0.01) ++stats_.beam_origins_off;
         stats_.beam_origin_error_sum += error;
         stats_.beam_origin_error_max = std::max(stats_.beam_origin_error_max, error);
       }

@@ -80,6 +80,7 @@ struct SessionStats {
   // Our lasers start at the gun as this client predicted it when firing; these compare that
   // with the origin the server fired from, for each of our shots it resolved (metres).
   uint64_t beam_origins_checked = 0;
+  uint64_t beam_origins_off = 0;  // of those, more than 1 cm from the server's (a misprediction)
   double beam_origin_error_max = 0.0;
   double beam_origin_error_sum = 0.0;
 };
