@@ -15,6 +15,16 @@ if(HOWL_CLIENT_CORE_SOURCES)
   target_link_libraries(howl-bot PRIVATE howl_bot_brain CLI11::CLI11)
 endif()
 
+# howl_rig_check: the scripted arena walk, the rig metrics and their reports, shared by howl-rig
+# and the tests. howl-rig: for people bringing their own model (prints a joint tree, checks a rig
+# profile). No GL; neither howl nor howl-server links them.
+add_library(howl_rig_check STATIC ${CMAKE_CURRENT_SOURCE_DIR}/rig/scripted_walk.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rig/rig_metrics.cpp ${CMAKE_CURRENT_SOURCE_DIR}/rig/rig_report.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/rig/skeleton_listing.cpp)
+target_link_libraries(howl_rig_check PUBLIC howl_anim howl_common)
+add_executable(howl-rig ${CMAKE_CURRENT_SOURCE_DIR}/rig/main.cpp)
+target_link_libraries(howl-rig PRIVATE howl_rig_check CLI11::CLI11)
+
 if(HOWL_BUILD_CLIENT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)
 endif()

@@ -5,7 +5,8 @@ set(HOWL_UNIT_LIBS_sim howl_common)
 set(HOWL_UNIT_LIBS_net howl_common)
 # The Agones tests stand up an in-process HTTP sidecar, hence httplib itself.
 set(HOWL_UNIT_LIBS_server howl_server howl_agones PkgConfig::HTTPLIB howl_common)
-set(HOWL_UNIT_LIBS_anim howl_anim howl_common)
+# howl_rig_check: the scripted walk and the rig metrics the gait tests measure with.
+set(HOWL_UNIT_LIBS_anim howl_rig_check howl_anim howl_common)
 # The client's core without GL: favourites and the server browser (over loopback sockets).
 set(HOWL_UNIT_LIBS_client howl_client_core)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.

@@ -133,6 +133,26 @@ struct Parser {
 
 }  // namespace
 
+bool ModelToCharacter(glm::vec3 up, glm::vec3 forward, const glm::vec3& origin,
+                      float metres_per_unit, glm::mat4* out, std::string* why) {
+  if (!Finite(up) || !Finite(forward) || glm::length(up) < 1e-6f || glm::length(forward) < 1e-6f ||
+      std::abs(glm::dot(glm::normalize(up), glm::normalize(forward))) > 1e-3f) {
+    if (why) *why = "'up' and 'forward' must be non-zero and perpendicular";
+    return false;
+  }
+  if (!Finite(origin) || !std::isfinite(metres_per_unit) || !(metres_per_unit > 0.0f)) {
+    if (why) *why = "'origin' must be finite and 'metres_per_unit' positive";
+    return false;
+  }
+  up = glm::normalize(up);
+  forward = glm::normalize(forward);
+  const glm::vec3 right = glm::cross(up, forward);  // character +X = cross(+Y, +Z)
+  const glm::mat3 rows = glm::transpose(glm::mat3(right, up, forward));
+  *out = glm::scale(glm::mat4(1.0f), glm::vec3(metres_per_unit)) * glm::mat4(rows) *
+         glm::translate(glm::mat4(1.0f), -origin);
+  return true;
+}
+
 bool ReadRigProfileModelPath(const std::string& path, std::string* model_path, std::string* error) {
   std::ifstream file(path);
   if (!file) {
@@ -180,16 +200,10 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
       return false;
     }
   }
-  if (glm::length(up) < 1e-6f || glm::length(forward) < 1e-6f ||
-      std::abs(glm::dot(glm::normalize(up), glm::normalize(forward))) > 1e-3f) {
-    return p.Fail("model_space: 'up' and 'forward' must be non-zero and perpendicular");
+  std::string why;
+  if (!ModelToCharacter(up, forward, origin, metres_per_unit, &r.model_to_character, &why)) {
+    return p.Fail("model_space: " + why);
   }
-  up = glm::normalize(up);
-  forward = glm::normalize(forward);
-  const glm::vec3 right = glm::cross(up, forward);  // character +X = cross(+Y, +Z)
-  const glm::mat3 rows = glm::transpose(glm::mat3(right, up, forward));
-  r.model_to_character = glm::scale(glm::mat4(1.0f), glm::vec3(metres_per_unit)) * glm::mat4(rows) *
-                         glm::translate(glm::mat4(1.0f), -origin);
 
   if (!j.contains("pelvis")) return p.Fail("'pelvis' (the body joint) is missing");
   if (!p.Joint(j["pelvis"], &r.pelvis, "pelvis")) return false;

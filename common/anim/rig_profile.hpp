@@ -120,6 +120,14 @@ bool ParseRigProfile(const std::string& json_text, const std::string& path,
                      const Skeleton& skeleton, const std::string& skeleton_path, RigProfile* out,
                      std::string* error);
 
+// Model space -> character space, as a profile's `model_space` block says it: `up` and
+// `forward` (model space, any length) become character +Y and +Z, the model-space point `origin`
+// (model units) the character origin, and one model unit `metres_per_unit` metres. Returns false
+// with *why when up or forward is zero, they are not perpendicular, or a value is not finite or
+// the scale not positive.
+bool ModelToCharacter(glm::vec3 up, glm::vec3 forward, const glm::vec3& origin,
+                      float metres_per_unit, glm::mat4* out, std::string* why);
+
 // Reads the "model" entry of the profile at `path`, resolved relative to the profile's folder.
 bool ReadRigProfileModelPath(const std::string& path, std::string* model_path, std::string* error);
 

@@ -1,6 +1,6 @@
 // Headless scripted walk: drives a character with the real movement code over a level along a
 // scripted path (forward, strafe, back, stop, pause, turn, start again), animates it every frame
-// and records what the gait tests measure. World space, metres, seconds.
+// and records what the rig metrics measure. World space, metres, seconds.
 #pragma once
 
 #include <string>
@@ -24,6 +24,16 @@ struct WalkSegment {
   bool paused = false;
 };
 
+// One leg in one frame.
+struct WalkLegFrame {
+  bool planted = false;  // the gait holds the foot in stance
+  // Solved chain joint positions, world metres, root (hip) first, foot joint last.
+  std::vector<glm::vec3> joints;
+  // The foot joint's up: its rotation from rest (character space) applied to character +Y, then
+  // turned into the world by CharacterToWorld. Unit, world.
+  glm::vec3 foot_up{0.0f, 1.0f, 0.0f};
+};
+
 struct WalkFrame {
   int frame = 0;
   float time_s = 0.0f;
@@ -32,11 +42,15 @@ struct WalkFrame {
   float ground_y = 0.0f;        // ground under the root, world metres
   float pelvis_y = 0.0f;        // pelvis joint, world metres
   float roll_error_rad = 0.0f;  // MaxRollError of the pose
-  float aim_error_rad = 0.0f;
+  bool aiming = false;          // the rig has a muzzle and aimed this frame
+  float aim_error_rad = 0.0f;   // Debug().aim_error_rad, when aiming
+  bool support_held = false;    // Debug().support_held
+  float grip_error_m = 0.0f;    // Debug().grip_error_m, while held
+  // Support chain root joint to the grip point, world metres (0 without a support arm): the
+  // grip is reachable when this is within the support chain's length.
+  float grip_reach_m = 0.0f;
   bool finite = true;              // every joint matrix finite
-  std::vector<glm::vec3> feet;     // solved foot joint positions, world metres, per leg
-  std::vector<char> contact;       // 1 while the leg is planted
-  std::vector<float> penetration;  // metres the sole is below the ground under it (>= 0)
+  std::vector<WalkLegFrame> legs;  // per leg, in the profile's order
 };
 
 struct ScriptedWalk {
@@ -52,10 +66,9 @@ struct ScriptedWalk {
 // zig-zag and home. Starts at (12, 0, 1) facing +Z (see assets/generators/arena.cpp).
 ScriptedWalk ArenaWalkScript();
 
-// Runs `walk` with `rig` over `world`. Writes one row per frame to `csv_path` when it is not
-// empty. Returns false with *error naming the file when it cannot be written.
+// Runs `walk` with `rig` over `world`, one WalkFrame per frame into *frames. Returns false with
+// *error when the animator refuses a frame's input.
 bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const ScriptedWalk& walk,
-                     const std::string& csv_path, std::vector<WalkFrame>* frames,
-                     std::string* error);
+                     std::vector<WalkFrame>* frames, std::string* error);
 
 }  // namespace howl

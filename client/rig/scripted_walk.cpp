@@ -1,8 +1,10 @@
-#include "common/anim/gait_walk.hpp"
+#include "client/rig/scripted_walk.hpp"
 
+#include <algorithm>
 #include <cmath>
-#include <cstdio>
-#include <fstream>
+#include <span>
+
+#include <glm/geometric.hpp>
 
 #include "common/core/finite.hpp"
 #include "common/sim/movement.hpp"
@@ -54,23 +56,8 @@ ScriptedWalk ArenaWalkScript() {
 }
 
 bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const ScriptedWalk& walk,
-                     const std::string& csv_path, std::vector<WalkFrame>* frames,
-                     std::string* error) {
-  std::ofstream csv;
+                     std::vector<WalkFrame>* frames, std::string* error) {
   const size_t legs = rig.legs().size();
-  if (!csv_path.empty()) {
-    csv.open(csv_path);
-    if (!csv) {
-      if (error) *error = csv_path + ": cannot write";
-      return false;
-    }
-    csv << "frame,time_s,dt,root_x,root_y,root_z,ground_y,pelvis_y,roll_error_deg,aim_error_deg,"
-           "finite";
-    for (size_t i = 0; i < legs; ++i) {
-      csv << ",foot" << i << "_x,foot" << i << "_y,foot" << i << "_z,contact" << i << ",pen" << i;
-    }
-    csv << "\n";
-  }
   MoveParams params;
   params.tick_dt = walk.dt;
   MoveState state;
@@ -84,7 +71,9 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
   float yaw_from = walk.start_yaw;
   float yaw = walk.start_yaw;
   float time = 0.0f;
-  const int pelvis = rig.profile().pelvis;
+  const RigProfile& profile = rig.profile();
+  const int pelvis = profile.pelvis;
+  const std::span<const glm::mat3> rest_inverse = rig.rest_linear_inverse();
   for (int f = 0; f < walk.frames && !walk.segments.empty(); ++f) {
     const WalkSegment& seg = walk.segments[segment];
     const float dt = seg.paused ? 0.0f : walk.dt;
@@ -107,40 +96,48 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
     in.aim_point = state.position + YawForward(yaw) * 10.0f + glm::vec3(0.0f, 1.4f, 0.0f);
     in.dt = dt;
     in.world = &world;
-    anim.Update(in);
+    if (!anim.Update(in)) {
+      if (error) *error = "frame " + std::to_string(f) + ": the animator refused its input";
+      return false;
+    }
 
+    const std::span<const glm::mat4> joint_world = anim.JointWorldMatrices();
+    const std::span<const glm::mat4> joint_character = anim.JointCharacterMatrices();
+    const glm::mat3 character_to_world(anim.CharacterToWorld());
+    const AnimDebug& debug = anim.Debug();
     WalkFrame wf;
     wf.frame = f;
     wf.time_s = time;
     wf.dt = dt;
     wf.root = state.position;
     wf.ground_y = GroundUnder(world, state.position, 0.5f);
-    wf.pelvis_y = anim.JointWorldMatrices()[pelvis][3].y;
-    wf.roll_error_rad = MaxRollError(rig, anim.JointCharacterMatrices());
-    wf.aim_error_rad = anim.Debug().aim_error_rad;
-    for (const glm::mat4& m : anim.JointWorldMatrices())
-      wf.finite = wf.finite && Finite(m);
-    for (size_t i = 0; i < legs; ++i) {
-      const glm::vec3 foot = anim.Debug().feet[i];
-      wf.feet.push_back(foot);
-      wf.contact.push_back(anim.Feet()[i].phase == FootPhase::kPlanted ? 1 : 0);
-      const float sole = foot.y - rig.gait_legs()[i].home.y;
-      const float ground = GroundUnder(world, foot, 0.3f);
-      wf.penetration.push_back(std::max(0.0f, ground - sole));
+    wf.pelvis_y = joint_world[pelvis][3].y;
+    wf.roll_error_rad = MaxRollError(rig, joint_character);
+    wf.aiming = profile.has_muzzle && in.aim;
+    wf.aim_error_rad = wf.aiming ? debug.aim_error_rad : 0.0f;
+    wf.support_held = debug.support_held;
+    wf.grip_error_m = debug.grip_error_m;
+    if (const ChainRuntime* support = rig.support_arm()) {
+      const SocketProfile& grip = profile.support_grip;
+      const glm::vec3 grip_point =
+          glm::vec3(joint_world[grip.joint] * glm::vec4(grip.offset, 1.0f));
+      wf.grip_reach_m =
+          glm::length(grip_point - glm::vec3(joint_world[support->joints.front()][3]));
     }
-    if (csv) {
-      char line[256];
-      std::snprintf(line, sizeof line, "%d,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.5f,%.6f,%.6f,%d", f,
-                    wf.time_s, wf.dt, wf.root.x, wf.root.y, wf.root.z, wf.ground_y, wf.pelvis_y,
-                    wf.roll_error_rad * 180.0f / kPi, wf.aim_error_rad * 180.0f / kPi,
-                    wf.finite ? 1 : 0);
-      csv << line;
-      for (size_t i = 0; i < legs; ++i) {
-        std::snprintf(line, sizeof line, ",%.5f,%.5f,%.5f,%d,%.5f", wf.feet[i].x, wf.feet[i].y,
-                      wf.feet[i].z, wf.contact[i], wf.penetration[i]);
-        csv << line;
-      }
-      csv << "\n";
+    for (const glm::mat4& m : joint_world)
+      wf.finite = wf.finite && Finite(m);
+    wf.legs.resize(legs);
+    for (size_t i = 0; i < legs; ++i) {
+      const ChainRuntime& chain = rig.legs()[i];
+      WalkLegFrame& leg = wf.legs[i];
+      leg.planted = anim.Feet()[i].phase == FootPhase::kPlanted;
+      for (int j : chain.joints)
+        leg.joints.push_back(glm::vec3(joint_world[j][3]));
+      const int foot = chain.joints.back();
+      const glm::mat3 from_rest = glm::mat3(joint_character[foot]) * rest_inverse[foot];
+      const glm::vec3 up = character_to_world * (from_rest * glm::vec3(0.0f, 1.0f, 0.0f));
+      const float len = glm::length(up);
+      leg.foot_up = len > 1e-6f ? up / len : up;
     }
     frames->push_back(std::move(wf));
 
@@ -149,12 +146,6 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
       yaw_from = seg.yaw;
       segment = (segment + 1) % walk.segments.size();
     }
-  }
-  if (csv_path.empty()) return true;
-  csv.flush();
-  if (!csv) {
-    if (error) *error = csv_path + ": write failed";
-    return false;
   }
   return true;
 }
