@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <random>
 #include <sstream>
 #include <string>
@@ -55,26 +56,42 @@ const CharacterRig& Wolf() {
   return rig;
 }
 
-const CharacterRig& Quadruped() {
-  static CharacterRig rig;
-  static bool loaded = [] {
+const CharacterRig& LoadOnce(const std::string& profile) {
+  static std::map<std::string, CharacterRig> rigs;
+  auto it = rigs.find(profile);
+  if (it == rigs.end()) {
     std::string error;
-    const bool ok = CharacterRig::Load(kChars + "quadruped.rig.json", &rig, &error);
-    EXPECT_TRUE(ok) << error;
-    return ok;
-  }();
-  EXPECT_TRUE(loaded);
-  return rig;
+    CharacterRig rig;
+    EXPECT_TRUE(CharacterRig::Load(kChars + profile, &rig, &error)) << error;
+    it = rigs.emplace(profile, std::move(rig)).first;
+  }
+  return it->second;
+}
+
+const CharacterRig& Quadruped() {
+  return LoadOnce("quadruped.rig.json");
+}
+
+// Short legs, long body: +Y up, facing +X, millimetres.
+const CharacterRig& Badger() {
+  return LoadOnce("badger.rig.json");
+}
+
+// Six three-joint legs in a tripod gait: +Z up, facing +X, inches.
+const CharacterRig& Hexapod() {
+  return LoadOnce("hexapod.rig.json");
 }
 
 TEST(Generators, OutputIsByteIdenticalToTheCommittedFiles) {
-  for (const std::string name : {"wolf", "quadruped"}) {
+  for (const std::string name : {"wolf", "quadruped", "badger", "hexapod"}) {
     const fs::path exe = BinDir() / ("howl-gen-" + name);
     ASSERT_TRUE(fs::exists(exe)) << exe;
     const fs::path out = TempDir("gen-" + name);
     const std::string cmd = exe.string() + " " + out.string();
     ASSERT_EQ(std::system(cmd.c_str()), 0) << cmd;
     for (const std::string ext : {".gltf", ".bin", ".rig.json"}) {
+      // The badger's and the hexapod's profiles are written by hand (from `howl-rig skeleton`).
+      if (ext == ".rig.json" && !fs::exists(out / (name + ext))) continue;
       const std::string generated = ReadFile(out / (name + ext));
       ASSERT_FALSE(generated.empty()) << name << ext;
       EXPECT_TRUE(generated == ReadFile(kChars + name + ext)) << name << ext << " differs";
@@ -523,6 +540,46 @@ TEST(Animator, WolfWalksWithFeetPlanted) {
 
 TEST(Animator, QuadrupedWalksThroughTheSameCode) {
   WalkAndCheck(Quadruped(), 1.2f, "quadruped");
+}
+
+TEST(Animator, BadgerWalksThroughTheSameCode) {
+  WalkAndCheck(Badger(), 1.2f, "badger");
+}
+
+TEST(Animator, HexapodWalksThroughTheSameCode) {
+  WalkAndCheck(Hexapod(), 1.2f, "hexapod");
+}
+
+TEST(RigProfile, BadgerAndHexapodMapOntoCharacterSpace) {
+  // Feet on the ground under their hips, heads in front (+Z) after each file's own mapping.
+  for (const CharacterRig* rig : {&Badger(), &Hexapod()}) {
+    for (const GaitLeg& leg : rig->gait_legs()) {
+      EXPECT_NEAR(leg.home.y, 0.03f, 0.01f);
+      EXPECT_GT(leg.hip.y, 0.15f);
+    }
+  }
+  const CharacterRig& b = Badger();
+  EXPECT_EQ(b.legs().size(), 4u);
+  EXPECT_EQ(b.profile().phase_group_count, 2);
+  EXPECT_NEAR(b.pelvis_height(), 0.23f, 1e-4f);
+  const int nose = b.skeleton().FindJoint("nose");
+  EXPECT_GT(b.rest_character()[nose][3].z, 0.6f);
+  // Left legs (+X in character space) are model -Z in the badger's file.
+  EXPECT_NEAR(b.rest_character()[b.skeleton().FindJoint("l_fore_foot")][3].x, 0.09f, 1e-4f);
+
+  const CharacterRig& h = Hexapod();
+  ASSERT_EQ(h.legs().size(), 6u);
+  EXPECT_EQ(h.profile().phase_group_count, 2);
+  // Tripod: L1, R2, L3 together, then R1, L2, R3.
+  int group_size[2] = {0, 0};
+  for (size_t i = 0; i < 6; ++i)
+    ++group_size[h.gait_legs()[i].phase_group];
+  EXPECT_EQ(group_size[0], 3);
+  EXPECT_EQ(group_size[1], 3);
+  EXPECT_EQ(h.gait_legs()[0].phase_group, h.gait_legs()[4].phase_group);  // L1 with R2
+  EXPECT_NEAR(h.pelvis_height(), 0.30f, 1e-4f);
+  EXPECT_GT(h.rest_character()[h.skeleton().FindJoint("Mandibles")][3].z, 0.3f);
+  EXPECT_NEAR(h.rest_character()[h.skeleton().FindJoint("L2_Tibia")][3].x, 0.40f, 1e-4f);
 }
 
 }  // namespace

@@ -280,12 +280,17 @@ TEST(RigMetrics, RollBarIsStrictAndTheReportSaysWhichBarsFailed) {
 
 // ---- Every committed rig over the arena ---------------------------------------------------
 
-// Bars today's gait code misses, per rig: the gait fixes land separately (swing feet pass into
-// the stair geometry; feet do not tilt to slopes). Each stays EXPECTed, so these tests fail until
-// then; the list says which failure is known.
+// KNOWN FAILURES: bars today's gait code misses, per rig; the gait fixes land separately. Each
+// bar stays EXPECTed, so these tests fail until then; this list only labels the failure.
+//   penetration: swing feet and shins pass into the stairs and the platform edges.
+//   foot_angle: planted feet keep their rest orientation (20 degrees off the ramp's normal).
+//   slide (badger, hexapod): a foot landing as the body drops off the 1.2 m ledge is out of the
+//     leg's reach on its first planted frame.
 const std::map<std::string, std::vector<std::string>> kKnownGaitFailures = {
     {"wolf", {"penetration", "foot_angle"}},
     {"quadruped", {"penetration", "foot_angle"}},
+    {"badger", {"penetration", "foot_angle", "slide"}},
+    {"hexapod", {"penetration", "foot_angle", "slide"}},
 };
 
 std::vector<fs::path> CommittedRigs() {
@@ -335,6 +340,11 @@ TEST_P(ArenaWalk, MeetsTheRigBars) {
   for (const LegMetrics& l : m.legs)
     EXPECT_GT(l.stances, 60) << l.name;
   EXPECT_GT(m.overall.ramp_planted_frames, 100);
+  // The body follows the ground up onto platform B (1.5 m).
+  float highest_pelvis = 0.0f;
+  for (const WalkFrame& f : frames)
+    highest_pelvis = std::max(highest_pelvis, f.pelvis_y);
+  EXPECT_GT(highest_pelvis, 1.5f + rig.pelvis_height() - 0.2f);
 
   const auto known = kKnownGaitFailures.find(name);
   for (const Bar& b : bars) {
