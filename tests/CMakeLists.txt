@@ -49,6 +49,15 @@ if(bench_sources)
   set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
 endif()
 
+# rig.bars.<name>: `howl-rig check` on each committed rig must meet every gait bar (exit 0).
+file(GLOB rig_profiles CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/characters/*.rig.json)
+foreach(profile ${rig_profiles})
+  get_filename_component(file ${profile} NAME)
+  string(REPLACE ".rig.json" "" name ${file})
+  add_test(NAME rig.bars.${name} COMMAND howl-rig check ${profile})
+  set_tests_properties(rig.bars.${name} PROPERTIES LABELS "rig;integration" TIMEOUT 120)
+endforeach()
+
 add_subdirectory(netsim)
 add_subdirectory(fuzz)
 add_subdirectory(hostile)

@@ -139,8 +139,10 @@ int main(int argc, char** argv) {
   skeleton_cmd->add_option("--up", skeleton.up, "the model's up axis, X,Y,Z (default 0,1,0)");
   skeleton_cmd->add_option("--forward", skeleton.forward,
                            "the model's forward axis, X,Y,Z (default 0,0,1)");
-  skeleton_cmd->add_option("--metres-per-unit", skeleton.metres_per_unit,
-                           "metres per model unit (default 1)");
+  skeleton_cmd
+      ->add_option("--metres-per-unit", skeleton.metres_per_unit,
+                   "metres per model unit (default 1)")
+      ->check(CLI::PositiveNumber);
 
   try {
     app.parse(argc, argv);
