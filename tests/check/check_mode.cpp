@@ -24,7 +24,14 @@ constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's b
 // Seconds the check mode waits for the match (and a staged scene) before counting frames, both
 // on the game's clock and on the wall clock (a remote server runs on the latter).
 constexpr double kReadyTimeout_s = 30.0;
-constexpr float kSceneBotLookAhead = 10.0f;  // metres ahead of a scene bot's muzzle it aims at
+constexpr float kSceneBotLookAhead = 10.0f;  // metres ahead of a scene actor's gun it aims at
+
+// A staged actor aims straight ahead of its gun's pivot at the scene's pitch.
+glm::vec3 SceneAimPoint(const glm::vec3& feet, const SceneMove& m) {
+  const glm::vec3 dir =
+      YawForward(m.yaw) * std::cos(m.aim_pitch) + glm::vec3(0.0f, std::sin(m.aim_pitch), 0.0f);
+  return ComputeGunPose(feet, m.yaw, feet).pivot + dir * kSceneBotLookAhead;
+}
 
 bool WritePng(const std::string& path, int width, int height, std::string* error) {
   std::vector<uint8_t> rgba;
@@ -58,8 +65,7 @@ void CheckMode::Prepare(const CollisionWorld& world, NetworkGameConfig* config,
       cmd->forward = m.forward;
       cmd->right = m.right;
       cmd->yaw = m.yaw;
-      cmd->aim_point = ComputeGunPose(self.position, m.yaw, self.position).pivot +
-                       YawForward(m.yaw) * kSceneBotLookAhead;
+      cmd->aim_point = SceneAimPoint(self.position, m);
       cmd->fire = false;
     };
   };
@@ -100,6 +106,7 @@ void CheckMode::Steer(FrameSteer* steer) {
     steer->command->forward = m.forward;
     steer->command->right = m.right;
     steer->command->yaw = m.yaw;
+    steer->aim_point = SceneAimPoint(steer->local->feet, m);
   }
   if (options_.script_fire) ScriptFire(steer);
 }

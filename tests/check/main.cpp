@@ -23,10 +23,12 @@ int main(int argc, char** argv) {
   cli.add_flag("--script-fire", check.script_fire,
                "the local player shoots the target nearest the view centre near the last frame");
   std::string scene = "none";
-  cli.add_option("--scene", scene,
-                 "stage a scene before counting --frames: 'stairs' walks the player and two bots "
-                 "onto the stairs (more bots onto the ramp)")
-      ->check(CLI::IsMember({"none", "stairs"}))
+  cli.add_option(
+         "--scene", scene,
+         "stage a scene before counting --frames: 'stairs' walks the player and two bots "
+         "onto the stairs (more bots onto the ramp); 'aim' stands three in file, aiming level, "
+         "up and down, seen from the side")
+      ->check(CLI::IsMember({"none", "stairs", "aim"}))
       ->excludes(connect);
   CLI11_PARSE(cli, argc, argv);
   howl::ParseScene(scene, &check.scene);

@@ -46,12 +46,16 @@ bool ParseScene(const std::string& name, SceneKind* kind) {
     *kind = SceneKind::kStairs;
     return true;
   }
+  if (name == "aim") {
+    *kind = SceneKind::kAim;
+    return true;
+  }
   return false;
 }
 
 SceneDirector::SceneDirector(SceneKind kind, const CollisionWorld& world, int actors)
     : world_(world) {
-  if (kind != SceneKind::kStairs) return;
+  if (kind == SceneKind::kNone) return;
   // The arena's stairs climb +z at x in [10, 14] with risers at z = 6.25, 6.6, 6.95, 7.3, 7.65
   // (0.2 m rises, 0.35 m runs); the 20 degree ramp climbs +z at x in [-14, -10], z in [3.9, 8].
   // A stand spot on the stairs sits just short of the riser above it (capsule radius 0.3 m plus
@@ -65,10 +69,23 @@ SceneDirector::SceneDirector(SceneKind kind, const CollisionWorld& world, int ac
       {ramp_hub, {-12.9f, 0.0f, 3.0f}, {-12.9f, 0.0f, 5.6f}, 0.0f},
       {ramp_hub, {-11.1f, 0.0f, 3.0f}, {-11.1f, 0.0f, 6.3f}, 0.0f},
   };
-  spots_.resize(std::min(spots_.size(), static_cast<size_t>(std::max(actors, 0))));
   camera_yaw_ = 1.0f;
   camera_pitch_ = 0.35f;
   camera_distance_ = 6.0f;
+  if (kind == SceneKind::kAim) {
+    // Three wolves in file on the flat ground in front of the stairs, facing +Z: the player in
+    // the middle aims level, the bot behind it 40 degrees up, the one in front 40 degrees down;
+    // the camera looks at them from their right and a little ahead.
+    spots_ = {
+        {stairs_hub, {12.0f, 0.0f, 3.7f}, {12.0f, 0.0f, 4.0f}, 0.0f, 0.0f},
+        {stairs_hub, {12.0f, 0.0f, 2.3f}, {12.0f, 0.0f, 2.6f}, 0.0f, 0.698f},
+        {stairs_hub, {12.0f, 0.0f, 5.0f}, {12.0f, 0.0f, 5.3f}, 0.0f, -0.698f},
+    };
+    camera_yaw_ = 2.0f;
+    camera_pitch_ = 0.05f;
+    camera_distance_ = 3.2f;
+  }
+  spots_.resize(std::min(spots_.size(), static_cast<size_t>(std::max(actors, 0))));
 
   walkable_.assign(kGridSide * kGridSide, false);
   Contact contacts[1];
@@ -191,6 +208,7 @@ SceneMove SceneDirector::Steer(int slot, const glm::vec3& feet) {
   glm::vec3 goal(0.0f);
   float speed = 1.0f;
   move.yaw = spot.yaw;
+  move.aim_pitch = spot.aim_pitch;
   switch (actor.phase) {
     case Phase::kRoute:
       if (glm::length(Flat(spot.hub - feet)) < 0.8f || Clear(feet, spot.approach)) {

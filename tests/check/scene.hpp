@@ -12,9 +12,9 @@ namespace howl {
 
 class CollisionWorld;
 
-enum class SceneKind { kNone, kStairs };
+enum class SceneKind { kNone, kStairs, kAim };
 
-// "none" or "stairs"; false for anything else.
+// "none", "stairs" or "aim"; false for anything else.
 bool ParseScene(const std::string& name, SceneKind* kind);
 
 // One tick's movement for an actor: the world-space direction to walk and the yaw to face.
@@ -23,6 +23,7 @@ struct SceneMove {
   float yaw = 0.0f;      // radians about +Y, 0 faces +Z
   // The same walk as movement axes relative to `yaw`, as a player's keys would give them.
   float forward = 0.0f, right = 0.0f;
+  float aim_pitch = 0.0f;  // radians above the horizon the actor aims, straight ahead
 };
 
 class SceneDirector {
@@ -51,6 +52,7 @@ class SceneDirector {
     glm::vec3 approach{0.0f};  // on the ground in front of the first step or the ramp's foot
     glm::vec3 stand{0.0f};     // on the steps or the slope (y unused)
     float yaw = 0.0f;          // facing while climbing and standing
+    float aim_pitch = 0.0f;    // radians above the horizon, aiming straight ahead
   };
   enum class Phase { kRoute, kApproach, kClimb, kStand };
   struct Actor {
