@@ -68,6 +68,24 @@ bool Server::Start(const ServerConfig& config, std::unique_ptr<ServerTransport> 
       return false;
     }
   }
+  auto on_grid = [](const glm::vec3& p) {
+    return std::fabs(p.x) <= kCoordLimit_m && std::fabs(p.y) <= kCoordLimit_m &&
+           std::fabs(p.z) <= kCoordLimit_m;
+  };
+  for (const SpawnPoint& s : level_.spawns) {
+    if (!on_grid(s.position)) {
+      *error = config.level_path + ": a spawn point lies past +-" +
+               std::to_string(static_cast<int>(kCoordLimit_m)) + " m, the snapshot grid";
+      return false;
+    }
+  }
+  for (const TargetSpec& t : level_.targets) {
+    if (!on_grid(t.position) || !on_grid(t.rail_end)) {
+      *error = config.level_path + ": target '" + t.name + "' lies past +-" +
+               std::to_string(static_cast<int>(kCoordLimit_m)) + " m, the snapshot grid";
+      return false;
+    }
+  }
   world_.Build(level_.positions, level_.indices);
   move_params_.tick_dt = 1.0f / static_cast<float>(config.tick_rate);
   fire_cooldown_ticks_ =

@@ -73,9 +73,12 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   Settings settings;
   const std::string settings_path = SettingsPath();
   std::string error;
-  if (!LoadSettings(settings_path, &settings, &error)) {
+  std::vector<std::string> warnings;
+  if (!LoadSettings(settings_path, &settings, &error, &warnings)) {
     std::fprintf(stderr, "howl: %s (using defaults)\n", error.c_str());
   }
+  for (const std::string& w : warnings)
+    std::fprintf(stderr, "howl: %s\n", w.c_str());
   if (opt.fullscreen) settings.fullscreen = true;
 
   Level level;

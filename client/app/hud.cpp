@@ -218,7 +218,8 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
   changed |= ImGui::SliderFloat("Mouse sensitivity", &s->camera.sensitivity, 0.1f, 5.0f, "%.2f");
   changed |=
       ImGui::SliderFloat("Edge-pan speed", &s->camera.edge_pan_speed, 0.0f, 5.0f, "%.2f rad/s");
-  changed |= ImGui::SliderFloat("Field of view", &s->camera.fov_deg, 40.0f, 110.0f, "%.0f deg");
+  changed |=
+      ImGui::SliderFloat("Field of view", &s->camera.fov_deg, kMinFovDeg, kMaxFovDeg, "%.0f deg");
   changed |= ImGui::Checkbox("Invert vertical", &s->camera.invert_y);
   changed |= ImGui::Checkbox("Fullscreen", &s->fullscreen);
   changed |= ImGui::Checkbox("Vsync", &s->vsync);

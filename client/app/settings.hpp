@@ -3,6 +3,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include "client/app/camera.hpp"
 #include "client/app/platform.hpp"
@@ -26,13 +27,21 @@ struct Settings {
   bool vsync = true;
 };
 
+// What the config file may set. Outside these, the view breaks (a field of view near 0 or 180
+// degrees) or a control stops working.
+inline constexpr float kMinFovDeg = 40.0f, kMaxFovDeg = 110.0f;
+inline constexpr float kMinSensitivity = 0.05f, kMaxSensitivity = 20.0f;
+inline constexpr float kMaxEdgePanSpeed = 10.0f;           // radians/s
+inline constexpr int kMinKeyCode = 32, kMaxKeyCode = 348;  // GLFW's printable .. last key
+
 // The config file's path; empty when neither XDG_CONFIG_HOME nor HOME is set.
 std::string SettingsPath();
 
-// Reads `path` into *settings; fields missing from the file keep their values. Returns false with
-// *error (naming the file) when the file exists but cannot be parsed; a missing file is not an
-// error.
-bool LoadSettings(const std::string& path, Settings* settings, std::string* error);
+// Reads `path` into *settings; fields missing from the file keep their values, values out of
+// range are clamped with one warning each in *warnings. Returns false with *error (naming the
+// file) when the file exists but cannot be parsed; a missing file is not an error.
+bool LoadSettings(const std::string& path, Settings* settings, std::string* error,
+                  std::vector<std::string>* warnings);
 // Writes *settings to `path`, creating its directory; false with *error on failure.
 bool SaveSettings(const std::string& path, const Settings& settings, std::string* error);
 

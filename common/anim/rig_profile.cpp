@@ -186,6 +186,11 @@ bool ModelToCharacter(glm::vec3 up, glm::vec3 forward, const glm::vec3& origin,
 }
 
 bool ReadRigProfileModelPath(const std::string& path, std::string* model_path, std::string* error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    if (error) *error = path + ": is a folder, not a rig profile";
+    return false;
+  }
   std::ifstream file(path);
   if (!file) {
     if (error) *error = path + ": cannot open rig profile";

@@ -119,6 +119,8 @@ class Loader {
       for (int r = 0; r < 4; ++r)
         if (!std::isfinite(world[c][r]))
           return Fail("node '" + node.name + "' has a non-finite transform");
+        else if (std::abs(world[c][r]) > std::numeric_limits<float>::max())
+          return Fail("node '" + node.name + "' has a transform beyond float range");
 
     if (StartsWith(node.name, "target.")) {
       if (!AddTarget(node, world)) return false;

@@ -1,6 +1,8 @@
 """Bad flags and bad level files: a clear error naming the problem, a non-zero exit, no crash."""
 
+import json
 import os
+import shutil
 import subprocess
 import tempfile
 
@@ -41,6 +43,26 @@ with tempfile.TemporaryDirectory() as tmp:
         rc, out = run([server, "--port", "45999", "--level", path])
         check(rc != 0 and rc < 128, f"howl-server --level {os.path.basename(path)} exits {rc}")
         check(path in out, f"the error names the file: {out.strip().splitlines()[-1]}")
+    # A folder, and spawn points past float range or past the snapshot grid.
+    rc, out = run([server, "--port", "45999", "--level", tmp])
+    check(rc != 0 and rc < 128 and "is a folder" in out, f"howl-server --level FOLDER: {out.strip()}")
+    arena = os.path.join(args.source_dir, "assets", "levels", "arena.gltf")
+    shutil.copy(os.path.join(os.path.dirname(arena), "arena.bin"), tmp)
+    for x, expect in [(1e39, "beyond float range"), (500.0, "snapshot grid")]:
+        with open(arena) as f:
+            doc = json.load(f)
+        spawn = next(n for n in doc["nodes"] if n.get("name", "").startswith("spawn."))
+        spawn["translation"] = [x, 0.0, 0.0]
+        far = os.path.join(tmp, "far.gltf")
+        with open(far, "w") as f:
+            json.dump(doc, f)
+        rc, out = run([server, "--port", "45999", "--level", far])
+        check(rc != 0 and rc < 128 and expect in out,
+              f"howl-server with a spawn at x = {x:g} is refused: {out.strip().splitlines()[-1]}")
+    rig = os.path.join(args.bin_dir, "howl-rig")
+    if os.path.exists(rig):
+        rc, out = run([rig, "check", tmp])
+        check(rc == 2 and "is a folder" in out, f"howl-rig check FOLDER: {out.strip()}")
     rc, out = run([bot, "--level", garbage, "--duration", "1"])
     check(rc != 0 and rc < 128 and garbage in out, "howl-bot reports a broken level too")
 

@@ -163,6 +163,23 @@ def check_game_rejects(howl, tmp):
     expect(not os.path.exists(shot), "howl --screenshot wrote a picture")
 
 
+def check_settings_clamped(howl, tmp):
+    """Out-of-range settings are clamped, each with one warning naming the key and the range;
+    the warnings print before any window opens, so no X server is needed."""
+    conf = os.path.join(tmp, "conf")
+    os.makedirs(os.path.join(conf, "howl"), exist_ok=True)
+    with open(os.path.join(conf, "howl", "config.json"), "w") as f:
+        f.write('{"fov_deg": 179.9, "mouse_sensitivity": 1e30, "keys": {"forward": -5}}')
+    env = dict(os.environ, XDG_CONFIG_HOME=conf)
+    env.pop("DISPLAY", None)
+    proc = subprocess.run([howl], env=env, capture_output=True, text=True, timeout=30)
+    for line in ("fov_deg 179.9 is outside 40..110; using 110",
+                 "mouse_sensitivity 1e+30 is outside 0.05..20; using 20",
+                 "keys.forward -5 is not a key code in 32..348; keeping 87"):
+        expect(proc.stderr.count(line) == 1, f"settings: one warning '{line}': {proc.stderr}")
+    print("settings: out-of-range values clamped with one warning each")
+
+
 def main():
     args = lib.parse_args()
     howl = os.path.join(args.bin_dir, "howl")
@@ -173,6 +190,7 @@ def main():
     expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
     with tempfile.TemporaryDirectory() as tmp:
         check_game_rejects(howl, tmp)
+        check_settings_clamped(howl, tmp)
         # The match as it starts: the player at its spawn looking into the arena.
         _, rows = run_client(check, xvfb, tmp, "match", ["--frames", "120", "--bots", "2"])
         check_picture("match", rows)
