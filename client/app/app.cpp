@@ -168,6 +168,11 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     const bool mouse_free = playing && !hud.WantsMouse();
     camera.Update(input, settings.camera, window_px, mouse_free, dt);
 
+    if (game->ServerShutDown()) {
+      // An orderly end of the game, not an error.
+      std::printf("howl: server shut down\n");
+      break;
+    }
     const FrameGate gate = hook->Gate(*game, now, dt);
     if (gate == FrameGate::kStop) break;
 

@@ -101,6 +101,8 @@ class Game {
   // True once the connection is lost for good: refused, timed out or disconnected by the
   // server. view().net.status says why.
   virtual bool Failed() const { return false; }
+  // True once the server has shut down and told us so: the game is over, not failed.
+  virtual bool ServerShutDown() const { return false; }
   // True when the game runs on the wall clock whatever dt it is given (a network session), so
   // animation must follow the wall clock too.
   virtual bool UsesWallClock() const { return false; }

@@ -105,8 +105,14 @@ bool NetworkGame::InMatch() const {
   return session_ && session_->InMatch();
 }
 
+bool NetworkGame::ServerShutDown() const {
+  return session_ && session_->State() == ConnectionState::kRefused &&
+         session_->Reason() == DisconnectReason::kServerShutdown;
+}
+
 bool NetworkGame::Failed() const {
   if (!session_) return true;
+  if (ServerShutDown()) return false;
   const ConnectionState s = session_->State();
   return s == ConnectionState::kRefused || s == ConnectionState::kTimedOut ||
          s == ConnectionState::kDisconnected;
@@ -212,7 +218,8 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
       n.status = local_ != nullptr ? "local match" : "connected to " + address_;
       break;
     case ConnectionState::kRefused:
-      n.status = std::string("refused: ") + ReasonText(s.Reason());
+      n.status = ServerShutDown() ? std::string("server shut down")
+                                  : std::string("refused: ") + ReasonText(s.Reason());
       break;
     default:
       n.status = std::string(StateText(s.State())) + " (" + address_ + ")";

@@ -52,6 +52,7 @@ class NetworkGame : public Game {
   bool UsesWallClock() const override { return local_ == nullptr; }
   bool InMatch() const override;
   bool Failed() const override;
+  bool ServerShutDown() const override;
   double EmbeddedServerCpuMs() const override;
 
  private:
