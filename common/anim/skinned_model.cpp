@@ -168,6 +168,76 @@ class AccessorReader {
   int component_size_ = 0;
 };
 
+// TEXCOORD_n and COLOR_0 hold floats or normalized unsigned bytes or shorts (glTF 2.0, 3.7.2.1).
+bool IsFloatOrUnorm(const AccessorReader& r, const tinygltf::Accessor& a) {
+  const int type = r.ComponentType();
+  return type == TINYGLTF_COMPONENT_TYPE_FLOAT ||
+         (a.normalized && (type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE ||
+                           type == TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT));
+}
+
+bool IsWrapMode(int mode) {
+  return mode == TINYGLTF_TEXTURE_WRAP_REPEAT || mode == TINYGLTF_TEXTURE_WRAP_CLAMP_TO_EDGE ||
+         mode == TINYGLTF_TEXTURE_WRAP_MIRRORED_REPEAT;
+}
+
+// Turns glTF texture `index` into an entry of *textures (once per texture: *slot_of_texture maps
+// glTF texture indices to entries) and sets *slot to it.
+bool UseTexture(const tinygltf::Model& model, int index, std::vector<int>* slot_of_texture,
+                std::vector<SkinnedTexture>* textures, int* slot, std::string* what) {
+  const std::string name = "texture " + std::to_string(index);
+  if (index < 0 || static_cast<size_t>(index) >= model.textures.size()) {
+    *what = "base colour " + name + " does not exist (the file has " +
+            std::to_string(model.textures.size()) + ")";
+    return false;
+  }
+  int& known = (*slot_of_texture)[static_cast<size_t>(index)];
+  if (known >= 0) {
+    *slot = known;
+    return true;
+  }
+  const tinygltf::Texture& texture = model.textures[static_cast<size_t>(index)];
+  if (texture.source < 0 || static_cast<size_t>(texture.source) >= model.images.size()) {
+    *what = name + " names image " + std::to_string(texture.source) + ", which does not exist";
+    return false;
+  }
+  const tinygltf::Image& image = model.images[static_cast<size_t>(texture.source)];
+  const std::string image_name =
+      "image " + std::to_string(texture.source) +
+      (image.uri.empty() || image.uri.rfind("data:", 0) == 0 ? std::string()
+                                                             : " ('" + image.uri + "')");
+  if (image.image.empty()) {
+    *what = image_name + " of " + name + " could not be read";
+    return false;
+  }
+  SkinnedTexture out;
+  out.width = image.width;
+  out.height = image.height;
+  if (image.component != 4 || image.bits != 8 || out.width <= 0 || out.height <= 0 ||
+      image.image.size() != static_cast<size_t>(out.width) * static_cast<size_t>(out.height) * 4) {
+    *what = image_name + " of " + name + " is not decoded to 8-bit RGBA";
+    return false;
+  }
+  out.rgba = image.image;
+  if (texture.sampler >= 0) {
+    if (static_cast<size_t>(texture.sampler) >= model.samplers.size()) {
+      *what = name + " names sampler " + std::to_string(texture.sampler) + ", which does not exist";
+      return false;
+    }
+    const tinygltf::Sampler& sampler = model.samplers[static_cast<size_t>(texture.sampler)];
+    if (!IsWrapMode(sampler.wrapS) || !IsWrapMode(sampler.wrapT)) {
+      *what = "sampler " + std::to_string(texture.sampler) + " has an unknown wrap mode";
+      return false;
+    }
+    out.wrap_s = sampler.wrapS;
+    out.wrap_t = sampler.wrapT;
+  }
+  known = static_cast<int>(textures->size());
+  *slot = known;
+  textures->push_back(std::move(out));
+  return true;
+}
+
 }  // namespace
 
 int Skeleton::FindJoint(std::string_view name) const {
@@ -179,7 +249,7 @@ int Skeleton::FindJoint(std::string_view name) const {
 
 bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* error) {
   tinygltf::Model model;
-  if (!ReadGltfFile(path, &model, error)) return false;
+  if (!ReadGltfFile(path, &model, error, GltfImages::kDecodeRgba8)) return false;
   if (model.skins.empty()) return Fail(path, "no skin (the model is not rigged)", error);
   const tinygltf::Skin& skin = model.skins[0];
   if (skin.joints.empty()) return Fail(path, "skin 0 has no joints", error);
@@ -280,6 +350,7 @@ bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* e
   }
 
   SkinnedMesh& mesh = result.mesh;
+  std::vector<int> slot_of_texture(model.textures.size(), -1);
   for (int n = 0; n < node_count; ++n) {
     const tinygltf::Node& node = model.nodes[n];
     if (node.mesh < 0 || node.skin != 0) continue;
@@ -314,10 +385,90 @@ bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* e
           (normal_index >= 0 && nrm.Count() != count)) {
         return Fail(path, "vertex attributes of one primitive differ in count", error);
       }
+      const std::string prim_name = "mesh '" + model.meshes[node.mesh].name + "'";
+
+      // Base colour: the material's factor and texture, then the vertex colours.
+      SkinnedPrimitive out_prim;
+      int tex_coord = 0;
+      if (prim.material >= 0) {
+        if (static_cast<size_t>(prim.material) >= model.materials.size()) {
+          return Fail(path,
+                      prim_name + " names material " + std::to_string(prim.material) +
+                          ", which does not exist",
+                      error);
+        }
+        const tinygltf::PbrMetallicRoughness& pbr =
+            model.materials[static_cast<size_t>(prim.material)].pbrMetallicRoughness;
+        const std::vector<double>& c = pbr.baseColorFactor;
+        if (c.size() == 4) out_prim.base_color = glm::vec4(c[0], c[1], c[2], c[3]);
+        if (pbr.baseColorTexture.index >= 0) {
+          if (!UseTexture(model, pbr.baseColorTexture.index, &slot_of_texture, &mesh.textures,
+                          &out_prim.texture, &what)) {
+            return Fail(path, "material " + std::to_string(prim.material) + ": " + what, error);
+          }
+          tex_coord = pbr.baseColorTexture.texCoord;
+          if (tex_coord < 0 || tex_coord > 7) {
+            return Fail(path,
+                        "material " + std::to_string(prim.material) +
+                            " names texture coordinate set " + std::to_string(tex_coord),
+                        error);
+          }
+        }
+      }
+      const std::string uv_name = "TEXCOORD_" + std::to_string(tex_coord);
+      const int uv_index = attr(uv_name.c_str());
+      const int color_index = attr("COLOR_0");
+      if (out_prim.texture >= 0 && uv_index < 0) {
+        return Fail(path, prim_name + " has a base colour texture but no " + uv_name, error);
+      }
+      AccessorReader uv, col;
+      if (uv_index >= 0) {
+        if (!uv.Init(model, uv_index, &what)) return Fail(path, what, error);
+        if (uv.Components() != 2 || !IsFloatOrUnorm(uv, model.accessors[uv_index])) {
+          return Fail(path,
+                      prim_name + ": " + uv_name +
+                          " must be a VEC2 of floats or normalized unsigned bytes or shorts",
+                      error);
+        }
+        if (uv.Count() != count) {
+          return Fail(path,
+                      prim_name + ": " + uv_name + " holds " + std::to_string(uv.Count()) +
+                          " elements for " + std::to_string(count) + " vertices",
+                      error);
+        }
+      }
+      if (color_index >= 0) {
+        if (!col.Init(model, color_index, &what)) return Fail(path, what, error);
+        if ((col.Components() != 3 && col.Components() != 4) ||
+            !IsFloatOrUnorm(col, model.accessors[color_index])) {
+          return Fail(path,
+                      prim_name +
+                          ": COLOR_0 must be a VEC3 or VEC4 of floats or normalized unsigned "
+                          "bytes or shorts",
+                      error);
+        }
+        if (col.Count() != count) {
+          return Fail(path,
+                      prim_name + ": COLOR_0 holds " + std::to_string(col.Count()) +
+                          " elements for " + std::to_string(count) + " vertices",
+                      error);
+        }
+      }
+
       const uint32_t base = static_cast<uint32_t>(mesh.positions.size());
       for (size_t v = 0; v < count; ++v) {
         mesh.positions.push_back(glm::vec3(pos.Read(v)));
         mesh.normals.push_back(normal_index >= 0 ? glm::vec3(nrm.Read(v)) : glm::vec3(0, 1, 0));
+        mesh.uvs.push_back(uv_index >= 0 ? glm::vec2(uv.Read(v)) : glm::vec2(0.0f));
+        glm::vec4 color(1.0f);
+        if (color_index >= 0) {
+          color = col.Read(v);
+          if (col.Components() == 3) color.w = 1.0f;
+          // Float colours may hold anything; glTF's range is [0, 1] (NaN reads as 0).
+          for (int c = 0; c < 4; ++c)
+            color[c] = color[c] >= 0.0f ? std::min(color[c], 1.0f) : 0.0f;
+        }
+        mesh.colors.push_back(color);
         const glm::vec4 jv = jnt.Read(v);
         glm::vec4 wv = wgt.Read(v);
         glm::u16vec4 ji(0);
@@ -345,7 +496,6 @@ bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* e
         mesh.joints.push_back(ji);
         mesh.weights.push_back(wv / sum);
       }
-      SkinnedPrimitive out_prim;
       out_prim.first_index = static_cast<uint32_t>(mesh.indices.size());
       if (prim.indices >= 0) {
         AccessorReader idx;
@@ -366,11 +516,6 @@ bool LoadSkinnedModel(const std::string& path, SkinnedModel* out, std::string* e
           mesh.indices.push_back(base + static_cast<uint32_t>(i));
       }
       out_prim.index_count = static_cast<uint32_t>(mesh.indices.size()) - out_prim.first_index;
-      if (prim.material >= 0 && prim.material < static_cast<int>(model.materials.size())) {
-        const std::vector<double>& c =
-            model.materials[prim.material].pbrMetallicRoughness.baseColorFactor;
-        if (c.size() == 4) out_prim.base_color = glm::vec4(c[0], c[1], c[2], c[3]);
-      }
       mesh.primitives.push_back(out_prim);
     }
   }
