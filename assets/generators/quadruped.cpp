@@ -1,12 +1,20 @@
 // Generates assets/characters/quadruped.gltf (+ .bin) and quadruped.rig.json: a small four-legged
 // test rig with a tail, built the way many exporters leave a model: Z up, facing -Y, in
 // centimetres, with its own bone names. Its profile maps it onto the same animation code as the
-// wolf. Usage: howl-gen-quadruped <output-dir>
+// wolf. Its coat has a base colour texture (a striped fur pattern made here, embedded in the .bin
+// as a PNG) on TEXCOORD_0 and a darker back in COLOR_0, as textured models from elsewhere do.
+// Usage: howl-gen-quadruped <output-dir>
+#include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb_image_write.h>
 
 #include "common/anim/skinned_gltf_writer.hpp"
 
@@ -20,6 +28,50 @@ using howl::gen::W;
 // centimetres).
 glm::vec3 M(float x, float y, float z) {
   return glm::vec3(x, -z, y) * 100.0f;
+}
+
+constexpr int kFurSize = 128;  // texture side, pixels
+
+// A hash of a texel (integers only, so every machine makes the same pattern), in [0, 1).
+float Hash(uint32_t x, uint32_t y) {
+  uint32_t h = x * 374761393u + y * 668265263u;
+  h = (h ^ (h >> 13)) * 1274126177u;
+  return static_cast<float>((h ^ (h >> 16)) & 0xffffu) / 65536.0f;
+}
+
+// The coat texture, sRGB bytes, rows top to bottom: a tawny coat with dark, wavy stripes across
+// the body (u runs from tail to nose, v from the back down) and fine fur grain; encoded as PNG.
+std::vector<unsigned char> FurPng() {
+  std::vector<unsigned char> rgb(kFurSize * kFurSize * 3);
+  for (int y = 0; y < kFurSize; ++y) {
+    for (int x = 0; x < kFurSize; ++x) {
+      const float u = static_cast<float>(x) / kFurSize;
+      const float v = static_cast<float>(y) / kFurSize;
+      // Seven stripes along the body, waving with height; the wave and the hash give each its
+      // ragged edge.
+      const float wave = 0.035f * static_cast<float>(std::sin(v * 2.0 * 3.14159265358979 * 1.5));
+      const float phase = (u + wave) * 7.0f;
+      const float across = std::abs(phase - std::floor(phase) - 0.5f);  // 0 mid-stripe
+      const float grain = Hash(static_cast<uint32_t>(x), static_cast<uint32_t>(y / 2));
+      const bool stripe = across < 0.13f + 0.06f * grain;
+      const float shade = 0.86f + 0.14f * grain;
+      const float coat[3] = {205.0f, 152.0f, 96.0f};
+      const float dark[3] = {62.0f, 40.0f, 26.0f};
+      for (int c = 0; c < 3; ++c) {
+        const float value = (stripe ? dark[c] : coat[c]) * shade;
+        rgb[(y * kFurSize + x) * 3 + c] = static_cast<unsigned char>(value + 0.5f);
+      }
+    }
+  }
+  std::vector<unsigned char> png;
+  stbi_write_png_to_func(
+      [](void* context, void* data, int size) {
+        auto* out = static_cast<std::vector<unsigned char>*>(context);
+        const auto* bytes = static_cast<const unsigned char*>(data);
+        out->insert(out->end(), bytes, bytes + size);
+      },
+      &png, kFurSize, kFurSize, 3, rgb.data(), kFurSize * 3);
+  return png;
 }
 
 }  // namespace
@@ -65,7 +117,16 @@ int main(int argc, char** argv) {
                   M(0, 0.58f - 0.02f * t, -0.28f - 0.08f * t));
   }
 
-  MeshBuilder m({{"coat", {0.55f, 0.36f, 0.20f, 1}}, {"dark", {0.12f, 0.09f, 0.07f, 1}}});
+  // The coat's colour comes from the texture; the paws keep a plain dark base colour.
+  MeshBuilder m({{"coat", {1, 1, 1, 1}, 0}, {"dark", {0.12f, 0.09f, 0.07f, 1}}});
+  // A side projection (model space: -Y forward, +Z up, centimetres) maps the stripes across the
+  // flanks and over the back; the back is darker than the belly.
+  m.SetSurface(
+      [](glm::vec3 p, glm::vec3) { return glm::vec2((60.0f - p.y) / 120.0f, 1.0f - p.z / 90.0f); },
+      [](glm::vec3 p) {
+        const float back = std::fmin(std::fmax((p.z - 45.0f) / 30.0f, 0.0f), 1.0f);
+        return glm::vec4(1.0f - 0.30f * back, 1.0f - 0.36f * back, 1.0f - 0.40f * back, 1.0f);
+      });
   auto P = [&](int k) { return j[k].position; };
   auto half = [](int a, int b) { return W(a, 0.5f, b, 0.5f); };
   m.Prism(0, P(hips) - M(0, 0, 0.08f), P(chest) + M(0, 0, 0.06f), 14.0f, 15.0f, 8, W(hips),
@@ -90,7 +151,12 @@ int main(int argc, char** argv) {
   }
 
   std::string error;
-  if (!howl::gen::WriteSkinnedGltf(dir, "quadruped", j, m, &error)) {
+  const std::vector<unsigned char> fur = FurPng();
+  if (fur.empty()) {
+    std::fprintf(stderr, "howl-gen-quadruped: PNG encoding of the fur texture failed\n");
+    return 1;
+  }
+  if (!howl::gen::WriteSkinnedGltf(dir, "quadruped", j, m, &error, {fur})) {
     std::fprintf(stderr, "howl-gen-quadruped: %s\n", error.c_str());
     return 1;
   }

@@ -9,12 +9,14 @@
 #include <cstdint>
 #include <cstring>
 #include <fstream>
+#include <functional>
 #include <string>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include <glm/geometric.hpp>
+#include <glm/vec2.hpp>
 #include <glm/vec3.hpp>
 #include <glm/vec4.hpp>
 
@@ -48,14 +50,29 @@ inline Weights W(int a, float wa, int b, float wb) {
 
 struct Material {
   std::string name;
-  glm::vec4 color;  // linear RGBA base colour
+  glm::vec4 color;   // linear RGBA base colour factor
+  int texture = -1;  // base colour texture: index into WriteSkinnedGltf's `png_textures`, or -1
 };
+
+// Texture coordinates of a vertex from its position and face normal (model space): glTF texture
+// space, (0, 0) the image's top-left corner.
+using UvFunction = std::function<glm::vec2(glm::vec3 position, glm::vec3 normal)>;
+// Vertex colour from a position (model space): linear RGBA in [0, 1].
+using ColorFunction = std::function<glm::vec4(glm::vec3 position)>;
 
 // Flat-shaded triangles grouped by material (one glTF primitive per material).
 class MeshBuilder {
  public:
   explicit MeshBuilder(std::vector<Material> materials) : materials_(std::move(materials)) {
     groups_.resize(materials_.size());
+  }
+
+  // With `uv` set, every vertex added afterwards gets TEXCOORD_0 from it; with `color` set,
+  // COLOR_0 (stored as normalized unsigned bytes). Set both before the first triangle, as every
+  // vertex of the model needs them.
+  void SetSurface(UvFunction uv, ColorFunction color) {
+    uv_ = std::move(uv);
+    color_ = std::move(color);
   }
 
   // Counter-clockwise seen from outside.
@@ -70,6 +87,8 @@ class MeshBuilder {
     for (const auto& [p, w] : {std::pair{a, wa}, std::pair{b, wb}, std::pair{c, wc}}) {
       g.positions.push_back(p);
       g.normals.push_back(n);
+      if (uv_) g.uvs.push_back(uv_(p, n));
+      if (color_) g.colors.push_back(color_(p));
       Weights nw = w;
       float sum = 0.0f;
       for (float x : nw.weight)
@@ -138,6 +157,8 @@ class MeshBuilder {
 
   struct Group {
     std::vector<glm::vec3> positions, normals;
+    std::vector<glm::vec2> uvs;     // empty without SetSurface's uv
+    std::vector<glm::vec4> colors;  // empty without SetSurface's color
     std::vector<Weights> weights;
     std::vector<uint32_t> indices;
   };
@@ -147,10 +168,10 @@ class MeshBuilder {
  private:
   std::vector<Material> materials_;
   std::vector<Group> groups_;
+  UvFunction uv_;
+  ColorFunction color_;
 };
 
-// Writes `<dir>/<name>.gltf` and `<dir>/<name>.bin`: one skinned mesh node, the joint nodes
-// (translation-only rest transforms) and inverse bind matrices.
 inline bool WriteText(const std::string& path, const std::string& text, std::string* error) {
   std::ofstream f(path, std::ios::binary);
   f << text;
@@ -161,9 +182,14 @@ inline bool WriteText(const std::string& path, const std::string& text, std::str
   return true;
 }
 
+// Writes `<dir>/<name>.gltf` and `<dir>/<name>.bin`: one skinned mesh node, the joint nodes
+// (translation-only rest transforms) and inverse bind matrices. Each of `png_textures` (the bytes
+// of a PNG file) is embedded in the .bin as an image behind a texture with a repeating, mipmapped
+// sampler, for materials to name.
 inline bool WriteSkinnedGltf(const std::string& dir, const std::string& name,
                              const std::vector<Joint>& joints, const MeshBuilder& mesh,
-                             std::string* error) {
+                             std::string* error,
+                             const std::vector<std::vector<unsigned char>>& png_textures = {}) {
   using nlohmann::ordered_json;
   std::vector<unsigned char> bin;
   auto align4 = [&] {
@@ -233,6 +259,13 @@ inline bool WriteSkinnedGltf(const std::string& dir, const std::string& name,
     mj["name"] = mat.name;
     mj["pbrMetallicRoughness"]["baseColorFactor"] = {mat.color.x, mat.color.y, mat.color.z,
                                                      mat.color.w};
+    if (mat.texture >= 0) {
+      if (static_cast<size_t>(mat.texture) >= png_textures.size()) {
+        if (error) *error = name + ": material '" + mat.name + "' names a missing texture";
+        return false;
+      }
+      mj["pbrMetallicRoughness"]["baseColorTexture"]["index"] = mat.texture;
+    }
     mj["pbrMetallicRoughness"]["metallicFactor"] = 0.0;
     mj["pbrMetallicRoughness"]["roughnessFactor"] = 0.8;
     materials.push_back(mj);
@@ -252,6 +285,23 @@ inline bool WriteSkinnedGltf(const std::string& dir, const std::string& name,
     off = bin.size();
     put(g.normals.data(), count * sizeof(glm::vec3));
     const int nrm = add_accessor(add_view(off, bin.size() - off, 34962), 5126, count, "VEC3");
+    int uv = -1, color = -1;
+    if (!g.uvs.empty()) {
+      off = bin.size();
+      put(g.uvs.data(), count * sizeof(glm::vec2));
+      uv = add_accessor(add_view(off, bin.size() - off, 34962), 5126, count, "VEC2");
+    }
+    if (!g.colors.empty()) {
+      off = bin.size();
+      for (const glm::vec4& c : g.colors) {
+        for (int k = 0; k < 4; ++k) {
+          const float x = c[k] < 0.0f ? 0.0f : (c[k] > 1.0f ? 1.0f : c[k]);
+          bin.push_back(static_cast<unsigned char>(std::lround(x * 255.0f)));
+        }
+      }
+      color = add_accessor(add_view(off, bin.size() - off, 34962), 5121, count, "VEC4");
+      accessors[color]["normalized"] = true;
+    }
     off = bin.size();
     for (const Weights& w : g.weights)
       put(w.joint.data(), 8);
@@ -269,9 +319,23 @@ inline bool WriteSkinnedGltf(const std::string& dir, const std::string& name,
     prim["attributes"]["NORMAL"] = nrm;
     prim["attributes"]["JOINTS_0"] = jnt;
     prim["attributes"]["WEIGHTS_0"] = wgt;
+    if (uv >= 0) prim["attributes"]["TEXCOORD_0"] = uv;
+    if (color >= 0) prim["attributes"]["COLOR_0"] = color;
     prim["indices"] = idx;
     prim["material"] = static_cast<int>(m);
     primitives.push_back(prim);
+  }
+  ordered_json images = ordered_json::array();
+  ordered_json textures = ordered_json::array();
+  for (size_t t = 0; t < png_textures.size(); ++t) {
+    align4();
+    const size_t off = bin.size();
+    put(png_textures[t].data(), png_textures[t].size());
+    ordered_json image;
+    image["bufferView"] = add_view(off, png_textures[t].size(), 0);
+    image["mimeType"] = "image/png";
+    images.push_back(image);
+    textures.push_back(ordered_json{{"sampler", 0}, {"source", static_cast<int>(t)}});
   }
   align4();
 
@@ -305,6 +369,13 @@ inline bool WriteSkinnedGltf(const std::string& dir, const std::string& name,
   if (root_joints.size() == 1) skin["skeleton"] = root_joints[0];
   doc["skins"] = ordered_json::array({skin});
   doc["materials"] = materials;
+  if (!textures.empty()) {
+    doc["textures"] = textures;
+    doc["images"] = images;
+    // Linear filtering with trilinear mipmaps, repeating in both directions.
+    doc["samplers"] = ordered_json::array({ordered_json{
+        {"magFilter", 9729}, {"minFilter", 9987}, {"wrapS", 10497}, {"wrapT", 10497}}});
+  }
   doc["accessors"] = accessors;
   doc["bufferViews"] = views;
   doc["buffers"] =
