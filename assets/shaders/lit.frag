@@ -1,13 +1,17 @@
 #version 330 core
 // Directional sun + hemispherical ambient, PCF shadow map, optional metre grid on the level,
-// emissive term for glowing things, distance fog toward the sky colour.
+// emissive term for glowing things, distance fog toward the sky colour. Albedo is glTF's base
+// colour (texture * factor * vertex colour), then the tint on top.
 in vec3 v_world;
 in vec3 v_normal;
 in vec3 v_color;
+in vec2 v_uv;
 in vec4 v_light_clip;
 
-uniform vec4 u_color;             // linear RGBA; multiplies the vertex colour when that is used
+uniform vec4 u_color;             // linear RGBA base colour factor
 uniform int u_use_vertex_color;
+uniform sampler2D u_base_color_texture;  // sRGB texels, sampled as linear RGB
+uniform vec3 u_tint;              // linear RGB; multiplies the base colour (player coats)
 uniform float u_emissive;         // 0 lit normally, 1 fully self-lit
 uniform float u_grid;             // strength of the 1 m grid lines (level only)
 uniform vec3 u_sun_dir;           // unit, world space, from the surface toward the sun
@@ -39,8 +43,9 @@ float Shadow(vec3 n) {
 void main() {
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
-  vec3 albedo = u_color.rgb;
+  vec3 albedo = texture(u_base_color_texture, v_uv).rgb * u_color.rgb;
   if (u_use_vertex_color == 1) albedo *= v_color;
+  albedo *= u_tint;
   if (u_grid > 0.0) {
     // Thin lines on every metre, fading with distance so they do not alias.
     vec3 f = abs(fract(v_world + 0.5) - 0.5) / fwidth(v_world);

@@ -11,6 +11,7 @@ uniform mat4 u_light_view_proj;  // world -> shadow map clip
 out vec3 v_world;
 out vec3 v_normal;
 out vec3 v_color;
+out vec2 v_uv;  // static geometry is untextured: the renderer binds a white texel
 out vec4 v_light_clip;
 
 void main() {
@@ -18,6 +19,7 @@ void main() {
   v_world = world.xyz;
   v_normal = mat3(u_model) * a_normal;
   v_color = a_color;
+  v_uv = vec2(0.0);
   v_light_clip = u_light_view_proj * world;
   gl_Position = u_view_proj * world;
 }

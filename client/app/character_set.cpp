@@ -22,13 +22,17 @@ class AnimWolf : public CharacterSet {
     mesh_.joints = m.joints;
     mesh_.weights = m.weights;
     mesh_.indices = m.indices;
-    // Materials become vertex colours so the whole wolf is one draw call.
-    mesh_.colors.assign(m.positions.size(), glm::vec3(0.6f));
+    mesh_.uvs = m.uvs;
+    // Opaque drawing: the vertex colours' alpha is not used.
+    mesh_.colors.reserve(m.colors.size());
+    for (const glm::vec4& c : m.colors)
+      mesh_.colors.push_back(glm::vec3(c));
+    // One part per glTF primitive, as each has its own base colour factor and texture.
     for (const SkinnedPrimitive& p : m.primitives) {
-      for (uint32_t i = p.first_index; i < p.first_index + p.index_count && i < m.indices.size();
-           ++i) {
-        mesh_.colors[m.indices[i]] = glm::vec3(p.base_color);
-      }
+      mesh_.parts.push_back({p.first_index, p.index_count, p.base_color, p.texture});
+    }
+    for (const SkinnedTexture& t : m.textures) {
+      mesh_.textures.push_back({t.width, t.height, t.rgba, t.wrap_s, t.wrap_t});
     }
   }
 

@@ -43,6 +43,13 @@ GLuint Compile(GLenum stage, const std::string& path, const std::string& source,
   return shader;
 }
 
+static_assert(kWrapRepeat == GL_REPEAT && kWrapClampToEdge == GL_CLAMP_TO_EDGE &&
+              kWrapMirroredRepeat == GL_MIRRORED_REPEAT);
+
+GLint ToGlWrap(int mode) {
+  return mode == kWrapClampToEdge || mode == kWrapMirroredRepeat ? mode : GL_REPEAT;
+}
+
 GLenum ToGl(AttribType type) {
   switch (type) {
     case AttribType::kUInt8:
@@ -246,6 +253,29 @@ void DepthTarget::EndWrite() {
 }
 
 void DepthTarget::BindTexture(int unit) const {
+  glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
+  glBindTexture(GL_TEXTURE_2D, texture_);
+}
+
+Texture::~Texture() {
+  if (texture_) glDeleteTextures(1, &texture_);
+}
+
+void Texture::Create(int width, int height, const uint8_t* rgba, int wrap_s, int wrap_t) {
+  if (!texture_) glGenTextures(1, &texture_);
+  glBindTexture(GL_TEXTURE_2D, texture_);
+  glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  glTexImage2D(GL_TEXTURE_2D, 0, GL_SRGB8_ALPHA8, width, height, 0, GL_RGBA, GL_UNSIGNED_BYTE,
+               rgba);
+  glGenerateMipmap(GL_TEXTURE_2D);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MIN_FILTER, GL_LINEAR_MIPMAP_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_S, ToGlWrap(wrap_s));
+  glTexParameteri(GL_TEXTURE_2D, GL_TEXTURE_WRAP_T, ToGlWrap(wrap_t));
+  glBindTexture(GL_TEXTURE_2D, 0);
+}
+
+void Texture::Bind(int unit) const {
   glActiveTexture(GL_TEXTURE0 + static_cast<GLenum>(unit));
   glBindTexture(GL_TEXTURE_2D, texture_);
 }

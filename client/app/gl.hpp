@@ -107,6 +107,28 @@ class DepthTarget {
   int size_ = 0;
 };
 
+// GL texture wrap modes (the same values as glTF samplers use).
+inline constexpr int kWrapRepeat = 10497;          // GL_REPEAT
+inline constexpr int kWrapClampToEdge = 33071;     // GL_CLAMP_TO_EDGE
+inline constexpr int kWrapMirroredRepeat = 33648;  // GL_MIRRORED_REPEAT
+
+// An 8-bit RGBA colour texture holding sRGB-encoded texels (sampled as linear RGB), with mipmaps.
+class Texture {
+ public:
+  Texture() = default;
+  Texture(const Texture&) = delete;
+  Texture& operator=(const Texture&) = delete;
+  ~Texture();
+
+  // `rgba` holds width * height * 4 bytes, its first row at texture coordinate t = 0. `wrap_s`
+  // and `wrap_t` are kWrap* modes; any other value repeats.
+  void Create(int width, int height, const uint8_t* rgba, int wrap_s, int wrap_t);
+  void Bind(int unit) const;
+
+ private:
+  uint32_t texture_ = 0;
+};
+
 // Draws one triangle covering the screen; the vertex shader derives it from gl_VertexID.
 void DrawFullscreenTriangle();
 

@@ -34,7 +34,12 @@ struct SkinnedVertex {
   glm::vec3 color;
   glm::u16vec4 joints;
   glm::vec4 weights;
+  glm::vec2 uv;
 };
+
+// Texture units: the shadow map, then the base colour texture.
+constexpr int kShadowUnit = 0;
+constexpr int kBaseColorUnit = 1;
 
 struct BeamVertex {
   glm::vec3 position;
@@ -75,6 +80,9 @@ struct Renderer::Impl {
   gl::Shader lit, skinned, shadow, skinned_shadow, beam, sky;
   gl::Mesh level_mesh, sphere_mesh, character_mesh, beam_mesh;
   gl::DepthTarget shadow_map;
+  gl::Texture white;  // 1x1, for whatever has no base colour texture
+  std::vector<std::unique_ptr<gl::Texture>> character_textures;
+  std::vector<SkinnedPartData> character_parts;
   std::vector<LevelMesh> level_parts;
   glm::mat4 light_view_proj{1.0f};
   std::vector<BeamVertex> beam_vertices;  // rebuilt every frame
@@ -91,7 +99,9 @@ struct Renderer::Impl {
     s.Set("u_camera_pos", f.eye);
     s.Set("u_fog_color", kHorizon);
     s.Set("u_fog_density", kFogDensity);
-    s.Set("u_shadow_map", 0);
+    s.Set("u_shadow_map", kShadowUnit);
+    s.Set("u_base_color_texture", kBaseColorUnit);
+    s.Set("u_tint", glm::vec3(1.0f));
     s.Set("u_shadow_texel", 1.0f / static_cast<float>(kShadowMapSize));
     s.Set("u_emissive", 0.0f);
     s.Set("u_grid", 0.0f);
@@ -146,6 +156,8 @@ bool Renderer::Init(const std::string& dir, std::string* error) {
     return false;
   }
   if (!r.shadow_map.Create(kShadowMapSize, error)) return false;
+  const uint8_t white[4] = {255, 255, 255, 255};
+  r.white.Create(1, 1, white, gl::kWrapRepeat, gl::kWrapRepeat);
   r.level_mesh.Create(sizeof(LitVertex), LitLayout(), false);
   r.sphere_mesh.Create(sizeof(LitVertex), LitLayout(), false);
   std::vector<LitVertex> sv;
@@ -157,7 +169,8 @@ bool Renderer::Init(const std::string& dir, std::string* error) {
                            {1, 3, gl::AttribType::kFloat, offsetof(SkinnedVertex, normal)},
                            {2, 3, gl::AttribType::kFloat, offsetof(SkinnedVertex, color)},
                            {3, 4, gl::AttribType::kUInt16, offsetof(SkinnedVertex, joints), true},
-                           {4, 4, gl::AttribType::kFloat, offsetof(SkinnedVertex, weights)}},
+                           {4, 4, gl::AttribType::kFloat, offsetof(SkinnedVertex, weights)},
+                           {5, 2, gl::AttribType::kFloat, offsetof(SkinnedVertex, uv)}},
                           false);
   r.beam_mesh.Create(sizeof(BeamVertex),
                      {{0, 3, gl::AttribType::kFloat, offsetof(BeamVertex, position)},
@@ -198,7 +211,8 @@ void Renderer::SetCharacterModel(const SkinnedMeshData& m) {
     SkinnedVertex& v = vertices[i];
     v.position = m.positions[i];
     v.normal = i < m.normals.size() ? m.normals[i] : glm::vec3(0, 1, 0);
-    v.color = i < m.colors.size() ? m.colors[i] : glm::vec3(0.6f);
+    v.color = i < m.colors.size() ? m.colors[i] : glm::vec3(1.0f);
+    v.uv = i < m.uvs.size() ? m.uvs[i] : glm::vec2(0.0f);
     v.joints = i < m.joints.size() ? m.joints[i] : glm::u16vec4(0);
     v.weights = i < m.weights.size() ? m.weights[i] : glm::vec4(1, 0, 0, 0);
     // Indices beyond the uniform array would read garbage; pin them to the root joint.
@@ -210,7 +224,33 @@ void Renderer::SetCharacterModel(const SkinnedMeshData& m) {
     }
   }
   r.character_mesh.Update(vertices.data(), vertices.size(), m.indices.data(), m.indices.size());
-  r.has_character = !m.indices.empty();
+  r.character_textures.clear();
+  for (const TextureData& t : m.textures) {
+    auto texture = std::make_unique<gl::Texture>();
+    if (t.width > 0 && t.height > 0 &&
+        t.rgba.size() == static_cast<size_t>(t.width) * static_cast<size_t>(t.height) * 4) {
+      texture->Create(t.width, t.height, t.rgba.data(), t.wrap_s, t.wrap_t);
+    } else {
+      const uint8_t white[4] = {255, 255, 255, 255};
+      texture->Create(1, 1, white, gl::kWrapRepeat, gl::kWrapRepeat);
+    }
+    r.character_textures.push_back(std::move(texture));
+  }
+  // Parts outside the index buffer are dropped; a model without parts is one white part.
+  r.character_parts.clear();
+  const size_t index_count = m.indices.size();
+  for (SkinnedPartData part : m.parts) {
+    if (part.first_index > index_count || part.index_count > index_count - part.first_index ||
+        part.index_count == 0) {
+      continue;
+    }
+    if (part.texture >= static_cast<int>(r.character_textures.size())) part.texture = -1;
+    r.character_parts.push_back(part);
+  }
+  if (m.parts.empty() && index_count > 0) {
+    r.character_parts.push_back({0, static_cast<uint32_t>(index_count), glm::vec4(1.0f), -1});
+  }
+  r.has_character = !r.character_parts.empty();
 }
 
 void Renderer::Draw(const RenderFrame& f, int width, int height) {
@@ -270,7 +310,8 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
   ++stats_.draw_calls;
   gl::SetDepthTest(true);
   gl::SetDepthWrite(true);
-  r.shadow_map.BindTexture(0);
+  r.shadow_map.BindTexture(kShadowUnit);
+  r.white.Bind(kBaseColorUnit);
 
   if (r.has_level) {
     r.SetCommonLit(r.lit, f);
@@ -298,13 +339,23 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
   if (r.has_character && !f.characters.empty()) {
     r.SetCommonLit(r.skinned, f);
     r.skinned.Set("u_use_vertex_color", 1);
+    // One draw per material: each has its own base colour factor and texture.
     for (const CharacterDraw& c : f.characters) {
       r.skinned.Set("u_model", c.model);
-      r.skinned.Set("u_color", glm::vec4(c.tint, 1.0f));
+      r.skinned.Set("u_tint", c.tint);
       r.skinned.SetArray("u_joints", c.joints.data(), joint_count(c));
-      r.character_mesh.Draw(gl::Primitive::kTriangles);
-      count(r.character_mesh.index_count());
+      for (const SkinnedPartData& part : r.character_parts) {
+        r.skinned.Set("u_color", part.base_color);
+        if (part.texture >= 0) {
+          r.character_textures[static_cast<size_t>(part.texture)]->Bind(kBaseColorUnit);
+        } else {
+          r.white.Bind(kBaseColorUnit);
+        }
+        r.character_mesh.Draw(gl::Primitive::kTriangles, part.first_index, part.index_count);
+        count(part.index_count);
+      }
     }
+    r.white.Bind(kBaseColorUnit);
   }
 
   // Glowing things: depth-tested against the scene, not writing depth, added on top.

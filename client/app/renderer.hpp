@@ -20,20 +20,40 @@ struct Level;
 
 inline constexpr int kMaxJoints = 96;  // keep equal to kMaxJoints in the skinned shaders
 
-// A skinned model in its bind pose, model space, metres.
+// A base colour texture of a skinned model.
+struct TextureData {
+  int width = 0, height = 0;  // pixels
+  std::vector<uint8_t> rgba;  // width * height * 4 bytes, sRGB-encoded, rows top to bottom
+  int wrap_s = gl::kWrapRepeat, wrap_t = gl::kWrapRepeat;  // glTF sampler wrap modes
+};
+
+// One material's range of a skinned model's indices, drawn with its base colour.
+struct SkinnedPartData {
+  uint32_t first_index = 0, index_count = 0;  // into SkinnedMeshData::indices
+  glm::vec4 base_color{1.0f};                 // linear RGBA factor
+  int texture = -1;  // into SkinnedMeshData::textures; -1 draws with a white texel
+};
+
+// A skinned model in its bind pose, model space, metres. A surface point's albedo is
+// texture(uv) * part base_color * vertex color.
 struct SkinnedMeshData {
   std::vector<glm::vec3> positions;
   std::vector<glm::vec3> normals;
-  std::vector<glm::vec3> colors;     // linear RGB of each vertex's material
+  std::vector<glm::vec2> uvs;        // texture coordinates, (0, 0) the image's top-left corner
+  std::vector<glm::vec3> colors;     // linear RGB vertex colours
   std::vector<glm::u16vec4> joints;  // skin joint indices
   std::vector<glm::vec4> weights;
   std::vector<uint32_t> indices;  // triangle list
+  std::vector<SkinnedPartData> parts;
+  std::vector<TextureData> textures;
 };
 
 struct CharacterDraw {
   glm::mat4 model{1.0f};          // model -> world
   std::vector<glm::mat4> joints;  // skinning matrices (model space posed * inverse bind)
-  glm::vec3 tint{1.0f};           // multiplies the model's colours
+  // The player's coat, linear RGB: multiplies the model's own albedo (texture, base colour and
+  // vertex colours), so its pattern still shows through.
+  glm::vec3 tint{1.0f};
 };
 
 struct SphereDraw {
