@@ -1,6 +1,7 @@
-// libFuzzer harness for the character loader: howl::LoadSkinnedModel (ReadGltfFile, then the
-// skin, joint hierarchy, inverse bind matrices and skinned mesh) on an arbitrary file, written
-// to a scratch file first as in fuzz_level. Must never crash, hang or trip ASan/UBSan.
+// libFuzzer harness for the character loader: howl::LoadSkinnedModel (ReadGltfFile with its
+// PNG/JPEG image decoding, then the skin, joint hierarchy, inverse bind matrices, skinned mesh and
+// base colour: UVs, vertex colours, materials and textures) on an arbitrary file, written to a
+// scratch file first as in fuzz_level. Must never crash, hang or trip ASan/UBSan.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>

@@ -1,9 +1,11 @@
 """The real client in a real X server (Xvfb, Mesa's software GL): the check tool
 `howl-check --frames N --screenshot` (the game's loop driven by tests/check) with the embedded
-loopback server and bots, twice: the match as it starts, and the staged
-`--scene stairs` with the player and two bots standing on the arena's stairs. Each picture is
-checked with the standard library only: not blank, red (inactive) targets, the local player's
-orange wolf and a laser from the scripted shot. The bots shoot rarely (every 15 s, and not at
+loopback server and bots, three times: the match as it starts, the staged
+`--scene stairs` with the player and two bots standing on the arena's stairs, and the match with
+the committed quadruped (`--character`), whose coat is a striped base colour texture. Each
+picture is checked with the standard library only: not blank, red (inactive) targets, the local
+player's orange coat and a laser from the scripted shot; the quadruped's coat also shows its
+stripes through the player's tint, where the untextured wolf is flat-shaded. The bots shoot rarely (every 15 s, and not at
 all in the scene), so no round ends during the run and the red targets are there to find. The
 game binary `howl` has none of the check-mode flags."""
 
@@ -147,6 +149,44 @@ def check_picture(name, rows):
     expect(counts["laser"] >= 12, f"{name}: no laser pixels in the screenshot")
 
 
+def coat_stripes(rows):
+    """Light-dark alternations per pixel column down the local player's coat: columns through
+    the orange pixels' box (2nd to 98th percentile), counting switches between lit coat (at
+    least 0.6 of the coat's 90th-percentile luminance) and dark reddish pixels (at most 0.55 of
+    it) with anything else skipped. A flat-shaded body switches only at a few face edges; the
+    quadruped's stripes switch several times in every column across its back."""
+    def lum(p):
+        return 0.299 * p[0] + 0.587 * p[1] + 0.114 * p[2]
+
+    def dark_reddish(r, g, b):
+        hi, lo = max(r, g, b), min(r, g, b)
+        return hi == r and hi > 0 and (hi - lo) / hi >= 0.3
+
+    coat = [(x, y) for y, row in enumerate(rows) for x, p in enumerate(row)
+            if is_wolf_orange(*p)]
+    expect(len(coat) >= 200, "too few orange coat pixels to look for stripes")
+    xs = sorted(x for x, _ in coat)
+    ys = sorted(y for _, y in coat)
+    cut = len(coat) // 50
+    x0, x1, y0, y1 = xs[cut], xs[-cut - 1], ys[cut], ys[-cut - 1]
+    lums = sorted(lum(rows[y][x]) for x, y in coat)
+    ref = lums[len(lums) * 9 // 10]
+    switches = 0
+    for x in range(x0, x1 + 1):
+        state = None
+        for y in range(y0, y1 + 1):
+            p = rows[y][x]
+            kind = None
+            if is_wolf_orange(*p) and lum(p) >= 0.6 * ref:
+                kind = "lit"
+            elif dark_reddish(*p) and lum(p) <= 0.55 * ref:
+                kind = "dark"
+            if kind and kind != state:
+                switches += state is not None
+                state = kind
+    return switches / (x1 - x0 + 1)
+
+
 def check_game_rejects(howl, tmp):
     """The check mode is test scaffolding: the game binary refuses its flags before it opens a
     window (so it needs no X server here)."""
@@ -176,6 +216,7 @@ def main():
         # The match as it starts: the player at its spawn looking into the arena.
         _, rows = run_client(check, xvfb, tmp, "match", ["--frames", "120", "--bots", "2"])
         check_picture("match", rows)
+        wolf_stripes = coat_stripes(rows)
         # The staged scene: the player and both bots walk (through the server, animated from
         # their predicted and interpolated motion) onto the stairs and stand on different steps
         # before the frames count; the player then shoots a target.
@@ -183,6 +224,17 @@ def main():
                                ["--scene", "stairs", "--frames", "30", "--bots", "2"])
         expect("scene staged" in out, "stairs: the players did not all reach their steps")
         check_picture("stairs", rows)
+        # The same match with the textured quadruped: its base colour texture, factor and vertex
+        # colours are drawn with the player's tint on top, not replaced by it.
+        quadruped = os.path.join(args.source_dir, "assets", "characters", "quadruped.rig.json")
+        _, rows = run_client(check, xvfb, tmp, "quadruped",
+                             ["--frames", "120", "--bots", "2", "--character", quadruped])
+        check_picture("quadruped", rows)
+        stripes = coat_stripes(rows)
+        print(f"coat light-dark switches per column: quadruped {stripes:.2f}, wolf "
+              f"{wolf_stripes:.2f}")
+        expect(stripes >= 1.5, f"quadruped: its coat is flat ({stripes:.2f} light-dark switches "
+               "per column, the striped texture gives several)")
     print("client screenshot: ok")
 
 
