@@ -7,7 +7,8 @@
 //                     (buffers embedded, so the fuzzer mutates them too).
 //   fuzz_rig_profile: the committed rig profiles, minified, and a minimal one.
 //   fuzz_skinned_model: a minimal skinned model (two joints, one triangle) as a self-contained
-//                     .glb and .gltf.
+//                     .glb and .gltf, and the same with TEXCOORD_0, COLOR_0 and a 2x2 PNG base
+//                     colour texture (in a buffer view of the .glb and .gltf, and as a data URI).
 // Usage: howl-fuzz-seeds OUT_DIR   (the committed corpus is tests/fuzz/corpus)
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +19,10 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+
+#define STB_IMAGE_WRITE_STATIC
+#define STB_IMAGE_WRITE_IMPLEMENTATION
+#include <stb_image_write.h>
 
 #include "common/net/a2s.hpp"
 #include "common/net/discovery.hpp"
@@ -387,12 +392,69 @@ void MinimalSkinnedModel(json* gltf, std::string* bin) {
   };
 }
 
+// A 2x2 RGB PNG: red, green / blue, white.
+std::string TinyPng() {
+  const uint8_t rgb[2 * 2 * 3] = {255, 0, 0, 0, 255, 0, 0, 0, 255, 255, 255, 255};
+  std::string png;
+  stbi_write_png_to_func(
+      [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                                   static_cast<size_t>(size));
+      },
+      &png, 2, 2, 3, rgb, 2 * 3);
+  return png;
+}
+
+// The minimal model with float TEXCOORD_0, normalized unsigned byte COLOR_0 and a base colour
+// texture whose image is TinyPng() in buffer view 8.
+void TexturedSkinnedModel(json* gltf, std::string* bin) {
+  MinimalSkinnedModel(gltf, bin);
+  const float uvs[3][2] = {{0, 0}, {1, 0}, {0.5f, 1}};
+  const uint8_t colors[3][4] = {{255, 255, 255, 255}, {255, 128, 64, 255}, {32, 64, 128, 255}};
+  const std::string png = TinyPng();
+  while (bin->size() % 4 != 0)
+    bin->push_back('\0');
+  const size_t uv_offset = bin->size();
+  bin->append(reinterpret_cast<const char*>(uvs), sizeof uvs);
+  const size_t color_offset = bin->size();
+  bin->append(reinterpret_cast<const char*>(colors), sizeof colors);
+  const size_t png_offset = bin->size();
+  bin->append(png);
+  json& views = (*gltf)["bufferViews"];
+  views.push_back({{"buffer", 0}, {"byteOffset", uv_offset}, {"byteLength", sizeof uvs}});
+  views.push_back({{"buffer", 0}, {"byteOffset", color_offset}, {"byteLength", sizeof colors}});
+  views.push_back({{"buffer", 0}, {"byteOffset", png_offset}, {"byteLength", png.size()}});
+  json& accessors = (*gltf)["accessors"];
+  accessors.push_back({{"bufferView", 6}, {"componentType", 5126}, {"count", 3}, {"type", "VEC2"}});
+  accessors.push_back({{"bufferView", 7},
+                       {"componentType", 5121},
+                       {"normalized", true},
+                       {"count", 3},
+                       {"type", "VEC4"}});
+  json& attributes = (*gltf)["meshes"][0]["primitives"][0]["attributes"];
+  attributes["TEXCOORD_0"] = 6;
+  attributes["COLOR_0"] = 7;
+  (*gltf)["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
+  (*gltf)["textures"] = {{{"sampler", 0}, {"source", 0}}};
+  (*gltf)["images"] = {{{"bufferView", 8}, {"mimeType", "image/png"}}};
+  (*gltf)["samplers"] = {{{"wrapS", 33071}, {"wrapT", 10497}}};
+  (*gltf)["buffers"][0]["byteLength"] = bin->size();
+}
+
 bool WriteSkinnedModelSeeds(const fs::path& dir) {
   json minimal;
   std::string minimal_bin;
   MinimalSkinnedModel(&minimal, &minimal_bin);
   bool ok = WriteText(dir / "minimal.glb", MakeGlb(minimal, minimal_bin));
   ok &= WriteText(dir / "minimal.gltf", MakeEmbeddedGltf(minimal, minimal_bin));
+  json textured;
+  std::string textured_bin;
+  TexturedSkinnedModel(&textured, &textured_bin);
+  ok &= WriteText(dir / "textured.glb", MakeGlb(textured, textured_bin));
+  ok &= WriteText(dir / "textured.gltf", MakeEmbeddedGltf(textured, textured_bin));
+  json data_uri = textured;
+  data_uri["images"][0] = {{"uri", "data:image/png;base64," + Base64(TinyPng())}};
+  ok &= WriteText(dir / "textured-data-uri.gltf", MakeEmbeddedGltf(data_uri, textured_bin));
   return ok;
 }
 
