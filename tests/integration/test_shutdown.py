@@ -1,7 +1,9 @@
 """SIGTERM (and SIGINT) with clients connected: every client is told the server is shutting down,
 and the server exits 0 within 1 s."""
 
+import shutil
 import signal
+import tempfile
 import time
 
 from howl_testlib import Process, check, free_udp_port, parse_args, start_server
@@ -31,3 +33,30 @@ for sig in (signal.SIGTERM, signal.SIGINT):
     finally:
         server.kill()
         bots.kill()
+
+# The graphical client under Xvfb: a server that shuts down ends the game in order, with
+# "server shut down" and exit 0.
+xvfb = shutil.which("xvfb-run")
+check_bin = os.path.join(args.bin_dir, "howl-check")
+if xvfb and os.path.exists(check_bin):
+    port = free_udp_port()
+    server = start_server(args.bin_dir, port)
+    env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tempfile.mkdtemp())
+    if "ASAN_OPTIONS" in env:
+        env["ASAN_OPTIONS"] += ":detect_leaks=0"  # Mesa's unattributable allocations
+    client = Process([xvfb, "-a", "-s", "-screen 0 320x240x24", check_bin, "--connect",
+                      f"127.0.0.1:{port}", "--frames", "100000", "--width", "320",
+                      "--height", "240"], "client", env=env)
+    try:
+        server.wait_for_line(r" join id=\d+ name=", timeout=60)
+        server.proc.send_signal(signal.SIGTERM)
+        check(server.wait(timeout=5) == 0, "server exit code 0")
+        rc = client.wait(timeout=30)
+        check(rc == 0, f"the client exits 0 when the server shuts down (got {rc})")
+        check("howl: server shut down" in client.stdout(),
+              f"and says the server shut down: {client.stdout()[-300:]} {client.stderr()[-300:]}")
+    finally:
+        server.kill()
+        client.kill()
+else:
+    print("skip: the graphical client's shutdown (no xvfb-run or howl-check)")
