@@ -122,7 +122,10 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
   ImGui::Text("Targets left  %d / %d", g.round.targets_left, static_cast<int>(g.targets.size()));
   ImGui::Text("Round %d: %s", g.round.number, PhaseName(g.round.phase));
   if (g.round.countdown_s > 0.0f) ImGui::Text("Next in %.0f s", g.round.countdown_s);
-  if (!g.net.status.empty()) ImGui::TextDisabled("%s", g.net.status.c_str());
+  // Light blue-grey on the dark panel: readable, and still set apart from the score lines.
+  if (!g.net.status.empty()) {
+    ImGui::TextColored(ImVec4(0.70f, 0.85f, 1.0f, 1.0f), "%s", g.net.status.c_str());
+  }
   if (in.debug_view) ImGui::TextColored(ImVec4(1, 0.5f, 0.5f, 1), "IK debug view (F1)");
   ImGui::End();
 
