@@ -74,16 +74,28 @@ void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, float fov_d
     // Keep the chest and the feet in sight, and no wall filling the lower view right in front
     // of the lens: step the eye in until all three rays are clear.
     const glm::vec3 feet = focus - glm::vec3(0.0f, focus_height * 0.75f, 0.0f);
-    const glm::vec3 low_view = Forward(yaw_, pitch_ + glm::radians(fov_deg) * 0.4f);
+    // The bottom edge of the view, at the centre and toward both lower corners (the window is
+    // wider than it is tall, so the corners reach further sideways).
+    const float half_fov = glm::radians(fov_deg) * 0.5f;
+    const glm::vec3 right(std::cos(yaw_), 0.0f, -std::sin(yaw_));
+    const glm::vec3 low_view = Forward(yaw_, pitch_ + half_fov);
+    const glm::vec3 low_views[3] = {low_view, glm::normalize(low_view + right * half_fov),
+                                    glm::normalize(low_view - right * half_fov)};
     constexpr float kClearance = 2.5f;  // metres the lower view must see before any geometry
+    constexpr float kEyeRadius = 0.3f;  // metres of free room round the lens (near plane, bob)
     RayHit hit;
+    Contact contact[1];
     for (; distance > kMinDistance * 0.25f; distance -= 0.25f) {
       const glm::vec3 eye = focus + back * distance;
       const glm::vec3 to_feet = feet - eye;
       const float feet_len = glm::length(to_feet);
       if (world->Raycast(focus, back, distance + 0.25f, &hit)) continue;
+      if (world->OverlapCapsule({eye, eye, kEyeRadius}, contact, 1) > 0) continue;
       if (feet_len > 1e-3f && world->Raycast(eye, to_feet / feet_len, feet_len, &hit)) continue;
-      if (world->Raycast(eye, low_view, std::min(kClearance, distance), &hit)) continue;
+      bool low_clear = true;
+      for (const glm::vec3& v : low_views)
+        low_clear = low_clear && !world->Raycast(eye, v, std::min(kClearance, distance), &hit);
+      if (!low_clear) continue;
       break;
     }
     distance = std::max(distance, kMinDistance * 0.25f);
