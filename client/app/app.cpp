@@ -21,6 +21,7 @@
 #include "client/app/renderer.hpp"
 #include "client/app/settings.hpp"
 #include "client/core/favourites.hpp"
+#include "common/sim/gun_pose.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 
@@ -163,6 +164,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       }
       if (toggles.debug_view) debug_view = !debug_view;
       if (toggles.net_graph) hud.ToggleNetGraph();
+      if (toggles.swap_shoulder) camera.SwapShoulder();
     }
     const bool playing = !hud.menu_open() && !find_games.IsOpen();
     const bool mouse_free = playing && !hud.WantsMouse();
@@ -225,6 +227,17 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     HudInput hud_in;
     hud_in.game = &view;
     hud_in.cursor_px = cursor;
+    if (const GamePlayer* local = LocalPlayer(view)) {
+      // The shot goes from the gun to the aim point; something in between takes it.
+      const GunPose gun = ComputeGunPose(local->feet, command.yaw, command.aim_point);
+      const glm::vec3 to = command.aim_point - gun.muzzle;
+      const float len = glm::length(to);
+      RayHit hit;
+      if (len > 0.1f && world.Raycast(gun.muzzle, gun.forward, len - 0.05f, &hit)) {
+        hud_in.shot_blocked =
+            camera.WorldToScreen(hit.point, window_px, fov_deg, &hud_in.blocked_px);
+      }
+    }
     hud_in.show_scoreboard = playing && input.KeyDown(settings.keys.scoreboard);
     hud_in.debug_view = debug_view;
     hud_in.screen_open = find_games.IsOpen();

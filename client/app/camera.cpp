@@ -18,7 +18,8 @@ constexpr float kMaxPitch = 1.35f;
 constexpr float kMinDistance = 2.0f;  // metres
 constexpr float kMaxDistance = 18.0f;
 constexpr float kNear = 0.05f, kFar = 300.0f;
-constexpr float kFocusHeight = 1.5f;  // metres above the feet the camera orbits
+constexpr float kFocusHeight = 1.5f;     // metres above the feet the camera orbits
+constexpr float kShoulderOffset = 0.6f;  // metres beside the head, the camera's right
 
 glm::vec3 Forward(float yaw, float pitch) {
   // Looking along +Z at yaw 0 and down by `pitch`.
@@ -77,10 +78,10 @@ void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, float fov_d
     // The bottom edge of the view, at the centre and toward both lower corners (the window is
     // wider than it is tall, so the corners reach further sideways).
     const float half_fov = glm::radians(fov_deg) * 0.5f;
-    const glm::vec3 right(std::cos(yaw_), 0.0f, -std::sin(yaw_));
+    const glm::vec3 across(std::cos(yaw_), 0.0f, -std::sin(yaw_));
     const glm::vec3 low_view = Forward(yaw_, pitch_ + half_fov);
-    const glm::vec3 low_views[3] = {low_view, glm::normalize(low_view + right * half_fov),
-                                    glm::normalize(low_view - right * half_fov)};
+    const glm::vec3 low_views[3] = {low_view, glm::normalize(low_view + across * half_fov),
+                                    glm::normalize(low_view - across * half_fov)};
     constexpr float kClearance = 2.5f;  // metres the lower view must see before any geometry
     constexpr float kEyeRadius = 0.3f;  // metres of free room round the lens (near plane, bob)
     RayHit hit;
@@ -116,7 +117,15 @@ void OrbitCamera::FollowPlayer(const glm::vec3& feet, const glm::vec3& middle, f
     pitch_ = hold_pitch_;
     distance_ = hold_distance_;
   }
-  Follow(feet + glm::vec3(0.0f, kFocusHeight, 0.0f), kFocusHeight, fov_deg, world);
+  // The shoulder point comes in toward the head where a wall is closer than the offset.
+  const glm::vec3 head = feet + glm::vec3(0.0f, kFocusHeight, 0.0f);
+  const glm::vec3 side = glm::vec3(-std::cos(yaw_), 0.0f, std::sin(yaw_)) * shoulder_;
+  float offset = kShoulderOffset;
+  RayHit hit;
+  if (world && world->Raycast(head, side, kShoulderOffset + 0.3f, &hit)) {
+    offset = std::max(0.0f, hit.distance - 0.3f);
+  }
+  Follow(head + side * offset, kFocusHeight, fov_deg, world);
 }
 
 void OrbitCamera::HoldAngle(float yaw, float pitch, float distance) {

@@ -49,6 +49,10 @@ class OrbitCamera {
   void SetYaw(float yaw) { yaw_ = yaw; }
   void SetPitch(float pitch) { pitch_ = pitch; }
   void SetDistance(float distance) { distance_ = distance; }
+  // Over-the-shoulder framing: the camera orbits a point beside the head, on the right (+1) or
+  // the left (-1), so the view's centre looks past the player rather than through its head.
+  void SwapShoulder() { shoulder_ = -shoulder_; }
+  float shoulder() const { return shoulder_; }
 
   // World-space ray from the eye through a window pixel (origin top-left).
   Ray ScreenRay(glm::vec2 pixel, glm::vec2 window_px, float fov_deg) const;
@@ -60,6 +64,7 @@ class OrbitCamera {
   float yaw_ = 0.0f;
   float pitch_ = 0.5f;     // radians above the horizon, looking down onto the player
   float distance_ = 6.0f;  // metres from focus
+  float shoulder_ = 1.0f;  // +1 right, -1 left
   glm::vec3 focus_{0.0f};
   glm::vec3 eye_{0.0f, 3.0f, -6.0f};
   glm::vec2 last_mouse_{0.0f};

@@ -31,9 +31,11 @@ const char* PhaseName(GameRound::Phase phase) {
   return "";
 }
 
-void DrawCrosshair(ImDrawList* dl, glm::vec2 c) {
+// White while the shot will land under it; dimmed red while the gun's line is blocked.
+void DrawCrosshair(ImDrawList* dl, glm::vec2 c, bool clear) {
   const ImVec2 p(c.x, c.y);
-  const ImU32 shadow = IM_COL32(0, 0, 0, 160), col = IM_COL32(255, 255, 255, 230);
+  const ImU32 shadow = IM_COL32(0, 0, 0, 160);
+  const ImU32 col = clear ? IM_COL32(255, 255, 255, 230) : IM_COL32(255, 120, 110, 170);
   for (int pass = 0; pass < 2; ++pass) {
     const ImU32 colour = pass == 0 ? shadow : col;
     const float w = pass == 0 ? 4.0f : 2.0f;
@@ -44,6 +46,19 @@ void DrawCrosshair(ImDrawList* dl, glm::vec2 c) {
     dl->AddLine(ImVec2(p.x, p.y + 11), ImVec2(p.x, p.y + 18), colour, w);
   }
   dl->AddCircleFilled(p, 1.5f, col);
+}
+
+// Where a blocked shot will land instead: a red cross in a ring.
+void DrawBlockedMarker(ImDrawList* dl, glm::vec2 c) {
+  const ImVec2 p(c.x, c.y);
+  const ImU32 shadow = IM_COL32(0, 0, 0, 170), col = IM_COL32(255, 60, 40, 255);
+  for (int pass = 0; pass < 2; ++pass) {
+    const ImU32 colour = pass == 0 ? shadow : col;
+    const float w = pass == 0 ? 4.5f : 2.5f;
+    dl->AddCircle(p, 8.0f, colour, 20, w * 0.6f);
+    dl->AddLine(ImVec2(p.x - 6, p.y - 6), ImVec2(p.x + 6, p.y + 6), colour, w);
+    dl->AddLine(ImVec2(p.x - 6, p.y + 6), ImVec2(p.x + 6, p.y - 6), colour, w);
+  }
 }
 
 }  // namespace
@@ -170,7 +185,10 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
 
   if (net_graph_) BuildNetGraph(in);
   if (menu_open_) BuildMenu(&actions, settings);
-  if (!menu_open_ && !in.screen_open) DrawCrosshair(fg, in.cursor_px);
+  if (!menu_open_ && !in.screen_open) {
+    DrawCrosshair(fg, in.cursor_px, !in.shot_blocked);
+    if (in.shot_blocked) DrawBlockedMarker(fg, in.blocked_px);
+  }
   return actions;
 }
 
@@ -238,7 +256,8 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
                               {"Right", &s->keys.right},
                               {"Scoreboard", &s->keys.scoreboard},
                               {"Debug view", &s->keys.debug_view},
-                              {"Net graph", &s->keys.net_graph}};
+                              {"Net graph", &s->keys.net_graph},
+                              {"Swap shoulder", &s->keys.swap_shoulder}};
   for (const Binding& b : bindings) {
     ImGui::PushID(b.label);
     ImGui::Text("%-12s", b.label);

@@ -30,6 +30,10 @@ struct HudInput {
   const GameView* game = nullptr;
   std::vector<NameTag> tags;
   glm::vec2 cursor_px{0.0f};
+  // The gun's line to the aim point is blocked: the shot lands at `blocked_px`, not under the
+  // crosshair.
+  bool shot_blocked = false;
+  glm::vec2 blocked_px{0.0f};
   bool show_scoreboard = false;  // binding held
   bool debug_view = false;
   bool screen_open = false;  // another screen (Find games) has the mouse: no crosshair

@@ -15,6 +15,7 @@ ToggleKeys MapToggleKeys(const InputState& input, const KeyBindings& keys) {
   t.menu = input.KeyPressed(kKeyEscape);
   t.debug_view = input.KeyPressed(keys.debug_view);
   t.net_graph = input.KeyPressed(keys.net_graph);
+  t.swap_shoulder = input.KeyPressed(keys.swap_shoulder);
   return t;
 }
 

@@ -10,9 +10,10 @@ namespace howl {
 
 // Toggle keys pressed this frame.
 struct ToggleKeys {
-  bool menu = false;        // Esc
-  bool debug_view = false;  // keys.debug_view (F1)
-  bool net_graph = false;   // keys.net_graph (F2)
+  bool menu = false;           // Esc
+  bool debug_view = false;     // keys.debug_view (F1)
+  bool net_graph = false;      // keys.net_graph (F2)
+  bool swap_shoulder = false;  // keys.swap_shoulder (Q)
 };
 
 ToggleKeys MapToggleKeys(const InputState& input, const KeyBindings& keys);

@@ -92,6 +92,7 @@ bool LoadSettings(const std::string& path, Settings* s, std::string* error,
       ReadKey(*k, path, "scoreboard", &s->keys.scoreboard, warnings);
       ReadKey(*k, path, "debug_view", &s->keys.debug_view, warnings);
       ReadKey(*k, path, "net_graph", &s->keys.net_graph, warnings);
+      ReadKey(*k, path, "swap_shoulder", &s->keys.swap_shoulder, warnings);
     }
   } catch (const nlohmann::json::exception& e) {
     *error = path + ": " + e.what();
@@ -124,7 +125,8 @@ bool SaveSettings(const std::string& path, const Settings& s, std::string* error
                {"right", s.keys.right},
                {"scoreboard", s.keys.scoreboard},
                {"debug_view", s.keys.debug_view},
-               {"net_graph", s.keys.net_graph}};
+               {"net_graph", s.keys.net_graph},
+               {"swap_shoulder", s.keys.swap_shoulder}};
   std::ofstream out(path, std::ios::trunc);
   out << j.dump(2) << "\n";
   if (!out) {
