@@ -189,9 +189,21 @@ void Server::Tick(double now_s) {
     history_.Record(tick_, std::move(feet));
     SendSnapshots();
   }
+  // Every player's round trip for the scoreboards, every two seconds.
+  if (tick_ % (2 * static_cast<uint64_t>(config_.tick_rate)) == 0) SendPings();
   transport_->Flush(now_s);
   ++tick_;
   ++stats_.ticks;
+}
+
+void Server::SendPings() {
+  PingTable table;
+  for (const Client& c : clients_) {
+    if (!c.Playing()) continue;
+    const uint32_t rtt = transport_->PeerRttMs(c.peer);
+    table.players.push_back({c.id, static_cast<uint16_t>(std::min<uint32_t>(rtt, 65535))});
+  }
+  if (!table.players.empty()) Broadcast(Encode(table), kChannelUnreliable);
 }
 
 void Server::Shutdown(DisconnectReason reason, uint32_t linger_ms) {

@@ -167,6 +167,7 @@ class Server {
   void ApplyMatchEvents();
   // snapshot_sender.cpp
   void SendSnapshots();
+  void SendPings();
   // The world quantized, as every client sees it but for its own player's ground normal.
   SnapshotFrame WorldFrame() const;
 

@@ -175,7 +175,7 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
         if (p->ping_ms >= 0) {
           ImGui::Text("%d", p->ping_ms);
         } else {
-          ImGui::TextUnformatted("-");  // the session measures only its own round trip
+          ImGui::TextUnformatted("-");  // no ping table from the server yet
         }
       }
       ImGui::EndTable();

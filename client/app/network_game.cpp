@@ -179,7 +179,11 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     g.aim_point = p.is_local ? command.aim_point : p.aim_point;
     g.score = p.score;
     g.is_local = p.is_local;
-    g.ping_ms = p.is_local ? static_cast<int>(s.RttMs()) : -1;
+    // Our own round trip from our side; everyone else's from the server's ping table.
+    auto ping = s.Pings().find(p.id);
+    g.ping_ms = p.is_local                ? static_cast<int>(s.RttMs())
+                : ping != s.Pings().end() ? static_cast<int>(ping->second)
+                                          : -1;
     view_.players.push_back(g);
   }
   view_.targets.resize(w.targets.size());

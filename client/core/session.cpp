@@ -176,6 +176,10 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
   } else if (auto* round = std::get_if<RoundEvent>(&message)) {
     if (round->phase == RoundPhase::kPlaying) round_score_ = 0;
     rounds_.push_back(*round);
+  } else if (auto* pings = std::get_if<PingTable>(&message)) {
+    pings_.clear();
+    for (const PingEntry& p : pings->players)
+      pings_[p.id] = p.rtt_ms;
   }
   // Keep event queues bounded if the owner never takes them.
   if (shots_.size() > 256) shots_.erase(shots_.begin(), shots_.begin() + 128);

@@ -123,6 +123,8 @@ class ClientSession {
   uint16_t Score() const { return score_; }
   uint16_t RoundScore() const { return round_score_; }
   const std::map<uint8_t, std::string>& Names() const { return names_; }
+  // Every player's round trip from the server's latest ping table, milliseconds by player id.
+  const std::map<uint8_t, uint16_t>& Pings() const { return pings_; }
   uint32_t RttMs() const;
   SessionStats Stats() const;
   // True once the server has answered (with a ShotEvent) every fire input this client sent.
@@ -160,6 +162,7 @@ class ClientSession {
   uint8_t player_id_ = 0;
   Welcome welcome_;
   std::map<uint8_t, std::string> names_;
+  std::map<uint8_t, uint16_t> pings_;  // round trips, milliseconds, by player id
 
   uint32_t next_sequence_ = 1;
   Prediction prediction_;

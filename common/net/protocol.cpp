@@ -110,6 +110,9 @@ bool Decode(std::span<const uint8_t> bytes, Message* out, const char** error) {
       case MsgType::kRound:
         ok = DecodeAs<RoundEvent>(buf, out);
         break;
+      case MsgType::kPings:
+        ok = DecodeAs<PingTable>(buf, out);
+        break;
       default:
         *error = "unknown message type";
         return false;

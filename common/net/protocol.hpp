@@ -21,7 +21,7 @@ namespace howl {
 // Rides in ENet's connect data as (kProtocolMagic << 16) | kProtocolVersion, and again in Hello.
 constexpr uint16_t kProtocolMagic = 0x484C;  // "HL"
 // 2: Hello carries flags (kHelloBot).
-constexpr uint16_t kProtocolVersion = 2;
+constexpr uint16_t kProtocolVersion = 3;
 constexpr uint32_t ConnectData() {
   return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion;
 }
@@ -71,12 +71,14 @@ enum class MsgType : uint8_t {
   kShot = 7,
   kScore = 8,
   kRound = 9,
+  kPings = 10,  // server -> client, unreliable: every player's round trip, for the scoreboard
 };
 
 // Inputs and snapshots are superseded by the next one; everything else must arrive.
 constexpr int ChannelOf(MsgType type) {
-  return type == MsgType::kInput || type == MsgType::kSnapshot ? kChannelUnreliable
-                                                               : kChannelReliable;
+  return type == MsgType::kInput || type == MsgType::kSnapshot || type == MsgType::kPings
+             ? kChannelUnreliable
+             : kChannelReliable;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -285,8 +287,28 @@ struct RoundEvent {
   }
 };
 
+struct PingEntry {
+  uint8_t id = 0;
+  uint16_t rtt_ms = 0;  // the server's estimate of the player's round trip, milliseconds
+  template <class Ar>
+  void serialize(Ar& ar) {
+    ar(id, rtt_ms);
+  }
+};
+
+// Every playing player's round trip as the server measures it, every couple of seconds; each
+// table replaces the last.
+struct PingTable {
+  static constexpr MsgType kType = MsgType::kPings;
+  std::vector<PingEntry> players;
+  template <class Ar>
+  void serialize(Ar& ar) {
+    BoundedVector(ar, players, kMaxPlayers);
+  }
+};
+
 using Message = std::variant<Hello, Welcome, InputPacket, Snapshot, PlayerJoined, PlayerLeft,
-                             ShotEvent, ScoreEvent, RoundEvent>;
+                             ShotEvent, ScoreEvent, RoundEvent, PingTable>;
 
 // Encodes one message: a type byte followed by its Cereal binary archive.
 template <class M>

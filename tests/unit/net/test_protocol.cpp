@@ -50,6 +50,23 @@ TEST(Protocol, HelloWithUnknownFlagsIsRefused) {
   ASSERT_NE(error, nullptr);
 }
 
+TEST(Protocol, PingTableRoundTripAndBound) {
+  PingTable t;
+  t.players = {{3, 48}, {7, 151}};
+  const PingTable out = RoundTrip(t);
+  ASSERT_EQ(out.players.size(), 2u);
+  EXPECT_EQ(out.players[1].id, 7);
+  EXPECT_EQ(out.players[1].rtt_ms, 151);
+  EXPECT_EQ(ChannelOf(MsgType::kPings), kChannelUnreliable);
+  // A count above the player limit is a bad packet, whatever follows it.
+  std::vector<uint8_t> bytes = Encode(t);
+  bytes[1] = static_cast<uint8_t>(kMaxPlayers + 1);  // after the type byte
+  bytes.resize(bytes.size() + 3 * kMaxPlayers);
+  Message m;
+  const char* error = nullptr;
+  EXPECT_FALSE(Decode(bytes, &m, &error));
+}
+
 TEST(Protocol, SnapshotRoundTrip) {
   const Snapshot in = MakeSnapshot(300);  // over 255: a two-byte length
   const Snapshot out = RoundTrip(in);

@@ -33,6 +33,7 @@ struct Figures {
   uint64_t beams_off = 0;      // of those, more than 1 cm off
   double beam_error_max_m = 0.0;
   bool all_connected = true;
+  bool pings_complete = true;  // every bot holds a round trip for every player
   bool operator==(const Figures&) const = default;
 };
 
@@ -95,6 +96,7 @@ class NetcodeSim : public ::testing::Test {
       f.underruns += st.interpolation_underruns;
       f.snapshots += st.snapshots;
       f.upload_bytes += st.bytes_out;
+      f.pings_complete = f.pings_complete && s.Pings().size() == match.bots().size();
       f.beams_checked += st.beam_origins_checked;
       f.beams_off += st.beam_origins_off;
       f.beam_error_max_m = std::max(f.beam_error_max_m, st.beam_origin_error_max);
@@ -151,7 +153,7 @@ TEST_F(NetcodeSim, SixteenPlayersAtOneFiftyMillisecondsAndFivePercentLoss) {
   ASSERT_GT(f.reconciliations, 0u);
   EXPECT_LT(f.error_sum_m / static_cast<double>(f.reconciliations), 0.001);
   // A shooter's laser starts at the gun it predicted: within 1 cm of where the server fired
-  // from unless that shot was fired from a mispredicted state (2 of 6055 in this match, which
+  // from unless that shot was fired from a mispredicted state (3 of 6017 in this match, which
   // is deterministic, so the bound is checked against one exact number). Others' lasers start
   // at the server's origin itself.
   EXPECT_EQ(f.beams_checked, f.shots_answered);
@@ -185,6 +187,7 @@ TEST_F(NetcodeSim, EveryTickAndSnapshotRatePlays) {
     EXPECT_GE(f.view_hits, 50u) << label;
     EXPECT_GE(static_cast<double>(f.confirmed), 0.99 * static_cast<double>(f.view_hits)) << label;
     EXPECT_EQ(f.shots_answered, f.shots_fired) << label;
+    EXPECT_TRUE(f.pings_complete) << label << ": the scoreboard shows every player's ping";
     // On a clean link every own laser starts within 1 cm of the server's ray origin.
     EXPECT_EQ(f.beams_checked, f.shots_answered) << label;
     EXPECT_LE(f.beam_error_max_m, 0.01) << label;
