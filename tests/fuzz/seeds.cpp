@@ -207,6 +207,10 @@ bool WriteProtocolSeeds(const fs::path& dir) {
   round.phase = howl::RoundPhase::kPlaying;
   round.scores.clear();
   ok &= WriteMessage(dir, "round_started", round);
+
+  howl::PingTable pings;
+  pings.players = {{0, 35}, {1, 152}};
+  ok &= WriteMessage(dir, "pings", pings);
   return ok;
 }
 
