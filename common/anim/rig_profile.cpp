@@ -210,6 +210,13 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
     if (leg.phase_group < 0 || leg.phase_group >= kMaxPhaseGroups) {
       return p.Fail(where + ": 'phase_group' must be in 0.." + std::to_string(kMaxPhaseGroups - 1));
     }
+    if (lj.contains("toe")) {
+      if (!p.Joint(lj["toe"], &leg.toe, where)) return false;
+      if (skeleton.parents[leg.toe] != leg.chain.joints.back()) {
+        return p.Fail(where + ": toe '" + skeleton.joint_names[leg.toe] + "' is not a child of '" +
+                      skeleton.joint_names[leg.chain.joints.back()] + "' in " + skeleton_path);
+      }
+    }
     max_group = std::max(max_group, leg.phase_group);
     r.legs.push_back(std::move(leg));
   }
@@ -322,6 +329,7 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
   };
   for (const LegProfile& leg : r.legs) {
     if (!claim(leg.chain.joints, leg.chain.name)) return false;
+    if (leg.toe >= 0 && !claim({leg.toe}, leg.chain.name + ".toe")) return false;
   }
   if (r.has_aim_arm && !claim(r.aim_arm.chain.joints, "aim_arm")) return false;
   if (r.has_support_arm && !claim(r.support_arm.chain.joints, "support_arm")) return false;

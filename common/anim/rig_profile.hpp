@@ -38,6 +38,9 @@ inline constexpr int kMaxPhaseGroups = 16;
 struct LegProfile {
   ChainProfile chain;
   int phase_group = 0;  // legs of one group step together; groups take turns
+  // Optional toe: a child of the chain's end joint that reaches further along the foot. It turns
+  // with the foot, and the gait keeps it on the tread and out of the level. -1 when none.
+  int toe = -1;
 };
 
 struct GaitProfile {
