@@ -84,6 +84,45 @@ MoveResult SweepMove(const Ctx& c, const glm::vec3& feet, const glm::vec3& delta
   return r;
 }
 
+// Moves the capsule down by up to `distance` (swept) and, on contact, separates it upward until
+// its surface is kSkin from the contact point. Separating straight up rather than along the
+// contact normal keeps the horizontal position: a rounded bottom landing on a step's nose stays
+// over the nose instead of being pushed back off it, which at walking pace would undo the few
+// millimetres a tick carries it across. Never ends above `feet`.
+MoveResult SweepDown(const Ctx& c, const glm::vec3& feet, float distance) {
+  MoveResult r;
+  r.position = feet;
+  if (!(distance > 1e-7f)) return r;
+  const glm::vec3 delta(0.0f, -distance, 0.0f);
+  SweepHit h;
+  if (!c.world.SweepCapsule(CapsuleAt(c, feet), delta, &h)) {
+    r.position = feet + delta;
+    return r;
+  }
+  r.hit = true;
+  r.contact = h;
+  const float travel = std::max(0.0f, h.fraction * distance - 1e-4f);
+  glm::vec3 pos = feet + glm::vec3(0.0f, -travel, 0.0f);
+  // Height above the bottom sphere's centre at which the contact point is kSkin from its surface.
+  const glm::vec3 centre = pos + glm::vec3(0.0f, c.p.radius, 0.0f);
+  const float dx = centre.x - h.point.x, dz = centre.z - h.point.z;
+  const float reach = c.p.radius + kSkin;
+  const float across2 = dx * dx + dz * dz;
+  float lift = kSkin;
+  if (across2 < reach * reach) {
+    lift = std::sqrt(reach * reach - across2) - (centre.y - h.point.y);
+  }
+  lift = std::clamp(lift, 0.0f, travel);
+  const glm::vec3 up(0.0f, lift, 0.0f);
+  SweepHit hu;
+  if (c.world.SweepCapsule(CapsuleAt(c, pos), up, &hu))
+    pos += up * std::max(0.0f, hu.fraction - 0.05f);
+  else
+    pos += up;
+  r.position = pos;
+  return r;
+}
+
 struct Ground {
   bool found = false;
   glm::vec3 normal{0.0f, 1.0f, 0.0f};  // face normal of the supporting triangle, unit
@@ -198,7 +237,7 @@ Ground SnapDown(const Ctx& c, float distance, glm::vec3* feet) {
   if (!c.world.SweepCapsule(CapsuleAt(c, *feet), delta, &h)) return Ground{};
   // Already resting within the skin: stay exactly where we are, so standing still is still.
   if (h.fraction * distance <= 2.0f * kSkin) return ProbeGround(c, *feet);
-  const MoveResult down = SweepMove(c, *feet, delta);
+  const MoveResult down = SweepDown(c, *feet, distance);
   if (!down.hit) return Ground{};
   const Ground g = ProbeGround(c, down.position);
   if (g.found) *feet = down.position;
@@ -228,14 +267,26 @@ void GroundStep(const Ctx& c, const glm::vec3& horizontal, StepState* s) {
   SlideResult chosen = a;
   const float want = glm::length(horizontal);
   const float got_a = glm::length(Horizontal(a.position - s->position));
-  if (a.blocked_by_wall && got_a < want - 1e-5f && c.p.step_height > 0.0f) {
+  bool blocked = a.blocked_by_wall && got_a < want - 1e-5f;
+  if (!blocked && want < 2.0f * kSkin && want > 1e-7f) {
+    // At a crawl a tick can end short of a riser without touching it, and Depenetrate keeps the
+    // capsule kSkin back from it, so the slide alone never reports the block: look ahead.
+    SweepHit ahead;
+    blocked = c.world.SweepCapsule(CapsuleAt(c, a.position), horizontal * (2.0f * kSkin / want),
+                                   &ahead) &&
+              !Walkable(c, ahead.normal);
+  }
+  if (blocked && c.p.step_height > 0.0f) {
     // Up, across (walls only: nothing is climbed by sliding), down.
     const MoveResult up = SweepMove(c, s->position, glm::vec3(0.0f, c.p.step_height, 0.0f));
     const float raised = up.position.y - s->position.y;
     if (raised > 1e-3f) {
-      const SlideResult across = SlideMove(c, up.position, horizontal, true, true);
-      const MoveResult down =
-          SweepMove(c, across.position, glm::vec3(0.0f, -(raised + kSkin), 0.0f));
+      // Pressed against a riser the capsule stands kSkin back from it, so at a crawl a tick's
+      // motion would not carry the bottom sphere over the nose: go across at least 2 kSkin.
+      const float across_len = std::max(want, 2.0f * kSkin);
+      const SlideResult across =
+          SlideMove(c, up.position, horizontal * (across_len / std::max(want, 1e-9f)), true, true);
+      const MoveResult down = SweepDown(c, across.position, raised + kSkin);
       const float got_b = glm::length(Horizontal(down.position - s->position));
       if (down.hit && down.position.y > s->position.y + 1e-3f && got_b > got_a + 1e-5f) {
         const Ground g = ProbeGround(c, down.position);

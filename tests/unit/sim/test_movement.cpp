@@ -92,6 +92,44 @@ TEST(Movement, ClimbsStepsOf20And30Centimetres) {
   }
 }
 
+// At walking pace the capsule meets the riser a few millimetres per tick; it must climb it as it
+// does at a run, with the same step height (and a wall above it still blocks).
+TEST(Movement, ClimbsA30CentimetreStepAtWalkingPace) {
+  for (float speed : {0.1f, 0.3f, 0.5f}) {
+    for (float h : {0.2f, 0.3f}) {
+      const CollisionWorld w = StepWorld(h);
+      MoveParams p;
+      MoveState s = StateAt({0, 0, 0.5f});
+      Tick(w, p, MoveInput{}, 10, &s);
+      ASSERT_TRUE(s.grounded);
+      MoveInput in = Forward();
+      in.forward = speed / p.max_speed;
+      // Long enough to cover 1.5 m at this speed.
+      Tick(w, p, in, static_cast<int>(1.5f / speed / p.tick_dt), &s);
+      EXPECT_GT(s.position.z, 1.5f) << speed << " m/s, step " << h;
+      EXPECT_NEAR(s.position.y, h, 0.01f) << speed << " m/s, step " << h;
+      EXPECT_TRUE(s.grounded) << speed << " m/s, step " << h;
+    }
+  }
+}
+
+TEST(Movement, A50CentimetreWallBlocksAtWalkingPace) {
+  for (float speed : {0.1f, 0.3f}) {
+    for (float h : {0.45f, 0.5f}) {
+      const CollisionWorld w = StepWorld(h);
+      MoveParams p;
+      MoveState s = StateAt({0, 0, 0.5f});
+      MoveInput in = Forward();
+      in.forward = speed / p.max_speed;
+      const float max_y = Tick(w, p, in, static_cast<int>(1.0f / speed / p.tick_dt), &s);
+      EXPECT_LT(max_y, 0.05f) << speed << " m/s, wall " << h;
+      EXPECT_LT(s.position.z, 1.0f - p.radius + 0.01f) << speed << " m/s, wall " << h;
+      EXPECT_GT(s.position.z, 1.0f - p.radius - 0.05f) << speed << " m/s, wall " << h;
+      EXPECT_TRUE(s.grounded) << speed << " m/s, wall " << h;
+    }
+  }
+}
+
 TEST(Movement, RefusesA45CentimetreStep) {
   const CollisionWorld w = StepWorld(0.45f);
   MoveParams p;
