@@ -202,7 +202,9 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
 
   uint32_t chain_index = 0;
   for (size_t i = 0; i < rig.legs().size(); ++i) {
-    SolveChain(rig.legs()[i], to_character(feet_[i].position), kEndRest, nullptr, chain_index++);
+    // The foot turns to the ground under it (its toe, a child, turns with it).
+    const glm::mat3 tilt = FootTilt(feet_[i].normal, in.yaw, prof.gait.foot_max_tilt);
+    SolveChain(rig.legs()[i], to_character(feet_[i].position), kEndExplicit, &tilt, chain_index++);
   }
 
   if (const ChainRuntime* arm = rig.aim_arm()) {

@@ -11,9 +11,11 @@
 namespace howl {
 namespace {
 
-// Ground height under (x, z), searched from root.y + ray_up down to root.y - ray_down.
-bool GroundAt(const GaitJob& job, float x, float z, float* height) {
+// Ground height and normal (unit, world, facing up) under (x, z), searched from root.y + ray_up
+// down to root.y - ray_down.
+bool GroundAt(const GaitJob& job, float x, float z, float* height, glm::vec3* normal = nullptr) {
   const GaitProfile& g = *job.profile;
+  if (normal) *normal = glm::vec3(0.0f, 1.0f, 0.0f);
   if (!job.world) {
     *height = job.root.y;
     return true;
@@ -22,6 +24,7 @@ bool GroundAt(const GaitJob& job, float x, float z, float* height) {
   const glm::vec3 origin(x, job.root.y + g.ray_up, z);
   if (!job.world->Raycast(origin, glm::vec3(0, -1, 0), g.ray_up + g.ray_down, &hit)) return false;
   *height = hit.point.y;
+  if (normal) *normal = hit.normal.y > 0.0f ? hit.normal : -hit.normal;
   return true;
 }
 
@@ -39,13 +42,81 @@ glm::vec3 SlerpOffset(const glm::vec3& a, const glm::vec3& b, float t) {
   return dir * (la + (lb - la) * t);
 }
 
-// Point on the swing path at t in [0, 1]: lift from `from` to the apex, then descend to `to`.
-glm::vec3 SwingPoint(const glm::vec3& from, const glm::vec3& to, float height, float t) {
+// Point on the swing path at t in [0, 1]: lift from `from` to the apex (world height `apex_y`
+// above the middle), then descend to `to`. The path stays in the vertical plane through both
+// ends, its horizontal position moving from one to the other.
+glm::vec3 SwingPoint(const glm::vec3& from, const glm::vec3& to, float apex_y, float t) {
   glm::vec3 centre = (from + to) * 0.5f;
   centre.y = std::min(from.y, to.y);
-  const glm::vec3 apex(centre.x, std::max(from.y, to.y) + height, centre.z);
+  const glm::vec3 apex(centre.x, apex_y, centre.z);
   if (t < 0.5f) return centre + SlerpOffset(from - centre, apex - centre, t * 2.0f);
   return centre + SlerpOffset(apex - centre, to - centre, (t - 0.5f) * 2.0f);
+}
+
+// Ground samples along a swing's line: at most this far apart (a tread's nose is found within
+// this distance of its edge), and at most this many (longer strides sample more coarsely).
+constexpr float kProfileSpacing = 0.04f;
+constexpr int kMaxProfileSamples = 33;
+constexpr int kPathChecks = 24;
+
+// Apex height (world y) of a swing from `from` to `to` whose foot joint, `foot_height` above
+// its sole, keeps `clearance` above the ground under every point of the path: the step height
+// above the higher end or the highest ground between them, raised further where the arc near
+// an end would still pass into a tread's nose.
+float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, float foot_height) {
+  const GaitProfile& g = *job.profile;
+  const float base = std::max(from.y, to.y);
+  const glm::vec3 line(to.x - from.x, 0.0f, to.z - from.z);
+  const float run = glm::length(line);
+  if (!job.world || run < 1e-4f) return base + g.step_height;
+  const int samples =
+      std::clamp(static_cast<int>(std::ceil(run / kProfileSpacing)) + 1, 2, kMaxProfileSamples);
+  float ground[kMaxProfileSamples];
+  float highest = -1e30f, lowest = 1e30f;
+  for (int k = 0; k < samples; ++k) {
+    const float u = static_cast<float>(k) / static_cast<float>(samples - 1);
+    float h;
+    if (!GroundAt(job, from.x + line.x * u, from.z + line.z * u, &h)) h = -1e30f;
+    ground[k] = h;
+    highest = std::max(highest, h);
+    lowest = std::min(lowest, h);
+  }
+  const float need = foot_height + g.swing_clearance;
+  float apex = std::max(base, highest + need) + g.step_height;
+  if (highest - lowest < 1e-4f) return apex;  // level under the whole path: the arcs clear it
+  // The arcs near the ends run low: check the path against the ground under it (the higher of
+  // the two samples around each point, so a nose between samples counts) and lift the apex by
+  // what it misses, a few times.
+  for (int attempt = 0; attempt < 4; ++attempt) {
+    float worst = 0.0f;
+    for (int k = 1; k < kPathChecks; ++k) {
+      const glm::vec3 p =
+          SwingPoint(from, to, apex, static_cast<float>(k) / static_cast<float>(kPathChecks));
+      const float u = std::clamp(
+          glm::dot(glm::vec3(p.x - from.x, 0.0f, p.z - from.z), line) / (run * run), 0.0f, 1.0f);
+      const float f = u * static_cast<float>(samples - 1);
+      const int i0 = std::min(static_cast<int>(f), samples - 2);
+      const float under = std::max(ground[i0], ground[i0 + 1]);
+      // Within a sample of the ends the foot stands on its own ground.
+      if ((i0 == 0 && ground[0] >= ground[1] - 1e-4f) ||
+          (i0 == samples - 2 && ground[samples - 1] >= ground[samples - 2] - 1e-4f)) {
+        continue;
+      }
+      worst = std::max(worst, under + need - p.y);
+    }
+    if (worst <= 0.0f) break;
+    apex += worst * 1.5f;
+  }
+  return apex;
+}
+
+// Rotation by `angle` (radians) about unit `axis`, as a matrix.
+glm::mat3 AxisAngle(const glm::vec3& axis, float angle) {
+  const float c = std::cos(angle), s = std::sin(angle), k = 1.0f - c;
+  const float x = axis.x, y = axis.y, z = axis.z;
+  return glm::mat3(glm::vec3(c + x * x * k, y * x * k + z * s, z * x * k - y * s),
+                   glm::vec3(x * y * k - z * s, c + y * y * k, z * y * k + x * s),
+                   glm::vec3(x * z * k + y * s, y * z * k - x * s, c + z * z * k));
 }
 
 }  // namespace
@@ -54,6 +125,15 @@ glm::vec3 RotateYaw(float yaw, const glm::vec3& v) {
   const float c = std::cos(yaw), s = std::sin(yaw);
   // Yaw 0 faces +Z, +pi/2 faces +X: rotation about +Y.
   return glm::vec3(c * v.x + s * v.z, v.y, -s * v.x + c * v.z);
+}
+
+glm::mat3 FootTilt(const glm::vec3& normal, float yaw, float max_tilt) {
+  const glm::vec3 n = RotateYaw(-yaw, normal);
+  const glm::vec3 axis = glm::cross(glm::vec3(0.0f, 1.0f, 0.0f), n);
+  const float s = glm::length(axis);
+  if (s < 1e-6f || !(n.y > 0.0f)) return glm::mat3(1.0f);
+  const float angle = std::min(std::atan2(s, n.y), max_tilt);
+  return AxisAngle(axis / s, angle);
 }
 
 bool GaitJob::Validate() const {
@@ -85,17 +165,19 @@ bool GaitJob::Run() {
     return root + RotateYaw(yaw, glm::vec3(h.x, 0.0f, h.z));
   };
   // Where a swing starting now should end: where home will be at landing, half a stance ahead.
+  // Also sets the foot's swing end normal.
   auto predict = [&](size_t i) {
     glm::vec3 p = home_world(i) + flat_velocity * (swing_time * 1.5f);
     float ground;
-    if (!GroundAt(*this, p.x, p.z, &ground)) ground = root.y;
+    if (!GroundAt(*this, p.x, p.z, &ground, &feet[i].normal_to)) ground = root.y;
     p.y = ground + legs[i].home.y;
     return p;
   };
-  auto land = [&](FootState& f, const glm::vec3& at) {
+  auto land = [&](FootState& f, const glm::vec3& at, const glm::vec3& normal) {
     f.phase = FootPhase::kPlanted;
     f.position = at;
     f.stance_time = 0.0f;
+    f.normal = normal;
   };
 
   if (!*initialized) {
@@ -104,7 +186,7 @@ bool GaitJob::Run() {
       f = FootState{};
       const glm::vec3 h = home_world(i);
       float ground;
-      if (!GroundAt(*this, h.x, h.z, &ground)) ground = root.y;
+      if (!GroundAt(*this, h.x, h.z, &ground, &f.normal)) ground = root.y;
       f.position = glm::vec3(h.x, ground + legs[i].home.y, h.z);
     }
     *body_offset = 0.0f;
@@ -126,13 +208,21 @@ bool GaitJob::Run() {
       } else {
         f.swing_t = std::min(1.0f, f.swing_t + dt / swing_time);
         // During the lift the end follows the body; the descent commits to it.
-        if (f.swing_t < 0.5f) f.swing_to = predict(i);
-        f.position = SwingPoint(f.swing_from, f.swing_to, g.step_height, f.swing_t);
+        if (f.swing_t < 0.5f) {
+          f.swing_to = predict(i);
+          f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, foot_height);
+        }
+        f.position = SwingPoint(f.swing_from, f.swing_to, f.apex_y, f.swing_t);
+        // The foot turns from the ground it left to the ground it will land on.
+        const float w = f.swing_t * f.swing_t * (3.0f - 2.0f * f.swing_t);
+        const glm::vec3 n = f.normal_from + (f.normal_to - f.normal_from) * w;
+        if (glm::dot(n, n) > 1e-8f) f.normal = glm::normalize(n);
         if (f.swing_t >= 0.5f) {
           float ground;
-          if (GroundAt(*this, f.position.x, f.position.z, &ground) &&
+          glm::vec3 normal;
+          if (GroundAt(*this, f.position.x, f.position.z, &ground, &normal) &&
               f.position.y <= ground + foot_height) {
-            land(f, glm::vec3(f.position.x, ground + foot_height, f.position.z));
+            land(f, glm::vec3(f.position.x, ground + foot_height, f.position.z), normal);
             continue;
           }
           if (f.swing_t >= 1.0f) f.phase = FootPhase::kReaching;
@@ -144,9 +234,12 @@ bool GaitJob::Run() {
     f.position.y -= g.fall_speed * dt;
     f.position.y = std::max(f.position.y, root.y - g.ray_down + foot_height);
     float ground;
-    if (GroundAt(*this, f.position.x, f.position.z, &ground) &&
-        f.position.y <= ground + foot_height) {
-      land(f, glm::vec3(f.position.x, ground + foot_height, f.position.z));
+    glm::vec3 normal;
+    if (GroundAt(*this, f.position.x, f.position.z, &ground, &normal)) {
+      f.normal = glm::normalize(f.normal + (normal - f.normal) * (1.0f - std::exp(-20.0f * dt)));
+      if (f.position.y <= ground + foot_height) {
+        land(f, glm::vec3(f.position.x, ground + foot_height, f.position.z), normal);
+      }
     }
   }
 
@@ -183,7 +276,9 @@ bool GaitJob::Run() {
         f.moving_step = speed >= g.stop_speed;
         f.swing_t = 0.0f;
         f.swing_from = f.position;
+        f.normal_from = f.normal;
         f.swing_to = predict(i);
+        f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y);
       }
     }
   }
@@ -215,6 +310,14 @@ bool GaitJob::Run() {
         horizontal2 < reach * reach ? below - std::sqrt(reach * reach - horizontal2) : below;
     sink = std::max(sink, needed);
   }
+  // No leg on or near the ground (planted, or swinging from or onto it) folds below
+  // min_leg_height for another's reach: that foot lets go instead.
+  for (size_t i = 0; i < n && sink > 0.0f; ++i) {
+    if (feet[i].phase == FootPhase::kReaching) continue;
+    const float hip_y = root.y + *body_offset + legs[i].hip.y;
+    const float room = hip_y - feet[i].position.y - g.min_leg_height * legs[i].length;
+    sink = std::min(sink, std::max(room, 0.0f));
+  }
   *body_offset = std::max(*body_offset - sink, -g.max_drop);
 
   // A foot the sunk body still cannot reach (the body fell off a ledge, or was moved far) lets
@@ -228,7 +331,49 @@ bool GaitJob::Run() {
     const float dist = glm::length(d);
     if (dist <= reach * 1.001f) continue;
     f.position = hip + d * (reach / dist);
+    if (f.phase == FootPhase::kReaching) {
+      // Already hanging, and dragged along with the body (the ground it reaches for is further
+      // than the other legs let the body sink): it steps again, toward where it can land.
+      f.phase = FootPhase::kSwing;
+      f.moving_step = speed >= g.stop_speed;
+      f.swing_t = 0.0f;
+      f.swing_from = f.position;
+      f.normal_from = f.normal;
+      f.swing_to = predict(i);
+      f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y);
+      continue;
+    }
     f.phase = FootPhase::kReaching;
+    // Pulled in over ground it would now lie under (a ledge's top): it stays on top, and lands
+    // there on the next run.
+    float ground;
+    if (GroundAt(*this, f.position.x, f.position.z, &ground)) {
+      f.position.y = std::max(f.position.y, ground + legs[i].home.y);
+    }
+  }
+
+  // A foot off the ground whose leg would pass through the level to reach it (over a ledge's
+  // edge, past a riser) is held where the line from the hip meets the level: on it, standing,
+  // where that is walkable ground.
+  if (world) {
+    for (size_t i = 0; i < n; ++i) {
+      FootState& f = feet[i];
+      if (f.phase == FootPhase::kPlanted) continue;
+      if (f.phase == FootPhase::kSwing && f.swing_t < 0.5f) continue;
+      const glm::vec3 hip =
+          root + glm::vec3(0.0f, *body_offset, 0.0f) + RotateYaw(yaw, legs[i].hip);
+      const glm::vec3 d = f.position - hip;
+      const float dist = glm::length(d);
+      RayHit hit;
+      if (dist < 1e-4f || !world->Raycast(hip, d / dist, dist, &hit)) continue;
+      const glm::vec3 up = hit.normal.y > 0.0f ? hit.normal : -hit.normal;
+      const glm::vec3 stand = hit.point + glm::vec3(0.0f, legs[i].home.y, 0.0f);
+      if (up.y >= 0.7f && glm::length(stand - hip) <= g.reach * legs[i].length) {
+        land(f, stand, up);
+      } else {
+        f.position = hip + d * std::max(0.0f, (hit.distance - legs[i].home.y) / dist);
+      }
+    }
   }
   return true;
 }

@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <span>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "common/anim/rig_profile.hpp"
@@ -31,6 +32,12 @@ struct FootState {
   glm::vec3 swing_from{0.0f};  // world metres, where the swing started
   glm::vec3 swing_to{0.0f};    // world metres, the path's end
   float stance_time = 0.0f;    // seconds planted since the last landing
+  float apex_y = 0.0f;         // world metres, top of the swing path (clears what lies under it)
+  // Ground normals, world unit vectors: the one the foot is turned to now, and those at the
+  // swing's start and end (the foot turns from one to the other along the swing).
+  glm::vec3 normal{0.0f, 1.0f, 0.0f};
+  glm::vec3 normal_from{0.0f, 1.0f, 0.0f};
+  glm::vec3 normal_to{0.0f, 1.0f, 0.0f};
 };
 
 // Rest data of one leg, precomputed once per rig.
@@ -40,6 +47,10 @@ struct GaitLeg {
   float length = 0.0f;   // sum of the chain's bone lengths, metres
   int phase_group = 0;
 };
+
+// Foot rotation for a leg: the rotation (character space) that turns the rest foot's up onto
+// `normal` (world, unit), at most `max_tilt` radians; `yaw` as GaitJob::yaw.
+glm::mat3 FootTilt(const glm::vec3& normal, float yaw, float max_tilt);
 
 struct GaitJob {
   const GaitProfile* profile = nullptr;

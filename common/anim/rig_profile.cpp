@@ -244,9 +244,14 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
         !p.Number(g, "fall_speed", &gp.fall_speed, "gait", 0.01f, 100.0f) ||
         !p.Number(g, "ray_up", &gp.ray_up, "gait", 0.0f, 10.0f) ||
         !p.Number(g, "ray_down", &gp.ray_down, "gait", 0.01f, 10.0f) ||
-        !p.Number(g, "reach", &gp.reach, "gait", 0.1f, 1.0f)) {
+        !p.Number(g, "reach", &gp.reach, "gait", 0.1f, 1.0f) ||
+        !p.Number(g, "min_leg_height", &gp.min_leg_height, "gait", 0.0f, 1.0f) ||
+        !p.Number(g, "swing_clearance", &gp.swing_clearance, "gait", 0.0f, 1.0f)) {
       return false;
     }
+    float tilt_deg = glm::degrees(gp.foot_max_tilt);
+    if (!p.Number(g, "foot_max_tilt_deg", &tilt_deg, "gait", 0.0f, 90.0f)) return false;
+    gp.foot_max_tilt = glm::radians(tilt_deg);
   }
 
   if (j.contains("aim_arm")) {

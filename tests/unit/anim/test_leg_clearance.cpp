@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -103,6 +104,14 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
   MoveState state;
   state.position = glm::vec3(12.0f, 0.0f, 1.0f);
   CharacterAnimator anim(&rig);
+  if (std::getenv("HOWL_TRACE")) {
+    for (size_t i = 0; i < legs; ++i) {
+      const GaitLeg& g = rig.gait_legs()[i];
+      std::printf("LEG %zu home %.3f %.3f %.3f hip %.3f %.3f %.3f len %.3f pelvis %.3f\n", i,
+                  g.home.x, g.home.y, g.home.z, g.hip.x, g.hip.y, g.hip.z, g.length,
+                  rig.pelvis_height());
+    }
+  }
   std::vector<glm::vec3> stance_start(legs);
   std::vector<char> was_planted(legs, 0);
   size_t segment = 0;
@@ -141,6 +150,14 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
       if (rig.profile().legs[i].toe >= 0) joints.push_back(rig.profile().legs[i].toe);
       auto deepest = [&](const glm::vec3& p, const std::string& where) {
         const float d = world.PointDepth(p, 0.5f);
+        if (std::getenv("HOWL_TRACE") && d > 0.01f) {
+          std::printf(
+              "TRACE f %d leg %zu %s d %.1f mm p %.3f %.3f %.3f root %.3f %.3f %.3f phase %d t "
+              "%.2f v %.2f\n",
+              f, i, where.c_str(), d * 1e3f, p.x, p.y, p.z, state.position.x, state.position.y,
+              state.position.z, (int)anim.Feet()[i].phase, anim.Feet()[i].swing_t,
+              glm::length(state.velocity));
+        }
         if (d > m.penetration_m) {
           m.penetration_m = d;
           m.pen_frame = f;
@@ -148,6 +165,14 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
           m.pen_where = where;
         }
       };
+      if (std::getenv("HOWL_DUMP") && std::atoi(std::getenv("HOWL_DUMP")) == f) {
+        std::printf("DUMP f %d leg %zu body %.3f yaw %.2f target %.3f %.3f %.3f:", f, i,
+                    anim.BodyOffset(), yaw, anim.Feet()[i].position.x, anim.Feet()[i].position.y,
+                    anim.Feet()[i].position.z);
+        for (int j : joints)
+          std::printf(" (%.3f %.3f %.3f)", pose[j][3].x, pose[j][3].y, pose[j][3].z);
+        std::printf("\n");
+      }
       for (size_t k = 0; k < joints.size(); ++k) {
         const glm::vec3 a(pose[joints[k]][3]);
         deepest(a, sk.joint_names[joints[k]]);
@@ -167,6 +192,12 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
         ++m.stances;
       } else if (planted) {
         m.slide_m = std::max(m.slide_m, glm::length(foot - stance_start[i]));
+        if (std::getenv("HOWL_TRACE") && glm::length(foot - stance_start[i]) > 0.001f) {
+          std::printf("SLIDE f %d leg %zu %.1f mm foot %.3f %.3f %.3f target %.3f %.3f %.3f\n", f,
+                      i, glm::length(foot - stance_start[i]) * 1e3f, foot.x, foot.y, foot.z,
+                      anim.Feet()[i].position.x, anim.Feet()[i].position.y,
+                      anim.Feet()[i].position.z);
+        }
       }
       was_planted[i] = planted;
       if (!planted) continue;
