@@ -27,6 +27,7 @@
 #include <glm/mat3x3.hpp>
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
+#include <glm/vec4.hpp>
 
 #include "common/anim/gait.hpp"
 #include "common/anim/rig_profile.hpp"
@@ -161,8 +162,11 @@ class CharacterAnimator {
 
  private:
   const glm::mat4& Global(int joint);
+  // `floor`, when given: a plane (character space: unit normal xyz, w = -dot(normal, point))
+  // the chain's inner joints stay at least `floor_clearance` metres above.
   void SolveChain(const ChainRuntime& chain, const glm::vec3& target, int end_mode,
-                  const glm::mat3* end_rotation, uint32_t debug_index);
+                  const glm::mat3* end_rotation, uint32_t debug_index,
+                  const glm::vec4* floor = nullptr, float floor_clearance = 0.0f);
   void PoseLook(const glm::vec3& aim_character);
 
   const CharacterRig* rig_;

@@ -20,6 +20,36 @@ namespace {
 
 enum EndMode { kEndInherit = 0, kEndRest = 1, kEndExplicit = 2 };
 
+// FABRIK passes that keep the inner joints of p[0..m) at least `clearance` above `floor` (unit
+// normal xyz, offset w), each pushed out along the normal as it is placed: a knee or hock the
+// plain solve folded into the ground comes back out while the end still reaches `target`.
+// Positions, target and plane in one space (the animator's character space), metres.
+void SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::vec3& target,
+                     const glm::vec4& floor, float clearance, float tolerance, int iterations) {
+  const glm::vec3 n(floor);
+  auto push = [&](glm::vec3& q) {
+    const float under = clearance - (glm::dot(n, q) + floor.w);
+    if (under > 0.0f) q += n * under;
+  };
+  auto toward = [](const glm::vec3& from, const glm::vec3& to, float len) {
+    const glm::vec3 d = to - from;
+    const float l = glm::length(d);
+    return l > 1e-9f ? from + d * (len / l) : to;
+  };
+  for (int it = 0; it < iterations; ++it) {
+    p[m - 1] = target;
+    for (size_t i = m - 1; i-- > 1;) {
+      p[i] = toward(p[i + 1], p[i], lengths[i]);
+      push(p[i]);
+    }
+    for (size_t i = 1; i < m; ++i) {
+      p[i] = toward(p[i - 1], p[i], lengths[i - 1]);
+      if (i + 1 < m) push(p[i]);
+    }
+    if (glm::length(p[m - 1] - target) <= tolerance) break;
+  }
+}
+
 }  // namespace
 
 using bone_math::BasisRotation;
@@ -76,7 +106,8 @@ const glm::mat4& CharacterAnimator::Global(int joint) {
 }
 
 void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& target, int end_mode,
-                                   const glm::mat3* end_rotation, uint32_t debug_index) {
+                                   const glm::mat3* end_rotation, uint32_t debug_index,
+                                   const glm::vec4* floor, float floor_clearance) {
   const size_t m = c.joints.size();
   const int parent = rig_->skeleton().parents[c.joints[0]];
   const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
@@ -103,6 +134,16 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
   job.max_iterations = c.max_iterations;
   job.Run();
   debug_.ik_iterations += job.iterations;
+  if (floor) {
+    const glm::vec3 n(*floor);
+    for (size_t i = 1; i + 1 < m; ++i) {
+      if (glm::dot(n, p[i]) + floor->w < floor_clearance - 1e-4f) {
+        SolveAboveFloor(p, m, c.lengths.data(), target, *floor, floor_clearance, c.tolerance,
+                        c.max_iterations);
+        break;
+      }
+    }
+  }
 
   glm::mat3 delta = parent_delta;
   for (size_t i = 0; i < m; ++i) {
@@ -204,7 +245,21 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
   for (size_t i = 0; i < rig.legs().size(); ++i) {
     // The foot turns to the ground under it (its toe, a child, turns with it).
     const glm::mat3 tilt = FootTilt(feet_[i].normal, in.yaw, prof.gait.foot_max_tilt);
-    SolveChain(rig.legs()[i], to_character(feet_[i].position), kEndExplicit, &tilt, chain_index++);
+    // The ground the foot stands on (or, swinging, the ground it left and then the ground it lands
+    // on), as a plane the knee and hock stay above.
+    const FootState& f = feet_[i];
+    const GaitLeg& leg = rig.gait_legs()[i];
+    glm::vec3 ground = f.position - glm::vec3(0.0f, leg.home.y, 0.0f);
+    glm::vec3 normal = f.normal;
+    if (f.phase == FootPhase::kSwing) {
+      ground.y = (f.swing_t < 0.5f ? f.swing_from.y : f.swing_to.y) - leg.home.y;
+      normal = glm::vec3(0.0f, 1.0f, 0.0f);
+    }
+    const glm::vec3 n_char = glm::mat3(world_to_character) * normal;
+    const glm::vec3 ground_char = to_character(ground);
+    const glm::vec4 floor(n_char, -glm::dot(n_char, ground_char));
+    SolveChain(rig.legs()[i], to_character(f.position), kEndExplicit, &tilt, chain_index++, &floor,
+               prof.gait.swing_clearance);
   }
 
   if (const ChainRuntime* arm = rig.aim_arm()) {

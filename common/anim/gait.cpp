@@ -60,10 +60,11 @@ constexpr int kMaxProfileSamples = 33;
 constexpr int kPathChecks = 24;
 
 // Apex height (world y) of a swing from `from` to `to` whose foot joint, `foot_height` above
-// its sole, keeps `clearance` above the ground under every point of the path: the step height
-// above the higher end or the highest ground between them, raised further where the arc near
-// an end would still pass into a tread's nose.
-float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, float foot_height) {
+// its sole, keeps the profile's swing_clearance above the ground under every point of the path: the
+// step height above the higher end or the highest ground between them, raised further where the arc
+// near an end would still pass into a tread's nose.
+float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, float foot_height,
+                float leg_length) {
   const GaitProfile& g = *job.profile;
   const float base = std::max(from.y, to.y);
   const glm::vec3 line(to.x - from.x, 0.0f, to.z - from.z);
@@ -83,7 +84,11 @@ float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, 
   }
   const float need = foot_height + g.swing_clearance;
   float apex = std::max(base, highest + need) + g.step_height;
-  if (highest - lowest < 1e-4f) return apex;  // level under the whole path: the arcs clear it
+  if (highest - lowest < 1e-4f) return apex;
+  // Past half a leg's length more the foot would leave its reach: an end that starts under the
+  // ground beside it (a foot stepping out from a ledge's side) is not lifted without bound.
+  const float highest_apex =
+      apex + 0.5f * leg_length;  // level under the whole path: the arcs clear it
   // The arcs near the ends run low: check the path against the ground under it (the higher of
   // the two samples around each point, so a nose between samples counts) and lift the apex by
   // what it misses, a few times.
@@ -105,7 +110,7 @@ float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, 
       worst = std::max(worst, under + need - p.y);
     }
     if (worst <= 0.0f) break;
-    apex += worst * 1.5f;
+    apex = std::min(apex + worst * 1.5f, highest_apex);
   }
   return apex;
 }
@@ -165,9 +170,24 @@ bool GaitJob::Run() {
     return root + RotateYaw(yaw, glm::vec3(h.x, 0.0f, h.z));
   };
   // Where a swing starting now should end: where home will be at landing, half a stance ahead.
-  // Also sets the foot's swing end normal.
+  // Also sets the foot's swing end normal. The spot keeps tread_margin from a step's edge
+  // along the step, so neither the toe nor the shin meets a riser or a nose.
   auto predict = [&](size_t i) {
     glm::vec3 p = home_world(i) + flat_velocity * (swing_time * 1.5f);
+    if (world && g.tread_margin > 0.0f) {
+      glm::vec3 dir(p.x - feet[i].position.x, 0.0f, p.z - feet[i].position.z);
+      const float run = glm::length(dir);
+      float here, behind, ahead;
+      if (run > 1e-4f && GroundAt(*this, p.x, p.z, &here)) {
+        dir *= g.tread_margin / run;
+        const bool edge_behind =
+            GroundAt(*this, p.x - dir.x, p.z - dir.z, &behind) && std::abs(behind - here) > 0.02f;
+        const bool edge_ahead =
+            GroundAt(*this, p.x + dir.x, p.z + dir.z, &ahead) && std::abs(ahead - here) > 0.02f;
+        if (edge_behind && !edge_ahead) p += dir;
+        if (edge_ahead && !edge_behind) p -= dir;
+      }
+    }
     float ground;
     if (!GroundAt(*this, p.x, p.z, &ground, &feet[i].normal_to)) ground = root.y;
     p.y = ground + legs[i].home.y;
@@ -178,6 +198,17 @@ bool GaitJob::Run() {
     f.position = at;
     f.stance_time = 0.0f;
     f.normal = normal;
+  };
+
+  auto start_swing = [&](size_t i) {
+    FootState& f = feet[i];
+    f.phase = FootPhase::kSwing;
+    f.moving_step = speed >= g.stop_speed;
+    f.swing_t = 0.0f;
+    f.swing_from = f.position;
+    f.normal_from = f.normal;
+    f.swing_to = predict(i);
+    f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y, legs[i].length);
   };
 
   if (!*initialized) {
@@ -210,7 +241,7 @@ bool GaitJob::Run() {
         // During the lift the end follows the body; the descent commits to it.
         if (f.swing_t < 0.5f) {
           f.swing_to = predict(i);
-          f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, foot_height);
+          f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, foot_height, legs[i].length);
         }
         f.position = SwingPoint(f.swing_from, f.swing_to, f.apex_y, f.swing_t);
         // The foot turns from the ground it left to the ground it will land on.
@@ -237,7 +268,12 @@ bool GaitJob::Run() {
     glm::vec3 normal;
     if (GroundAt(*this, f.position.x, f.position.z, &ground, &normal)) {
       f.normal = glm::normalize(f.normal + (normal - f.normal) * (1.0f - std::exp(-20.0f * dt)));
-      if (f.position.y <= ground + foot_height) {
+      const float under = ground + foot_height - f.position.y;
+      if (under > g.fall_speed * dt + 0.02f) {
+        // Deep under the ground it is over: it was pulled into a riser or a ledge's side, not
+        // onto a top. It steps from there instead of jumping up onto it.
+        start_swing(i);
+      } else if (under >= 0.0f) {
         land(f, glm::vec3(f.position.x, ground + foot_height, f.position.z), normal);
       }
     }
@@ -271,14 +307,7 @@ bool GaitJob::Run() {
     if (best >= 0) {
       for (size_t i = 0; i < n; ++i) {
         if (legs[i].phase_group != best) continue;
-        FootState& f = feet[i];
-        f.phase = FootPhase::kSwing;
-        f.moving_step = speed >= g.stop_speed;
-        f.swing_t = 0.0f;
-        f.swing_from = f.position;
-        f.normal_from = f.normal;
-        f.swing_to = predict(i);
-        f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y);
+        start_swing(i);
       }
     }
   }
@@ -296,6 +325,12 @@ bool GaitJob::Run() {
     const float target =
         std::clamp(ground_sum / static_cast<float>(planted) - root.y, -g.max_drop, g.max_lift);
     *body_offset += (target - *body_offset) * (1.0f - std::exp(-g.body_rate * dt));
+  }
+  // Nor does the body ever sit so low over a planted foot (after a fall, or easing down).
+  for (size_t i = 0; i < n; ++i) {
+    if (feet[i].phase != FootPhase::kPlanted) continue;
+    const float lowest = feet[i].position.y + g.min_leg_height * legs[i].length - legs[i].hip.y;
+    *body_offset = std::max(*body_offset, std::min(lowest - root.y, g.max_lift));
   }
   float sink = 0.0f;
   for (size_t i = 0; i < n; ++i) {
@@ -330,26 +365,20 @@ bool GaitJob::Run() {
     const float reach = g.reach * legs[i].length;
     const float dist = glm::length(d);
     if (dist <= reach * 1.001f) continue;
-    f.position = hip + d * (reach / dist);
-    if (f.phase == FootPhase::kReaching) {
-      // Already hanging, and dragged along with the body (the ground it reaches for is further
-      // than the other legs let the body sink): it steps again, toward where it can land.
-      f.phase = FootPhase::kSwing;
-      f.moving_step = speed >= g.stop_speed;
-      f.swing_t = 0.0f;
-      f.swing_from = f.position;
-      f.normal_from = f.normal;
-      f.swing_to = predict(i);
-      f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y);
+    const glm::vec3 held = hip + d * (reach / dist);
+    float ground;
+    const bool buried =
+        GroundAt(*this, held.x, held.z, &ground) && held.y < ground + legs[i].home.y;
+    if (f.phase == FootPhase::kReaching || buried) {
+      // Already hanging and dragged along with the body (the ground it reaches for is further
+      // than the other legs let the body sink), or held in it would be inside the level (a
+      // riser, a ledge's side): it steps again, toward where it can land.
+      if (!buried) f.position = held;
+      start_swing(i);
       continue;
     }
+    f.position = held;
     f.phase = FootPhase::kReaching;
-    // Pulled in over ground it would now lie under (a ledge's top): it stays on top, and lands
-    // there on the next run.
-    float ground;
-    if (GroundAt(*this, f.position.x, f.position.z, &ground)) {
-      f.position.y = std::max(f.position.y, ground + legs[i].home.y);
-    }
   }
 
   // A foot off the ground whose leg would pass through the level to reach it (over a ledge's
@@ -359,7 +388,6 @@ bool GaitJob::Run() {
     for (size_t i = 0; i < n; ++i) {
       FootState& f = feet[i];
       if (f.phase == FootPhase::kPlanted) continue;
-      if (f.phase == FootPhase::kSwing && f.swing_t < 0.5f) continue;
       const glm::vec3 hip =
           root + glm::vec3(0.0f, *body_offset, 0.0f) + RotateYaw(yaw, legs[i].hip);
       const glm::vec3 d = f.position - hip;

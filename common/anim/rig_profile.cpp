@@ -246,7 +246,8 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
         !p.Number(g, "ray_down", &gp.ray_down, "gait", 0.01f, 10.0f) ||
         !p.Number(g, "reach", &gp.reach, "gait", 0.1f, 1.0f) ||
         !p.Number(g, "min_leg_height", &gp.min_leg_height, "gait", 0.0f, 1.0f) ||
-        !p.Number(g, "swing_clearance", &gp.swing_clearance, "gait", 0.0f, 1.0f)) {
+        !p.Number(g, "swing_clearance", &gp.swing_clearance, "gait", 0.0f, 1.0f) ||
+        !p.Number(g, "tread_margin", &gp.tread_margin, "gait", 0.0f, 1.0f)) {
       return false;
     }
     float tilt_deg = glm::degrees(gp.foot_max_tilt);

@@ -59,8 +59,9 @@ struct GaitProfile {
   float reach = 0.985f;           // fraction of a leg's length a planted foot may be away
   // Fraction of a leg's length its hip stays above its planted foot when the body sinks for
   // another foot's reach: a leg folded tighter pushes its knee or hock into the ground.
-  float min_leg_height = 0.6f;
+  float min_leg_height = 0.7f;
   float swing_clearance = 0.02f;  // metres the swinging foot keeps above the ground under it
+  float tread_margin = 0.06f;     // metres a landing spot keeps from a step's edge
   float foot_max_tilt = 0.5236f;  // radians the foot turns from its rest to meet the ground
 };
 

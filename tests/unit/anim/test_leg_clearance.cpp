@@ -166,9 +166,14 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
         }
       };
       if (std::getenv("HOWL_DUMP") && std::atoi(std::getenv("HOWL_DUMP")) == f) {
-        std::printf("DUMP f %d leg %zu body %.3f yaw %.2f target %.3f %.3f %.3f:", f, i,
-                    anim.BodyOffset(), yaw, anim.Feet()[i].position.x, anim.Feet()[i].position.y,
-                    anim.Feet()[i].position.z);
+        std::printf(
+            "DUMP f %d leg %zu ph %d t %.3f from %.3f %.3f %.3f to %.3f %.3f %.3f apex %.3f body "
+            "%.3f yaw %.2f target %.3f %.3f %.3f:",
+            f, i, (int)anim.Feet()[i].phase, anim.Feet()[i].swing_t, anim.Feet()[i].swing_from.x,
+            anim.Feet()[i].swing_from.y, anim.Feet()[i].swing_from.z, anim.Feet()[i].swing_to.x,
+            anim.Feet()[i].swing_to.y, anim.Feet()[i].swing_to.z, anim.Feet()[i].apex_y,
+            anim.BodyOffset(), yaw, anim.Feet()[i].position.x, anim.Feet()[i].position.y,
+            anim.Feet()[i].position.z);
         for (int j : joints)
           std::printf(" (%.3f %.3f %.3f)", pose[j][3].x, pose[j][3].y, pose[j][3].z);
         std::printf("\n");
@@ -187,7 +192,8 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
 
       const bool planted = anim.Feet()[i].phase == FootPhase::kPlanted;
       const glm::vec3 foot = anim.Debug().feet[i];
-      if (planted && !was_planted[i]) {
+      // A landing starts a stance, also one in the frame the foot left another.
+      if (planted && (!was_planted[i] || (anim.Feet()[i].stance_time == 0.0f && in.dt > 0.0f))) {
         stance_start[i] = foot;
         ++m.stances;
       } else if (planted) {
@@ -296,6 +302,8 @@ TEST(LegClearance, QuadrupedWithFourJointHindLegsOverTheArena) {
     const std::string name = leg["name"].get<std::string>();
     if (name.rfind("Hind", 0) != 0) continue;
     leg["joints"].push_back(name + "_Toe");
+    // The knee bends toward the pole (forward), the ankle away from it, as at rest.
+    leg["bend_signs"] = {1, -1};
     leg.erase("toe");
   }
   std::string model_path, error;
