@@ -110,6 +110,7 @@ int main(int argc, char** argv) {
     leg["phase_group"] = (i == 0 || i == 3) ? 0 : 1;
     // Front elbows point back, hind knees forward.
     leg["pole"] = {0.0, -0.2, front ? -0.6 : 0.6};
+    leg["toe"] = n + "_Toe";
     leg["tolerance"] = 0.0002;
     leg["max_iterations"] = 20;
     leg_list.push_back(leg);

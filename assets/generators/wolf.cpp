@@ -155,6 +155,7 @@ int main(int argc, char** argv) {
     // In front of and below the hip: the knee bends forward, the hock (bend sign -1) back.
     leg["pole"] = {0.0, -0.35, 0.8};
     leg["bend_signs"] = {1, -1};
+    leg["toe"] = "toe" + side;
     leg["tolerance"] = 0.0002;
     leg["max_iterations"] = 20;
     legs.push_back(leg);

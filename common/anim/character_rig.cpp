@@ -91,6 +91,7 @@ bool CharacterRig::Build(SkinnedModel model, const std::string& profile_json,
     g.hip = Translation(rig.rest_character_[c.joints.front()]);
     g.length = c.length;
     g.phase_group = leg.phase_group;
+    if (leg.toe >= 0) g.toe = Translation(rig.rest_character_[leg.toe]) - g.home;
     rig.legs_.push_back(std::move(c));
     rig.gait_legs_.push_back(g);
   }

@@ -60,11 +60,12 @@ constexpr int kMaxProfileSamples = 33;
 constexpr int kPathChecks = 24;
 
 // Apex height (world y) of a swing from `from` to `to` whose foot joint, `foot_height` above
-// its sole, keeps the profile's swing_clearance above the ground under every point of the path: the
-// step height above the higher end or the highest ground between them, raised further where the arc
-// near an end would still pass into a tread's nose.
+// its sole, keeps the profile's swing_clearance above the ground under every point of the path,
+// and so does its toe (`toe`: world offset from the foot joint, zero without one): the step
+// height above the higher end or the highest ground between them, raised further where the arc
+// near an end would still pass into a tread's nose. At most half of `leg_length` higher still.
 float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, float foot_height,
-                float leg_length) {
+                float leg_length, const glm::vec3& toe) {
   const GaitProfile& g = *job.profile;
   const float base = std::max(from.y, to.y);
   const glm::vec3 line(to.x - from.x, 0.0f, to.z - from.z);
@@ -72,23 +73,27 @@ float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, 
   if (!job.world || run < 1e-4f) return base + g.step_height;
   const int samples =
       std::clamp(static_cast<int>(std::ceil(run / kProfileSpacing)) + 1, 2, kMaxProfileSamples);
+  const bool has_toe = toe.x * toe.x + toe.z * toe.z > 1e-6f;
+  // Per sample along the line, the higher of the ground under the foot and under its toe.
   float ground[kMaxProfileSamples];
   float highest = -1e30f, lowest = 1e30f;
   for (int k = 0; k < samples; ++k) {
     const float u = static_cast<float>(k) / static_cast<float>(samples - 1);
-    float h;
-    if (!GroundAt(job, from.x + line.x * u, from.z + line.z * u, &h)) h = -1e30f;
+    const float x = from.x + line.x * u, z = from.z + line.z * u;
+    float h, t;
+    if (!GroundAt(job, x, z, &h)) h = -1e30f;
+    if (has_toe && GroundAt(job, x + toe.x, z + toe.z, &t)) h = std::max(h, t);
     ground[k] = h;
     highest = std::max(highest, h);
     lowest = std::min(lowest, h);
   }
   const float need = foot_height + g.swing_clearance;
   float apex = std::max(base, highest + need) + g.step_height;
+  // Level under the whole path: the arcs clear it.
   if (highest - lowest < 1e-4f) return apex;
-  // Past half a leg's length more the foot would leave its reach: an end that starts under the
-  // ground beside it (a foot stepping out from a ledge's side) is not lifted without bound.
-  const float highest_apex =
-      apex + 0.5f * leg_length;  // level under the whole path: the arcs clear it
+  // An end that starts under the ground beside it (a foot stepping out from a ledge's side) is
+  // not lifted without bound.
+  const float highest_apex = apex + 0.5f * leg_length;
   // The arcs near the ends run low: check the path against the ground under it (the higher of
   // the two samples around each point, so a nose between samples counts) and lift the apex by
   // what it misses, a few times.
@@ -170,6 +175,7 @@ bool GaitJob::Run() {
     return root + RotateYaw(yaw, glm::vec3(h.x, 0.0f, h.z));
   };
   // Where a swing starting now should end: where home will be at landing, half a stance ahead.
+  auto toe_world = [&](size_t i) { return RotateYaw(yaw, legs[i].toe); };
   // Also sets the foot's swing end normal. The spot keeps tread_margin from a step's edge
   // along the step, so neither the toe nor the shin meets a riser or a nose.
   auto predict = [&](size_t i) {
@@ -178,14 +184,31 @@ bool GaitJob::Run() {
       glm::vec3 dir(p.x - feet[i].position.x, 0.0f, p.z - feet[i].position.z);
       const float run = glm::length(dir);
       float here, behind, ahead;
-      if (run > 1e-4f && GroundAt(*this, p.x, p.z, &here)) {
+      glm::vec3 n_here, n_behind, n_ahead;
+      // A step (a change of height) or a crease (a change of slope, as where a ramp meets a
+      // platform): a foot landing a little short of the spot would turn to the other side's slope.
+      auto edge = [&](float h, const glm::vec3& n_other) {
+        return std::abs(h - here) > 0.02f || glm::dot(n_other, n_here) < 0.9962f;
+      };
+      if (run > 1e-4f && GroundAt(*this, p.x, p.z, &here, &n_here)) {
         dir *= g.tread_margin / run;
         const bool edge_behind =
-            GroundAt(*this, p.x - dir.x, p.z - dir.z, &behind) && std::abs(behind - here) > 0.02f;
+            GroundAt(*this, p.x - dir.x, p.z - dir.z, &behind, &n_behind) && edge(behind, n_behind);
         const bool edge_ahead =
-            GroundAt(*this, p.x + dir.x, p.z + dir.z, &ahead) && std::abs(ahead - here) > 0.02f;
+            GroundAt(*this, p.x + dir.x, p.z + dir.z, &ahead, &n_ahead) && edge(ahead, n_ahead);
         if (edge_behind && !edge_ahead) p += dir;
         if (edge_ahead && !edge_behind) p -= dir;
+      }
+      // A toe over a step up (into its riser) or down: the foot goes back by the toe's reach
+      // and the margin, so the whole foot stands on the tread.
+      const glm::vec3 toe = toe_world(i);
+      const float toe_len = std::sqrt(toe.x * toe.x + toe.z * toe.z);
+      float at_toe;
+      if (toe_len > 1e-3f && GroundAt(*this, p.x, p.z, &here) &&
+          GroundAt(*this, p.x + toe.x * (1.0f + g.tread_margin / toe_len),
+                   p.z + toe.z * (1.0f + g.tread_margin / toe_len), &at_toe) &&
+          std::abs(at_toe - here) > 0.02f) {
+        p -= glm::vec3(toe.x, 0.0f, toe.z) * (1.0f + g.tread_margin / toe_len);
       }
     }
     float ground;
@@ -208,7 +231,8 @@ bool GaitJob::Run() {
     f.swing_from = f.position;
     f.normal_from = f.normal;
     f.swing_to = predict(i);
-    f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y, legs[i].length);
+    f.apex_y =
+        SwingApex(*this, f.swing_from, f.swing_to, legs[i].home.y, legs[i].length, toe_world(i));
   };
 
   if (!*initialized) {
@@ -241,12 +265,17 @@ bool GaitJob::Run() {
         // During the lift the end follows the body; the descent commits to it.
         if (f.swing_t < 0.5f) {
           f.swing_to = predict(i);
-          f.apex_y = SwingApex(*this, f.swing_from, f.swing_to, foot_height, legs[i].length);
+          f.apex_y =
+              SwingApex(*this, f.swing_from, f.swing_to, foot_height, legs[i].length, toe_world(i));
         }
         f.position = SwingPoint(f.swing_from, f.swing_to, f.apex_y, f.swing_t);
-        // The foot turns from the ground it left to the ground it will land on.
+        // The foot turns from the ground it left to the ground it will land on, closing what is
+        // left of the turn over what is left of the swing, so a landing spot that moves onto
+        // other ground during the lift does not make it jump.
         const float w = f.swing_t * f.swing_t * (3.0f - 2.0f * f.swing_t);
-        const glm::vec3 n = f.normal_from + (f.normal_to - f.normal_from) * w;
+        const glm::vec3 target = f.normal_from + (f.normal_to - f.normal_from) * w;
+        const float left = (1.0f - f.swing_t) * swing_time;
+        const glm::vec3 n = f.normal + (target - f.normal) * std::min(1.0f, dt / (left + dt));
         if (glm::dot(n, n) > 1e-8f) f.normal = glm::normalize(n);
         if (f.swing_t >= 0.5f) {
           float ground;

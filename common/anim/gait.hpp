@@ -46,6 +46,8 @@ struct GaitLeg {
   glm::vec3 hip{0.0f};   // rest chain root position, character space metres
   float length = 0.0f;   // sum of the chain's bone lengths, metres
   int phase_group = 0;
+  // Rest toe minus rest foot joint, character space metres; zero when the profile names none.
+  glm::vec3 toe{0.0f};
 };
 
 // Foot rotation for a leg: the rotation (character space) that turns the rest foot's up onto

@@ -2,12 +2,11 @@
 // strafe, back, stop, pause, turn) for every committed rig and a quadruped variant with 4-joint
 // hind legs: no point of a leg chain (its joints, and points along each bone at most 2 cm apart)
 // lies more than 10 mm inside the level's solids on any frame, a planted foot's up follows the
-// ground normal under it, planted feet do not slide, bones do not roll. The metrics are printed
-// so they can be quoted.
+// ground normal under it (and turns smoothly), planted feet do not slide, bones do not roll. A
+// profile's toe counts as part of its leg. The metrics are printed so they can be quoted.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -71,6 +70,8 @@ struct Metrics {
   float flat_tilt_deg = 0.0f;     // the same on level ground
   int non_finite_frames = 0;
   float highest_root_y = 0.0f;
+  float tilt_step_deg = 0.0f;  // largest turn of a foot's up from one frame to the next
+  int tilt_step_frame = -1;
 };
 
 const CollisionWorld& Arena() {
@@ -104,16 +105,9 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
   MoveState state;
   state.position = glm::vec3(12.0f, 0.0f, 1.0f);
   CharacterAnimator anim(&rig);
-  if (std::getenv("HOWL_TRACE")) {
-    for (size_t i = 0; i < legs; ++i) {
-      const GaitLeg& g = rig.gait_legs()[i];
-      std::printf("LEG %zu home %.3f %.3f %.3f hip %.3f %.3f %.3f len %.3f pelvis %.3f\n", i,
-                  g.home.x, g.home.y, g.home.z, g.hip.x, g.hip.y, g.hip.z, g.length,
-                  rig.pelvis_height());
-    }
-  }
   std::vector<glm::vec3> stance_start(legs);
   std::vector<char> was_planted(legs, 0);
+  std::vector<glm::vec3> last_up(legs, glm::vec3(0.0f));
   size_t segment = 0;
   float segment_time = 0.0f, yaw_from = 0.0f;
   for (int f = 0; f < frames; ++f) {
@@ -150,14 +144,6 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
       if (rig.profile().legs[i].toe >= 0) joints.push_back(rig.profile().legs[i].toe);
       auto deepest = [&](const glm::vec3& p, const std::string& where) {
         const float d = world.PointDepth(p, 0.5f);
-        if (std::getenv("HOWL_TRACE") && d > 0.01f) {
-          std::printf(
-              "TRACE f %d leg %zu %s d %.1f mm p %.3f %.3f %.3f root %.3f %.3f %.3f phase %d t "
-              "%.2f v %.2f\n",
-              f, i, where.c_str(), d * 1e3f, p.x, p.y, p.z, state.position.x, state.position.y,
-              state.position.z, (int)anim.Feet()[i].phase, anim.Feet()[i].swing_t,
-              glm::length(state.velocity));
-        }
         if (d > m.penetration_m) {
           m.penetration_m = d;
           m.pen_frame = f;
@@ -165,19 +151,6 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
           m.pen_where = where;
         }
       };
-      if (std::getenv("HOWL_DUMP") && std::atoi(std::getenv("HOWL_DUMP")) == f) {
-        std::printf(
-            "DUMP f %d leg %zu ph %d t %.3f from %.3f %.3f %.3f to %.3f %.3f %.3f apex %.3f body "
-            "%.3f yaw %.2f target %.3f %.3f %.3f:",
-            f, i, (int)anim.Feet()[i].phase, anim.Feet()[i].swing_t, anim.Feet()[i].swing_from.x,
-            anim.Feet()[i].swing_from.y, anim.Feet()[i].swing_from.z, anim.Feet()[i].swing_to.x,
-            anim.Feet()[i].swing_to.y, anim.Feet()[i].swing_to.z, anim.Feet()[i].apex_y,
-            anim.BodyOffset(), yaw, anim.Feet()[i].position.x, anim.Feet()[i].position.y,
-            anim.Feet()[i].position.z);
-        for (int j : joints)
-          std::printf(" (%.3f %.3f %.3f)", pose[j][3].x, pose[j][3].y, pose[j][3].z);
-        std::printf("\n");
-      }
       for (size_t k = 0; k < joints.size(); ++k) {
         const glm::vec3 a(pose[joints[k]][3]);
         deepest(a, sk.joint_names[joints[k]]);
@@ -198,14 +171,22 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
         ++m.stances;
       } else if (planted) {
         m.slide_m = std::max(m.slide_m, glm::length(foot - stance_start[i]));
-        if (std::getenv("HOWL_TRACE") && glm::length(foot - stance_start[i]) > 0.001f) {
-          std::printf("SLIDE f %d leg %zu %.1f mm foot %.3f %.3f %.3f target %.3f %.3f %.3f\n", f,
-                      i, glm::length(foot - stance_start[i]) * 1e3f, foot.x, foot.y, foot.z,
-                      anim.Feet()[i].position.x, anim.Feet()[i].position.y,
-                      anim.Feet()[i].position.z);
-        }
       }
       was_planted[i] = planted;
+      {
+        const int j = rig.legs()[i].joints.back();
+        const glm::mat3 delta =
+            glm::mat3(anim.JointCharacterMatrices()[j]) * rig.rest_linear_inverse()[j];
+        const glm::vec3 up = glm::normalize(RotateYaw(yaw, delta * glm::vec3(0, 1, 0)));
+        if (f > 0 && in.dt > 0.0f) {
+          const float step = std::acos(std::clamp(glm::dot(up, last_up[i]), -1.0f, 1.0f)) * kDeg;
+          if (step > m.tilt_step_deg) {
+            m.tilt_step_deg = step;
+            m.tilt_step_frame = f;
+          }
+        }
+        last_up[i] = up;
+      }
       if (!planted) continue;
       // Ground normal under the foot, from just above its sole.
       const float sole = foot.y - rig.gait_legs()[i].home.y;
@@ -245,11 +226,12 @@ void Report(const char* label, const CharacterRig& rig, const Metrics& m) {
       "  worst penetration %.2f mm (frame %d, leg %s, %s)\n"
       "  max slide per stance %.3f mm, max roll error %.5f deg, non-finite frames %d\n"
       "  planted foot up vs ground normal: %.2f deg on slopes (frame %d, %d leg-frames), "
-      "%.2f deg on level ground\n",
+      "%.2f deg on level ground\n"
+      "  largest turn of a foot's up in one frame %.2f deg (frame %d)\n",
       label, m.frames, m.stances, m.penetration_m * 1e3f, m.pen_frame,
       m.pen_leg >= 0 ? rig.legs()[m.pen_leg].name.c_str() : "-", m.pen_where.c_str(),
       m.slide_m * 1e3f, m.roll_deg, m.non_finite_frames, m.tilt_deg, m.tilt_frame,
-      m.sloped_planted_frames, m.flat_tilt_deg);
+      m.sloped_planted_frames, m.flat_tilt_deg, m.tilt_step_deg, m.tilt_step_frame);
 }
 
 void ExpectBars(const Metrics& m) {
@@ -262,6 +244,9 @@ void ExpectBars(const Metrics& m) {
   EXPECT_LT(m.roll_deg, 0.1f);
   EXPECT_LE(m.tilt_deg, 5.0f);
   EXPECT_LE(m.flat_tilt_deg, 5.0f);
+  // Feet turn smoothly; the largest single-frame turns are landings a few millimetres on the
+  // other side of a ramp's crease than the swing aimed for.
+  EXPECT_LT(m.tilt_step_deg, 12.0f);
   EXPECT_EQ(m.non_finite_frames, 0);
 }
 
@@ -317,6 +302,51 @@ TEST(LegClearance, QuadrupedWithFourJointHindLegsOverTheArena) {
   const Metrics m = Walk(rig);
   Report("quadruped, 4-joint hind legs", rig, m);
   ExpectBars(m);
+}
+
+// The toe a leg names must hang from the chain's end joint and be in no chain; the gait's new
+// settings are range-checked like the others.
+TEST(LegClearance, ToeAndFootSettingsAreChecked) {
+  const std::string path = kSource + "/assets/characters/wolf.rig.json";
+  std::string model_path, error;
+  ASSERT_TRUE(ReadRigProfileModelPath(path, &model_path, &error)) << error;
+  SkinnedModel model;
+  ASSERT_TRUE(LoadSkinnedModel(model_path, &model, &error)) << error;
+  const nlohmann::json good = nlohmann::json::parse(ReadFile(path));
+  ASSERT_EQ(good["legs"][0]["toe"], "toe_L");
+  auto build = [&](const nlohmann::json& profile) {
+    CharacterRig rig;
+    error.clear();
+    return CharacterRig::Build(model, profile.dump(), path, &rig, &error);
+  };
+  EXPECT_TRUE(build(good)) << error;
+  nlohmann::json j = good;
+  j["legs"][0]["toe"] = "shin_L";
+  EXPECT_FALSE(build(j));
+  EXPECT_NE(error.find("toe 'shin_L' is not a child of 'paw_L'"), std::string::npos) << error;
+  j = good;
+  j["legs"][0]["toe"] = "no_such_joint";
+  EXPECT_FALSE(build(j));
+  EXPECT_NE(error.find("no_such_joint"), std::string::npos) << error;
+  j = good;
+  j["legs"][1]["toe"] = "toe_L";
+  EXPECT_FALSE(build(j));
+  EXPECT_NE(error.find("is not a child"), std::string::npos) << error;
+  for (const char* key :
+       {"foot_max_tilt_deg", "min_leg_height", "swing_clearance", "tread_margin"}) {
+    j = good;
+    j["gait"][key] = 120.0;
+    EXPECT_FALSE(build(j)) << key;
+    EXPECT_NE(error.find(key), std::string::npos) << error;
+  }
+  // Without a toe the rig still loads, and its legs have none.
+  j = good;
+  for (nlohmann::json& leg : j["legs"])
+    leg.erase("toe");
+  CharacterRig rig;
+  ASSERT_TRUE(CharacterRig::Build(model, j.dump(), path, &rig, &error)) << error;
+  EXPECT_EQ(rig.profile().legs[0].toe, -1);
+  EXPECT_EQ(glm::length(rig.gait_legs()[0].toe), 0.0f);
 }
 
 }  // namespace
