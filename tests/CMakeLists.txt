@@ -5,7 +5,8 @@ set(HOWL_UNIT_LIBS_sim howl_common)
 set(HOWL_UNIT_LIBS_net howl_common)
 # The Agones tests stand up an in-process HTTP sidecar, hence httplib itself.
 set(HOWL_UNIT_LIBS_server howl_server howl_agones PkgConfig::HTTPLIB howl_common)
-set(HOWL_UNIT_LIBS_anim howl_anim howl_common)
+# howl_rig_check: the scripted walk and the rig metrics the gait tests measure with.
+set(HOWL_UNIT_LIBS_anim howl_rig_check howl_anim howl_common)
 # The client's core without GL: favourites and the server browser (over loopback sockets).
 set(HOWL_UNIT_LIBS_client howl_client_core)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
@@ -47,6 +48,15 @@ if(bench_sources)
   add_test(NAME bench.smoke COMMAND howl-bench --benchmark_min_time=0.01)
   set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
 endif()
+
+# rig.bars.<name>: `howl-rig check` on each committed rig must meet every gait bar (exit 0).
+file(GLOB rig_profiles CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/assets/characters/*.rig.json)
+foreach(profile ${rig_profiles})
+  get_filename_component(file ${profile} NAME)
+  string(REPLACE ".rig.json" "" name ${file})
+  add_test(NAME rig.bars.${name} COMMAND howl-rig check ${profile})
+  set_tests_properties(rig.bars.${name} PROPERTIES LABELS "rig;integration" TIMEOUT 120)
+endforeach()
 
 add_subdirectory(netsim)
 add_subdirectory(fuzz)
