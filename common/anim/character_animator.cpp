@@ -252,7 +252,7 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
     glm::vec3 ground = f.position - glm::vec3(0.0f, leg.home.y, 0.0f);
     glm::vec3 normal = f.normal;
     if (f.phase == FootPhase::kSwing) {
-      ground.y = (f.swing_t < 0.5f ? f.swing_from.y : f.swing_to.y) - leg.home.y;
+      ground.y = std::max(f.swing_from.y, f.swing_to.y) - leg.home.y;
       normal = glm::vec3(0.0f, 1.0f, 0.0f);
     }
     const glm::vec3 n_char = glm::mat3(world_to_character) * normal;

@@ -411,8 +411,8 @@ bool GaitJob::Run() {
   }
 
   // A foot off the ground whose leg would pass through the level to reach it (over a ledge's
-  // edge, past a riser) is held where the line from the hip meets the level: on it, standing,
-  // where that is walkable ground.
+  // edge, past a riser) is held where the line from the hip meets the level: on it, where that
+  // is walkable ground within reach.
   if (world) {
     for (size_t i = 0; i < n; ++i) {
       FootState& f = feet[i];
@@ -426,7 +426,10 @@ bool GaitJob::Run() {
       const glm::vec3 up = hit.normal.y > 0.0f ? hit.normal : -hit.normal;
       const glm::vec3 stand = hit.point + glm::vec3(0.0f, legs[i].home.y, 0.0f);
       if (up.y >= 0.7f && glm::length(stand - hip) <= g.reach * legs[i].length) {
-        land(f, stand, up);
+        // Set down there; it lands on the next run (a foot let go this run starts a new stance
+        // then, not this one again somewhere else).
+        f.position = stand;
+        f.phase = FootPhase::kReaching;
       } else {
         f.position = hip + d * std::max(0.0f, (hit.distance - legs[i].home.y) / dist);
       }

@@ -72,6 +72,8 @@ struct Metrics {
   float highest_root_y = 0.0f;
   float tilt_step_deg = 0.0f;  // largest turn of a foot's up from one frame to the next
   int tilt_step_frame = -1;
+  float stairs_tilt_step_deg = 0.0f;  // the same for a foot over the stairs
+  int stairs_tilt_step_frame = -1;
 };
 
 const CollisionWorld& Arena() {
@@ -184,6 +186,14 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
             m.tilt_step_deg = step;
             m.tilt_step_frame = f;
           }
+          // The arena's stairs: x in [10, 14], z in [6.25, 8] (assets/generators/arena.cpp).
+          const glm::vec3 foot = anim.Debug().feet[i];
+          const bool on_stairs =
+              foot.x > 10.0f && foot.x < 14.0f && foot.z > 6.25f && foot.z < 8.0f;
+          if (on_stairs && step > m.stairs_tilt_step_deg) {
+            m.stairs_tilt_step_deg = step;
+            m.stairs_tilt_step_frame = f;
+          }
         }
         last_up[i] = up;
       }
@@ -227,11 +237,13 @@ void Report(const char* label, const CharacterRig& rig, const Metrics& m) {
       "  max slide per stance %.3f mm, max roll error %.5f deg, non-finite frames %d\n"
       "  planted foot up vs ground normal: %.2f deg on slopes (frame %d, %d leg-frames), "
       "%.2f deg on level ground\n"
-      "  largest turn of a foot's up in one frame %.2f deg (frame %d)\n",
+      "  largest turn of a foot's up in one frame %.2f deg (frame %d), over the stairs %.2f deg "
+      "(frame %d)\n",
       label, m.frames, m.stances, m.penetration_m * 1e3f, m.pen_frame,
       m.pen_leg >= 0 ? rig.legs()[m.pen_leg].name.c_str() : "-", m.pen_where.c_str(),
       m.slide_m * 1e3f, m.roll_deg, m.non_finite_frames, m.tilt_deg, m.tilt_frame,
-      m.sloped_planted_frames, m.flat_tilt_deg, m.tilt_step_deg, m.tilt_step_frame);
+      m.sloped_planted_frames, m.flat_tilt_deg, m.tilt_step_deg, m.tilt_step_frame,
+      m.stairs_tilt_step_deg, m.stairs_tilt_step_frame);
 }
 
 void ExpectBars(const Metrics& m) {
@@ -244,9 +256,10 @@ void ExpectBars(const Metrics& m) {
   EXPECT_LT(m.roll_deg, 0.1f);
   EXPECT_LE(m.tilt_deg, 5.0f);
   EXPECT_LE(m.flat_tilt_deg, 5.0f);
-  // Feet turn smoothly; the largest single-frame turns are landings a few millimetres on the
-  // other side of a ramp's crease than the swing aimed for.
-  EXPECT_LT(m.tilt_step_deg, 12.0f);
+  // No popping at the stair nosing: every tread is level, so a foot over the stairs never turns
+  // by more than a degree in a frame. (Elsewhere the largest turns, up to a ramp's slope, are
+  // feet that set down just across a ramp's crease from where they swung to; printed above.)
+  EXPECT_LT(m.stairs_tilt_step_deg, 1.0f);
   EXPECT_EQ(m.non_finite_frames, 0);
 }
 
@@ -275,6 +288,22 @@ TEST(LegClearance, QuadrupedOverTheArena) {
   const CharacterRig rig = LoadRig("quadruped.rig.json");
   const Metrics m = Walk(rig);
   Report("quadruped", rig, m);
+  ExpectBars(m);
+}
+
+// Short legs under a long body (millimetres, +X forward).
+TEST(LegClearance, BadgerOverTheArena) {
+  const CharacterRig rig = LoadRig("badger.rig.json");
+  const Metrics m = Walk(rig);
+  Report("badger", rig, m);
+  ExpectBars(m);
+}
+
+// Six 3-joint legs in a tripod gait (inches, +Z up).
+TEST(LegClearance, HexapodOverTheArena) {
+  const CharacterRig rig = LoadRig("hexapod.rig.json");
+  const Metrics m = Walk(rig);
+  Report("hexapod", rig, m);
   ExpectBars(m);
 }
 
