@@ -74,6 +74,18 @@ float SwingApex(const GaitJob& job, const glm::vec3& from, const glm::vec3& to, 
   const int samples =
       std::clamp(static_cast<int>(std::ceil(run / kProfileSpacing)) + 1, 2, kMaxProfileSamples);
   const bool has_toe = toe.x * toe.x + toe.z * toe.z > 1e-6f;
+  if (std::abs(from.y - to.y) < 1e-3f) {
+    // Ends at one height: when nothing along the line (nor along the toe's) rises 5 mm above the
+    // sole, the ground is level for the path and one sweep each spares the samples.
+    const float sole = from.y - foot_height;
+    const glm::vec3 start(from.x, sole + 0.01f, from.z);
+    const glm::vec3 toe_start = start + glm::vec3(toe.x, 0.0f, toe.z);
+    SweepHit hit;
+    const bool bump =
+        job.world->SweepCapsule(Capsule{start, start, 0.005f}, line, &hit) ||
+        (has_toe && job.world->SweepCapsule(Capsule{toe_start, toe_start, 0.005f}, line, &hit));
+    if (!bump) return base + g.step_height;
+  }
   // Per sample along the line, the higher of the ground under the foot and under its toe.
   float ground[kMaxProfileSamples];
   float highest = -1e30f, lowest = 1e30f;
@@ -180,42 +192,50 @@ bool GaitJob::Run() {
   // along the step, so neither the toe nor the shin meets a riser or a nose.
   auto predict = [&](size_t i) {
     glm::vec3 p = home_world(i) + flat_velocity * (swing_time * 1.5f);
-    if (world && g.tread_margin > 0.0f) {
+    float here = root.y;
+    glm::vec3 n_here(0.0f, 1.0f, 0.0f);
+    bool found = GroundAt(*this, p.x, p.z, &here, &n_here);
+    if (world && g.tread_margin > 0.0f && found) {
       glm::vec3 dir(p.x - feet[i].position.x, 0.0f, p.z - feet[i].position.z);
       const float run = glm::length(dir);
-      float here, behind, ahead;
-      glm::vec3 n_here, n_behind, n_ahead;
-      // A step (a change of height) or a crease (a change of slope, as where a ramp meets a
-      // platform): a foot landing a little short of the spot would turn to the other side's slope.
-      auto edge = [&](float h, const glm::vec3& n_other) {
-        return std::abs(h - here) > 0.02f || glm::dot(n_other, n_here) < 0.9962f;
-      };
-      if (run > 1e-4f && GroundAt(*this, p.x, p.z, &here, &n_here)) {
+      bool moved = false;
+      if (run > 1e-4f) {
+        // A step (a change of height) or a crease (a change of slope, as where a ramp meets a
+        // platform): a foot landing a little short of the spot would turn to the other slope.
+        auto edge_at = [&](const glm::vec3& d) {
+          float h;
+          glm::vec3 n;
+          return GroundAt(*this, p.x + d.x, p.z + d.z, &h, &n) &&
+                 (std::abs(h - here) > 0.02f || glm::dot(n, n_here) < 0.9962f);
+        };
         dir *= g.tread_margin / run;
-        const bool edge_behind =
-            GroundAt(*this, p.x - dir.x, p.z - dir.z, &behind, &n_behind) && edge(behind, n_behind);
-        const bool edge_ahead =
-            GroundAt(*this, p.x + dir.x, p.z + dir.z, &ahead, &n_ahead) && edge(ahead, n_ahead);
-        if (edge_behind && !edge_ahead) p += dir;
-        if (edge_ahead && !edge_behind) p -= dir;
+        const bool edge_behind = edge_at(-dir), edge_ahead = edge_at(dir);
+        if (edge_behind != edge_ahead) {
+          p += edge_behind ? dir : -dir;
+          moved = true;
+        }
       }
       // A toe over a step up (into its riser) or down: the foot goes back by the toe's reach
       // and the margin, so the whole foot stands on the tread.
       const glm::vec3 toe = toe_world(i);
       const float toe_len = std::sqrt(toe.x * toe.x + toe.z * toe.z);
-      float at_toe;
-      if (toe_len > 1e-3f && GroundAt(*this, p.x, p.z, &here) &&
-          GroundAt(*this, p.x + toe.x * (1.0f + g.tread_margin / toe_len),
-                   p.z + toe.z * (1.0f + g.tread_margin / toe_len), &at_toe) &&
-          std::abs(at_toe - here) > 0.02f) {
-        p -= glm::vec3(toe.x, 0.0f, toe.z) * (1.0f + g.tread_margin / toe_len);
+      if (toe_len > 1e-3f) {
+        if (moved) found = GroundAt(*this, p.x, p.z, &here, &n_here);
+        const glm::vec3 reach = glm::vec3(toe.x, 0.0f, toe.z) * (1.0f + g.tread_margin / toe_len);
+        float at_toe;
+        if (found && GroundAt(*this, p.x + reach.x, p.z + reach.z, &at_toe) &&
+            std::abs(at_toe - here) > 0.02f) {
+          p -= reach;
+          moved = true;
+        }
       }
+      if (moved) found = GroundAt(*this, p.x, p.z, &here, &n_here);
     }
-    float ground;
-    if (!GroundAt(*this, p.x, p.z, &ground, &feet[i].normal_to)) ground = root.y;
-    p.y = ground + legs[i].home.y;
+    feet[i].normal_to = found ? n_here : glm::vec3(0.0f, 1.0f, 0.0f);
+    p.y = (found ? here : root.y) + legs[i].home.y;
     return p;
   };
+
   auto land = [&](FootState& f, const glm::vec3& at, const glm::vec3& normal) {
     f.phase = FootPhase::kPlanted;
     f.position = at;
