@@ -23,9 +23,10 @@ enum EndMode { kEndInherit = 0, kEndRest = 1, kEndExplicit = 2 };
 // FABRIK passes that keep the inner joints of p[0..m) at least `clearance` above `floor` (unit
 // normal xyz, offset w), each pushed out along the normal as it is placed: a knee or hock the
 // plain solve folded into the ground comes back out while the end still reaches `target`.
-// Positions, target and plane in one space (the animator's character space), metres.
-void SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::vec3& target,
-                     const glm::vec4& floor, float clearance, float tolerance, int iterations) {
+// Positions, target and plane in one space (the animator's character space), metres. Returns the
+// passes run.
+int SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::vec3& target,
+                    const glm::vec4& floor, float clearance, float tolerance, int iterations) {
   const glm::vec3 n(floor);
   auto push = [&](glm::vec3& q) {
     const float under = clearance - (glm::dot(n, q) + floor.w);
@@ -36,7 +37,9 @@ void SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::ve
     const float l = glm::length(d);
     return l > 1e-9f ? from + d * (len / l) : to;
   };
-  for (int it = 0; it < iterations; ++it) {
+  int it = 0;
+  while (it < iterations) {
+    ++it;
     p[m - 1] = target;
     for (size_t i = m - 1; i-- > 1;) {
       p[i] = toward(p[i + 1], p[i], lengths[i]);
@@ -48,6 +51,7 @@ void SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::ve
     }
     if (glm::length(p[m - 1] - target) <= tolerance) break;
   }
+  return it;
 }
 
 }  // namespace
@@ -138,8 +142,8 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
     const glm::vec3 n(*floor);
     for (size_t i = 1; i + 1 < m; ++i) {
       if (glm::dot(n, p[i]) + floor->w < floor_clearance - 1e-4f) {
-        SolveAboveFloor(p, m, c.lengths.data(), target, *floor, floor_clearance, c.tolerance,
-                        c.max_iterations);
+        debug_.ik_iterations += SolveAboveFloor(p, m, c.lengths.data(), target, *floor,
+                                                floor_clearance, c.tolerance, c.max_iterations);
         break;
       }
     }
@@ -245,8 +249,9 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
   for (size_t i = 0; i < rig.legs().size(); ++i) {
     // The foot turns to the ground under it (its toe, a child, turns with it).
     const glm::mat3 tilt = FootTilt(feet_[i].normal, in.yaw, prof.gait.foot_max_tilt);
-    // The ground the foot stands on (or, swinging, the ground it left and then the ground it lands
-    // on), as a plane the knee and hock stay above.
+    // The ground the foot stands on (or, swinging, the higher of the ground it left and the ground
+    // it lands on, so a knee swinging forward over a step clears its nose), as a plane the knee
+    // and hock stay above.
     const FootState& f = feet_[i];
     const GaitLeg& leg = rig.gait_legs()[i];
     glm::vec3 ground = f.position - glm::vec3(0.0f, leg.home.y, 0.0f);
