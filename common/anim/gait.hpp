@@ -1,13 +1,17 @@
 // Procedural gait as a job: per leg, the foot target follows the original path. Stance: the
 // planted foot stays fixed in the world while the body moves over it. Swing: two slerps through
-// the air (lift, then descend), only the descent reacting to the ground via raycasts. Phase
-// groups take turns; the body height eases toward the planted feet and sinks when a foot would
-// be out of reach. World space is +Y up, metres.
+// the air (lift, then descend), only the descent reacting to the ground via raycasts; the apex is
+// raised until the path (and the toe) clears the ground sampled under it, so a foot lifts clear
+// of a higher tread before it moves over it. Landing spots keep off a step's edge. Phase groups
+// take turns; the body height eases toward the planted feet and sinks when a foot would be out of
+// reach, but never folds another leg below min_leg_height. Each foot carries the ground normal it
+// turns to. World space is +Y up, metres.
 #pragma once
 
 #include <cstdint>
 #include <span>
 
+#include <glm/mat3x3.hpp>
 #include <glm/vec3.hpp>
 
 #include "common/anim/rig_profile.hpp"
@@ -31,6 +35,12 @@ struct FootState {
   glm::vec3 swing_from{0.0f};  // world metres, where the swing started
   glm::vec3 swing_to{0.0f};    // world metres, the path's end
   float stance_time = 0.0f;    // seconds planted since the last landing
+  float apex_y = 0.0f;         // world metres, top of the swing path (clears what lies under it)
+  // Ground normals, world unit vectors: the one the foot is turned to now, and those at the
+  // swing's start and end (the foot turns from one to the other along the swing).
+  glm::vec3 normal{0.0f, 1.0f, 0.0f};
+  glm::vec3 normal_from{0.0f, 1.0f, 0.0f};
+  glm::vec3 normal_to{0.0f, 1.0f, 0.0f};
 };
 
 // Rest data of one leg, precomputed once per rig.
@@ -39,7 +49,13 @@ struct GaitLeg {
   glm::vec3 hip{0.0f};   // rest chain root position, character space metres
   float length = 0.0f;   // sum of the chain's bone lengths, metres
   int phase_group = 0;
+  // Rest toe minus rest foot joint, character space metres; zero when the profile names none.
+  glm::vec3 toe{0.0f};
 };
+
+// Foot rotation for a leg: the rotation (character space) that turns the rest foot's up onto
+// `normal` (world, unit), at most `max_tilt` radians; `yaw` as GaitJob::yaw.
+glm::mat3 FootTilt(const glm::vec3& normal, float yaw, float max_tilt);
 
 struct GaitJob {
   const GaitProfile* profile = nullptr;

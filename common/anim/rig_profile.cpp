@@ -261,6 +261,13 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
     if (leg.phase_group < 0 || leg.phase_group >= kMaxPhaseGroups) {
       return p.Fail(where + ": 'phase_group' must be in 0.." + std::to_string(kMaxPhaseGroups - 1));
     }
+    if (lj.contains("toe")) {
+      if (!p.Joint(lj["toe"], &leg.toe, where)) return false;
+      if (skeleton.parents[leg.toe] != leg.chain.joints.back()) {
+        return p.Fail(where + ": toe '" + skeleton.joint_names[leg.toe] + "' is not a child of '" +
+                      skeleton.joint_names[leg.chain.joints.back()] + "' in " + skeleton_path);
+      }
+    }
     max_group = std::max(max_group, leg.phase_group);
     r.legs.push_back(std::move(leg));
   }
@@ -288,9 +295,15 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
         !p.Number(g, "fall_speed", &gp.fall_speed, "gait", 0.01f, 100.0f) ||
         !p.Number(g, "ray_up", &gp.ray_up, "gait", 0.0f, 10.0f) ||
         !p.Number(g, "ray_down", &gp.ray_down, "gait", 0.01f, 10.0f) ||
-        !p.Number(g, "reach", &gp.reach, "gait", 0.1f, 1.0f)) {
+        !p.Number(g, "reach", &gp.reach, "gait", 0.1f, 1.0f) ||
+        !p.Number(g, "min_leg_height", &gp.min_leg_height, "gait", 0.0f, 1.0f) ||
+        !p.Number(g, "swing_clearance", &gp.swing_clearance, "gait", 0.0f, 1.0f) ||
+        !p.Number(g, "tread_margin", &gp.tread_margin, "gait", 0.0f, 1.0f)) {
       return false;
     }
+    float tilt_deg = glm::degrees(gp.foot_max_tilt);
+    if (!p.Number(g, "foot_max_tilt_deg", &tilt_deg, "gait", 0.0f, 90.0f)) return false;
+    gp.foot_max_tilt = glm::radians(tilt_deg);
   }
 
   if (j.contains("aim_arm")) {
@@ -352,6 +365,7 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
   };
   for (const LegProfile& leg : r.legs) {
     if (!claim(leg.chain.joints, leg.chain.name)) return false;
+    if (leg.toe >= 0 && !claim({leg.toe}, leg.chain.name + ".toe")) return false;
   }
   if (r.has_aim_arm && !claim(r.aim_arm.chain.joints, "aim_arm")) return false;
   if (r.has_support_arm && !claim(r.support_arm.chain.joints, "support_arm")) return false;

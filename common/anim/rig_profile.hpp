@@ -38,6 +38,9 @@ inline constexpr int kMaxPhaseGroups = 16;
 struct LegProfile {
   ChainProfile chain;
   int phase_group = 0;  // legs of one group step together; groups take turns
+  // Optional toe: a child of the chain's end joint that reaches further along the foot. It turns
+  // with the foot, and the gait keeps it on the tread and out of the level. -1 when none.
+  int toe = -1;
 };
 
 struct GaitProfile {
@@ -54,6 +57,12 @@ struct GaitProfile {
   float ray_up = 0.8f;            // metres above the root a ground ray starts
   float ray_down = 1.6f;          // metres below the root a ground ray reaches
   float reach = 0.985f;           // fraction of a leg's length a planted foot may be away
+  // Fraction of a leg's length its hip stays above its planted foot when the body sinks for
+  // another foot's reach: a leg folded tighter pushes its knee or hock into the ground.
+  float min_leg_height = 0.7f;
+  float swing_clearance = 0.02f;  // metres the swinging foot keeps above the ground under it
+  float tread_margin = 0.06f;     // metres a landing spot keeps from a step's edge
+  float foot_max_tilt = 0.5236f;  // radians the foot turns from its rest to meet the ground
 };
 
 struct TailProfile {
