@@ -280,19 +280,6 @@ TEST(RigMetrics, RollBarIsStrictAndTheReportSaysWhichBarsFailed) {
 
 // ---- Every committed rig over the arena ---------------------------------------------------
 
-// KNOWN FAILURES: bars today's gait code misses, per rig; the gait fixes land separately. Each
-// bar stays EXPECTed, so these tests fail until then; this list only labels the failure.
-//   penetration: swing feet and shins pass into the stairs and the platform edges.
-//   foot_angle: planted feet keep their rest orientation (20 degrees off the ramp's normal).
-//   slide (badger, hexapod): a foot landing as the body drops off the 1.2 m ledge is out of the
-//     leg's reach on its first planted frame.
-const std::map<std::string, std::vector<std::string>> kKnownGaitFailures = {
-    {"wolf", {"penetration", "foot_angle"}},
-    {"quadruped", {"penetration", "foot_angle"}},
-    {"badger", {"penetration", "foot_angle", "slide"}},
-    {"hexapod", {"penetration", "foot_angle", "slide"}},
-};
-
 std::vector<fs::path> CommittedRigs() {
   std::vector<fs::path> rigs;
   for (const auto& e :
@@ -346,16 +333,9 @@ TEST_P(ArenaWalk, MeetsTheRigBars) {
     highest_pelvis = std::max(highest_pelvis, f.pelvis_y);
   EXPECT_GT(highest_pelvis, 1.5f + rig.pelvis_height() - 0.2f);
 
-  const auto known = kKnownGaitFailures.find(name);
   for (const Bar& b : bars) {
-    const bool known_failure =
-        known != kKnownGaitFailures.end() &&
-        std::find(known->second.begin(), known->second.end(), b.name) != known->second.end();
     EXPECT_TRUE(b.pass) << name << ": bar '" << b.name << "' missed: " << b.value << " " << b.unit
-                        << " (limit " << (b.inclusive ? "<= " : "< ") << b.limit << ")"
-                        << (known_failure ? " [KNOWN: today's gait code; the gait fix lands "
-                                            "separately]"
-                                          : "");
+                        << " (limit " << (b.inclusive ? "<= " : "< ") << b.limit << ")";
   }
 }
 
