@@ -129,9 +129,15 @@ TEST(RigMetrics, SlideIsMeasuredWithinEachStance) {
   EXPECT_EQ(m.non_finite_frames, 0);
   const std::vector<Bar> bars = EvaluateBars(m);
   for (const Bar& b : bars) {
-    if (b.name == "slide") EXPECT_FALSE(b.pass) << b.value;
-    if (b.name == "penetration") EXPECT_TRUE(b.pass);
-    if (b.name == "aim" || b.name == "grip") EXPECT_FALSE(b.applies);
+    if (b.name == "slide") {
+      EXPECT_FALSE(b.pass) << b.value;
+    }
+    if (b.name == "penetration") {
+      EXPECT_TRUE(b.pass);
+    }
+    if (b.name == "aim" || b.name == "grip") {
+      EXPECT_FALSE(b.applies);
+    }
   }
 }
 
@@ -205,7 +211,9 @@ TEST(RigMetrics, FootAngleCountsOnlyPlantedFramesOnRamps) {
   EXPECT_NEAR(glm::degrees(per_frame[3][0].foot_angle_rad), 45.0f, 0.01f);
   const std::vector<Bar> bars = EvaluateBars(m);
   for (const Bar& bar : bars) {
-    if (bar.name == "foot_angle") EXPECT_FALSE(bar.pass) << bar.value;
+    if (bar.name == "foot_angle") {
+      EXPECT_FALSE(bar.pass) << bar.value;
+    }
   }
 }
 
