@@ -20,6 +20,16 @@ try:
         check(b["snapshots"] > 300, f"{b['name']} received {b['snapshots']} snapshots")
         for key in ("score", "shots", "hits", "rtt_ms", "bytes_in_per_s", "bytes_out_per_s"):
             check(key in b, f"{b['name']} reports {key}")
+    # Every laser a bot draws for its own shot starts at the gun it predicted; over loopback the
+    # prediction is exact, so each one is within 1 cm of the origin the server fired from.
+    t = report["totals"]
+    print(f"beam origins: {t['beam_origins_checked']} checked, worst "
+          f"{1000 * t['beam_origin_error_max_m']:.3f} mm from the server's")
+    check(t["beam_origins_checked"] >= 1 and t["beam_origins_checked"] == t["shots"],
+          f"every answered shot's beam origin was compared ({t['beam_origins_checked']} of "
+          f"{t['shots']})")
+    check(t["beam_origin_error_max_m"] <= 0.01,
+          f"beam origins within 1 cm of the server's ({t['beam_origin_error_max_m']:.4f} m)")
     total = report["totals"]["score"]
     check(total >= 1, f"at least one target was activated (total score {total})")
 
