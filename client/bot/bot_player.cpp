@@ -5,7 +5,7 @@ namespace howl {
 BotPlayer::BotPlayer(const CollisionWorld* world, const Level* level, uint32_t seed,
                      const BotOptions& options)
     : session_(std::make_unique<ClientSession>(world, level)),
-      brain_(world, level, seed),
+      brain_(world, level, seed, options.skill),
       options_(options) {}
 
 void BotPlayer::Step(double now_s) {
@@ -25,10 +25,12 @@ void BotPlayer::Step(double now_s) {
   const float dt = 1.0f / static_cast<float>(s.TickRate());
   for (int i = 0; i < ticks; ++i) {
     s.Sample(now_s, &view_);
-    BotCommand cmd = brain_.Think(view_, s.Predicted(), s.CanFire(), dt);
+    // The brain is told whether a shot would go out, so it paces its shots by the ones sent.
+    const bool may_fire = s.CanFire() && !hold_fire_ && !options_.idle && now_s >= next_fire_s_;
+    BotCommand cmd = brain_.Think(view_, s.Predicted(), may_fire, dt);
     if (steering_) steering_(s.Predicted(), &cmd);
     if (options_.idle) cmd = BotCommand{};
-    if (hold_fire_ || now_s < next_fire_s_) cmd.fire = false;
+    if (!may_fire) cmd.fire = false;
     if (cmd.fire && s.CanFire()) next_fire_s_ = now_s + options_.fire_interval_s;
     s.SendInput(cmd.forward, cmd.right, cmd.yaw, cmd.aim_point, cmd.fire, now_s);
   }

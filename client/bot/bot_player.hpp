@@ -14,8 +14,11 @@
 namespace howl {
 
 struct BotOptions {
-  // Seconds between shots, on top of the server's cooldown; also before the first shot.
+  // Seconds between shots, on top of the server's cooldown and the skill's own pace; also from
+  // joining the match to the first shot.
   double fire_interval_s = 0.0;
+  // 0 to 1: reaction time, aim error, turn rate and target choice (BotSkill::FromLevel).
+  float skill = kDefaultBotSkill;
   bool idle = false;  // stands still and never fires
 };
 

@@ -31,8 +31,11 @@ bool LocalMatch::Start(const LocalMatchConfig& config, const CollisionWorld* wor
   ConnectOptions bot_connect = config.bot_connect;
   bot_connect.bot = true;
   for (int i = 0; i < config.bots; ++i) {
+    const size_t index = static_cast<size_t>(i);
+    const BotOptions& options =
+        index < config.per_bot_options.size() ? config.per_bot_options[index] : config.bot_options;
     auto bot = std::make_unique<BotPlayer>(
-        world, level, config.seed * 7919u + 1013u + static_cast<uint32_t>(i), config.bot_options);
+        world, level, config.seed * 7919u + 1013u + static_cast<uint32_t>(i), options);
     Join(&bot->session(), "bot-" + std::to_string(i), bot_connect, now_s);
     bots_.push_back(std::move(bot));
   }

@@ -19,7 +19,9 @@ namespace howl {
 struct LocalMatchConfig {
   ServerConfig server;  // level_path required; port and bind are unused
   int bots = 3;
-  BotOptions bot_options;
+  BotOptions bot_options;  // every bot's, unless per_bot_options names the bot's own
+  // Bot i plays with per_bot_options[i] where i < its size (mixed skills, an idle player).
+  std::vector<BotOptions> per_bot_options;
   ConnectOptions bot_connect;  // hit agreement, timeouts, ...
   uint32_t seed = 1;           // the network's and the bots' choices
   Impairment up;               // client-to-server link of every connection
