@@ -111,6 +111,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   net.name = opt.name;
   net.bots = opt.bots;
   net.bot_fire_interval_s = opt.bot_fire_interval_s;
+  net.bot_skill = opt.bot_skill;
   net.level_path = opt.level_path;
   hook->Prepare(world, &net, &camera);
   auto game = std::make_unique<NetworkGame>(level, world);

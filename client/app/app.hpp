@@ -17,7 +17,8 @@ struct AppOptions {
   std::string connect;  // HOST:PORT; empty starts a local match
   std::string name = "player";
   int bots = 3;
-  double bot_fire_interval_s = 2.5;  // seconds between an embedded bot's shots
+  double bot_fire_interval_s = 0.0;  // seconds between an embedded bot's shots, beyond its skill's
+  double bot_skill = 0.5;            // the embedded bots' skill, 0 to 1 (BotSkill::FromLevel)
   std::string level_path;
   std::string character_path;
   std::string shader_dir;

@@ -54,9 +54,8 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
     lc.server.max_players = static_cast<size_t>(std::clamp(config.bots + 1, 1, 64));
     lc.server.max_per_address = 0;  // every player of a local match is in this process
     lc.bots = config.bots;
-    // Sparring partners shoot less often than the server allows, so a human still finds
-    // targets to hit.
     lc.bot_options.fire_interval_s = config.bot_fire_interval_s;
+    lc.bot_options.skill = static_cast<float>(config.bot_skill);
     local_ = std::make_unique<LocalMatch>();
     if (!local_->Start(lc, &world_, &level_, local_clock_s_, error)) {
       *error = "local match: " + *error;

@@ -29,9 +29,11 @@ struct NetworkGameConfig {
   std::string name = "player";
   int bots = 3;  // bots in the local match
   std::string level_path;
-  // Seconds between an embedded bot's shots: sparring partners shoot less often than the server
-  // allows, so a human still finds targets to hit.
-  double bot_fire_interval_s = 2.5;
+  // Seconds between an embedded bot's shots (and before its first), beyond its skill's own pace.
+  double bot_fire_interval_s = 0.0;
+  // The embedded bots' skill, 0 to 1: sparring partners at the default leave a human targets to
+  // hit (BotSkill::FromLevel).
+  double bot_skill = 0.5;
   // Asked once per embedded bot at the start, with its slot (1 + the bot's index; slot 0 is the
   // local player): the steering that replaces that bot's brain's command each tick, or an empty
   // one to leave the bot to its brain. Unset: every bot plays by its brain.

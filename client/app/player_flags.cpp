@@ -16,8 +16,12 @@ CLI::Option* AddPlayerFlags(CLI::App* cli, AppOptions* opt) {
   });
   cli->add_option("--bots", opt->bots, "bots in the local match")->check(CLI::Range(0, 63));
   cli->add_option("--bot-fire-interval", opt->bot_fire_interval_s,
-                  "seconds between an embedded bot's shots")
+                  "seconds between an embedded bot's shots, and before its first")
       ->check(CLI::Range(0.0, 3600.0));
+  cli->add_option("--bot-skill", opt->bot_skill,
+                  "0 to 1: the embedded bots' reaction time, aim error, turn rate and target "
+                  "choice (1: the best)")
+      ->check(CLI::Range(0.0, 1.0));
   cli->add_option("--level", opt->level_path, "level glTF file")->check(CLI::ExistingFile);
   cli->add_option("--character", opt->character_path,
                   "character rig profile (JSON beside its glTF)");

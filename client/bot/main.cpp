@@ -1,8 +1,10 @@
 // howl-bot: headless bot clients (many in one process, each its own ENet host) for tests, load
-// and soak. They walk the arena, pick an inactive target in line of sight, aim and fire.
+// and soak. They walk the arena, choose an inactive target in sight, turn to it and fire, as
+// well as --bot-skill lets them.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <memory>
 #include <random>
@@ -37,6 +39,14 @@ constexpr double kDrainMinimum_s = 0.25;
 // The loop's sleep between steps: well under the shortest tick (240 Hz).
 constexpr double kStep_s = 0.002;
 
+// SIGINT or SIGTERM: end as --duration does (hold fire, drain, report), so a caller that does
+// not know how long to play still gets the report.
+volatile std::sig_atomic_t g_stop_requested = 0;
+
+void RequestStop(int) {
+  g_stop_requested = 1;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -50,6 +60,7 @@ int main(int argc, char** argv) {
   int protocol_version = howl::kProtocolVersion;
   bool quiet = false;
   bool idle = false;
+  float skill = howl::kDefaultBotSkill;
 
   CLI::App app{"howl-bot: headless bot clients for howl"};
   app.add_option("--connect", connect, "server address HOST:PORT");
@@ -68,6 +79,9 @@ int main(int argc, char** argv) {
   app.add_option("--connect-timeout", connect_timeout, "seconds to wait for the server to answer")
       ->check(CLI::Range(0.5, 600.0));
   app.add_flag("--idle", idle, "stand still and never fire (to measure idle bandwidth)");
+  app.add_option("--bot-skill", skill,
+                 "0 to 1: reaction time, aim error, turn rate and target choice (1: the best)")
+      ->check(CLI::Range(0.0f, 1.0f));
   CLI11_PARSE(app, argc, argv);
 
   howl::Level level;
@@ -90,6 +104,7 @@ int main(int argc, char** argv) {
 
   howl::BotOptions bot_options;
   bot_options.idle = idle;
+  bot_options.skill = skill;
   options.measure_hit_agreement = true;
   std::vector<std::unique_ptr<howl::BotPlayer>> bots;
   for (int i = 0; i < count; ++i) {
@@ -103,12 +118,14 @@ int main(int argc, char** argv) {
     bots.push_back(std::move(bot));
   }
 
+  std::signal(SIGINT, RequestStop);
+  std::signal(SIGTERM, RequestStop);
   const double start = NowSeconds();
   bool draining = false;
   double drain_deadline = 0.0;
   for (;;) {
     const double now = NowSeconds();
-    if (!draining && now - start >= duration) {
+    if (!draining && (now - start >= duration || g_stop_requested)) {
       draining = true;
       drain_deadline = now + kDrainTimeout_s;
       for (auto& bot : bots)
@@ -178,6 +195,7 @@ int main(int argc, char** argv) {
     const howl::SessionStats& st = s.Stats();
     nlohmann::json b;
     b["name"] = s.Name();
+    b["skill"] = skill;
     b["id"] = s.PlayerId();
     b["connected"] = connected;
     if (!connected) {
