@@ -58,6 +58,9 @@ class NetcodeSim : public ::testing::Test {
     config.server.intermission_s = 0.5;
     config.bots = bots;
     config.seed = seed;
+    // The top skill: thousands of shots that mostly hit, so hit agreement is judged over many
+    // hits, on moving targets and players, at the full rate the server allows.
+    config.bot_options.skill = 1.0f;
     config.bot_connect.measure_hit_agreement = true;
     Impairment link;
     link.latency_ms = latency_ms;
@@ -138,7 +141,9 @@ class NetcodeSim : public ::testing::Test {
 };
 
 TEST_F(NetcodeSim, SixteenPlayersAtOneFiftyMillisecondsAndFivePercentLoss) {
-  constexpr double kSeconds = 200.0;
+  // Long enough for 5,000 hits on the shooters' views from bots that react, turn and miss as
+  // players do.
+  constexpr double kSeconds = 330.0;
   constexpr int kBots = 16;
   const Figures f = Play(5, kSeconds, kBots, 75.0, 15.0, 5.0);
   Print("150 ms +-30 ms, 5% loss, 1% dup, 1% reorder, 16 players", f, kSeconds, kBots);
@@ -151,7 +156,7 @@ TEST_F(NetcodeSim, SixteenPlayersAtOneFiftyMillisecondsAndFivePercentLoss) {
   ASSERT_GT(f.reconciliations, 0u);
   EXPECT_LT(f.error_sum_m / static_cast<double>(f.reconciliations), 0.001);
   // A shooter's laser starts at the gun it predicted: within 1 cm of where the server fired
-  // from unless that shot was fired from a mispredicted state (2 of 6055 in this match, which
+  // from unless that shot was fired from a mispredicted state (4 of 5770 in this match, which
   // is deterministic, so the bound is checked against one exact number). Others' lasers start
   // at the server's origin itself.
   EXPECT_EQ(f.beams_checked, f.shots_answered);
