@@ -65,7 +65,8 @@ class Match:
         self.reports = []
 
     def ended(self):
-        return sum(1 for line in list(self.server.out_lines) if re.search(r" round \d+ ended", line))
+        lines = list(self.server.out_lines)
+        return sum(1 for line in lines if re.search(r" round \d+ ended", line))
 
     def finish(self):
         for b in self.bots:

@@ -26,7 +26,8 @@ def run(bots, seconds, bot_flags=(), server_flags=(), netsim=None):
     try:
         if netsim:
             proxy, target = start_netsim(args.bin_dir, port, *netsim)
-        rc, report, _ = run_bots(args.bin_dir, target, bots, seconds, "--quiet", *bot_flags)
+        rc, report, _ = run_bots(args.bin_dir, target, bots, seconds, "--quiet", "--bot-skill", "1",
+                                 *bot_flags)
         if proxy:
             stop_netsim(proxy)
         server.proc.send_signal(signal.SIGTERM)

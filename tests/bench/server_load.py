@@ -49,7 +49,8 @@ try:
     for i, count in enumerate((half, args.players - half)):
         bots.append(subprocess.Popen(
             [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--count",
-             str(count), "--duration", str(args.seconds + 5), "--quiet", "--seed", str(i + 1)],
+             str(count), "--duration", str(args.seconds + 5), "--quiet", "--seed", str(i + 1),
+             "--bot-skill", "1"],
             stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
     deadline = time.monotonic() + 30
     while joined(server) < args.players:

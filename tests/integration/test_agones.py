@@ -84,7 +84,7 @@ def start_server(port, level, env, *extra):
 
 def start_bots(port, level, count, duration, *extra):
     return Process([BOT, "--connect", f"127.0.0.1:{port}", "--count", str(count), "--duration",
-                    str(duration), "--level", level, "--quiet", *extra], "bots")
+                    str(duration), "--level", level, "--quiet", "--bot-skill", "1", *extra], "bots")
 
 
 def distinct_runs(values):

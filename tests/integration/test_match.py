@@ -10,7 +10,7 @@ args = parse_args()
 port = free_udp_port()
 server = start_server(args.bin_dir, port)
 try:
-    rc, report, bots = run_bots(args.bin_dir, port, 4, 15, "--seed", "3")
+    rc, report, bots = run_bots(args.bin_dir, port, 4, 15, "--seed", "3", "--bot-skill", "1")
     print(bots.stderr()[-2000:])
     check(report is not None, "bots printed a JSON report")
     check(rc == 0, f"howl-bot exited 0 (got {rc})")

@@ -24,7 +24,8 @@ with tempfile.TemporaryDirectory() as tmp:
                           "--match-log", log_path], "server")
         server.wait_for_line(r" start ", timeout=10)
         bots = Process([os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
-                        "--count", "4", "--duration", "30", "--quiet"], "bots")
+                        "--count", "4", "--duration", "30", "--quiet",
+                        "--bot-skill", "1"], "bots")
         try:
             server.wait_for_line(r" round 1 ended", timeout=20)
             time.sleep(rng.uniform(0.5, 6.0))  # somewhere in a later round or intermission

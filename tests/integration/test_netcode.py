@@ -27,7 +27,7 @@ def play(latency, jitter, loss, seconds, bots=8, server_flags=(), bot_flags=(), 
                                       "1", "--seed", "5", *netsim_flags)
     try:
         rc, report, _ = run_bots(args.bin_dir, proxy_port, bots, seconds, "--seed", "11",
-                                 "--quiet", *bot_flags)
+                                 "--quiet", "--bot-skill", "1", *bot_flags)
         net = stop_netsim(netsim)
         server.proc.send_signal(signal.SIGTERM)
         check(server.wait(timeout=5) == 0, "server exited 0")

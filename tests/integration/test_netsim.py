@@ -303,7 +303,7 @@ def test_game_over_bad_network():
     try:
         proc, port = start_netsim(server_port, "--latency", "75", "--jitter", "30", "--loss", "5",
                                   "--dup", "1", "--reorder", "1", "--seed", "11")
-        rc, report, bots = run_bots(args.bin_dir, port, 4, 12, "--seed", "3")
+        rc, report, bots = run_bots(args.bin_dir, port, 4, 12, "--seed", "3", "--bot-skill", "1")
         print(bots.stderr()[-1500:])
         stats = stop_netsim(proc)
         print("netsim:", json.dumps(stats))

@@ -58,7 +58,8 @@ port = free_udp_port()
 server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
                   "--max-players", str(min(64, args.bots)), *server_flags()], "server")
 server.wait_for_line(r" start ", timeout=10)
-bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet"]
+bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet",
+            "--bot-skill", "1"]
 
 running = []  # (Process, count, name)
 finished = []  # (rc, count, name)

@@ -27,7 +27,8 @@ for rate in (30, 60, 128):
     server = start_server(args.bin_dir, port, "--max-per-address", "0", "--tick-rate", str(rate),
                           "--snapshot-rate", str(min(rate, 30)), "--intermission", "1")
     try:
-        rc, report, bots = run_bots(args.bin_dir, port, 8, 20, "--seed", str(rate), "--quiet")
+        rc, report, bots = run_bots(args.bin_dir, port, 8, 20, "--seed", str(rate), "--quiet",
+                                    "--bot-skill", "1")
         server.proc.send_signal(signal.SIGTERM)
         check(server.wait(timeout=5) == 0, f"{rate} Hz: server exited 0")
     finally:
