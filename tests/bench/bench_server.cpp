@@ -28,6 +28,7 @@ void BM_ServerTick(benchmark::State& state) {
   config.server.max_per_address = 0;
   config.server.log_to_stdout = false;
   config.bots = players;
+  config.bot_options.skill = 1.0f;  // bots that shoot nearly as often as the server allows
   config.seed = 5;
   LocalMatch match;
   std::string error;
