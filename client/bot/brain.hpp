@@ -26,12 +26,13 @@ struct BotSkill {
   float acquire_error = 0.0f;    // radians, standard deviation per axis, drawn on choosing
   float error_decay_s = 0.0f;    // seconds for the drawn error to fall by a factor of e
   float error_floor = 0.0f;      // radians, standard deviation per axis of the steady wobble
-  float shot_interval_s = 0.0f;  // mean seconds between own shots, beyond the server's cooldown
+  float shot_interval_s = 0.0f;  // mean seconds between own shots; the server cooldown also holds
   float settle = 0.0f;           // fires once the aim is this many target radii from its goal
   float nearest_chance = 0.0f;   // chance of choosing the nearest visible target, not another
   float view_half_angle = 0.0f;  // radians either side of the aim a target is noticed in
 
-  // `skill` is clamped to [0, 1]; 1 reacts in 0.15 s and all but never misses.
+  // `skill` is clamped to [0, 1] (not finite: the default); 1 reacts in under 0.2 s and hits
+  // about nine shots in ten.
   static BotSkill FromLevel(float skill);
 };
 
