@@ -141,6 +141,8 @@ int main(int argc, char** argv) {
         std::string line = s.Name() + " " + howl::StateText(s.State());
         if (s.State() == howl::ConnectionState::kRefused) {
           line += std::string(": ") + howl::ReasonText(s.Reason());
+        } else if (s.State() == howl::ConnectionState::kTimedOut && !bot->Failure().empty()) {
+          line += ": " + bot->Failure() + " at " + connect;
         }
         howl::LogLine("bot", line, stderr);
       }

@@ -6,7 +6,7 @@ import shutil
 import subprocess
 import tempfile
 
-from howl_testlib import check, parse_args
+from howl_testlib import check, free_udp_port, parse_args
 
 args = parse_args()
 server = os.path.join(args.bin_dir, "howl-server")
@@ -69,3 +69,9 @@ with tempfile.TemporaryDirectory() as tmp:
 rc, out = run([bot, "--connect", "nonsense:port:x", "--duration", "1"])
 check(rc != 0 and rc < 128, f"howl-bot with a bad address exits {rc}")
 check("port" in out, f"and says what is wrong: {out.strip().splitlines()[-1]}")
+
+# Nobody at the address: the bot says so, naming it, and exits non-zero.
+dead = f"127.0.0.1:{free_udp_port()}"
+rc, out = run([bot, "--connect", dead, "--duration", "2", "--connect-timeout", "1"])
+check(rc != 0 and rc < 128, f"howl-bot with no server exits {rc}")
+check(f"no answer from the server at {dead}" in out, f"and names why: {out.strip().splitlines()[0]}")
