@@ -36,7 +36,10 @@ struct ServerConfig {
   int snapshot_rate = 30;  // snapshots per second, at most tick_rate
   std::string level_path;
   std::string name = "howl";
-  double hello_timeout_s = 2.0;  // a connected peer must send Hello within this
+  // A connected peer must send Hello within this, seconds. At 150 ms and 5% loss a hello (or
+  // its acknowledgement) lost twice waits out two of ENet's doubling retransmit timeouts, which
+  // passes 2 s now and then; 5 s leaves room for three.
+  double hello_timeout_s = 5.0;
   double intermission_s = 5.0;   // scores stay on show this long after a round
   bool log_to_stdout = true;
   // Resolve shots against the world as the shooter saw it (rewound by its latency plus

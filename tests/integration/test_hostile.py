@@ -57,7 +57,8 @@ def scenario(name, attack, bot_seconds, server_flags=()):
     print(f"--- {name}", flush=True)
     port = free_udp_port()
     server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
-                      "--max-players", str(MAX_PLAYERS), *server_flags], "server")
+                      "--max-players", str(MAX_PLAYERS), "--hello-timeout", "2", *server_flags],
+                     "server")
     try:
         server.wait_for_line(r" start ", timeout=10)
     except AssertionError:
@@ -141,7 +142,7 @@ expect(counted >= malformed.cases,
        f"malformed: the server counted every malformed packet ({counted} >= {malformed.cases})")
 
 
-# (c) Connects and never says hello.
+# (c) Connects and never says hello (every scenario's server has --hello-timeout 2).
 def no_hello(port, server):
     rc, r = hostile(port, "no-hello", "--wait", "5")
     expect(rc == 0 and r is not None and r["connected"], "no-hello connected")
