@@ -40,7 +40,7 @@ struct ServerConfig {
   // its acknowledgement) lost twice waits out two of ENet's doubling retransmit timeouts, which
   // passes 2 s now and then; 5 s leaves room for three.
   double hello_timeout_s = 5.0;
-  double intermission_s = 5.0;   // scores stay on show this long after a round
+  double intermission_s = 5.0;  // scores stay on show this long after a round
   bool log_to_stdout = true;
   // Resolve shots against the world as the shooter saw it (rewound by its latency plus
   // interpolation delay, at most max_rewind_s). Off only to measure what it buys.
