@@ -39,6 +39,34 @@ struct GameLaser {
   bool hit = false;      // stopped on something (draws a spark at `to`)
 };
 
+// Something that happened this Update, for sound, the hit marker, "+1", the event feed and the
+// round banner. Positions are world metres.
+struct GameEvent {
+  enum class Kind {
+    kShot,       // a laser appeared: `player` fired from `from` to `to`
+    kHitMarker,  // the server confirms one of the local player's shots hit a target or player
+    kScore,      // `player` activated target `target` (at `to`), now `score` points this match
+    kRoundStart,
+    kRoundEnd,  // `scores`: each player's points in the round that ended
+  };
+  Kind kind = Kind::kShot;
+  uint32_t player = 0;  // shooter or scorer id
+  std::string name;     // that player's name
+  bool local = false;   // `player` is the local player
+  glm::vec3 from{0.0f};
+  glm::vec3 to{0.0f};
+  bool hit = false;  // kShot: stopped on something
+  int target = -1;   // kScore: target index
+  int score = 0;     // kScore: the player's match total
+  int round = 0;     // kRoundStart, kRoundEnd
+  struct RoundScore {
+    std::string name;
+    int score = 0;
+    bool local = false;
+  };
+  std::vector<RoundScore> scores;  // kRoundEnd, best first
+};
+
 struct GameRound {
   enum class Phase { kWaiting, kPlaying, kEnded };
   Phase phase = Phase::kPlaying;
@@ -62,6 +90,7 @@ struct GameView {
   std::vector<GamePlayer> players;
   std::vector<GameTarget> targets;
   std::vector<GameLaser> lasers;
+  std::vector<GameEvent> events;  // this Update's only, oldest first
   GameRound round;
   GameNet net;
 };

@@ -78,6 +78,22 @@ void NetworkGame::Disconnect() {
 
 void NetworkGame::AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, bool hit) {
   view_.lasers.push_back({shooter, from, to, 0.0f, hit});
+  GameEvent e = PlayerEvent(GameEvent::Kind::kShot, shooter);
+  e.from = from;
+  e.to = to;
+  e.hit = hit;
+  view_.events.push_back(std::move(e));
+}
+
+GameEvent NetworkGame::PlayerEvent(GameEvent::Kind kind, uint32_t player) const {
+  GameEvent e;
+  e.kind = kind;
+  e.player = player;
+  e.local = player == session_->PlayerId();
+  const auto& names = session_->Names();
+  auto it = names.find(static_cast<uint8_t>(player));
+  e.name = it != names.end() ? it->second : "player " + std::to_string(player);
+  return e;
 }
 
 void NetworkGame::Tick(const PlayerCommand& command, double now) {
@@ -131,8 +147,17 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   Clock::time_point t0 = Clock::now();
   session_->Poll(now);
   ClientSession& s = *session_;
+  view_.events.clear();
   for (const ShotEvent& e : s.TakeShots()) {
-    if (e.shooter != s.PlayerId()) pending_lasers_.push_back(e);
+    if (e.shooter != s.PlayerId()) {
+      pending_lasers_.push_back(e);
+    } else if (e.hit == HitKind::kTarget || e.hit == HitKind::kPlayer) {
+      GameEvent hit = PlayerEvent(GameEvent::Kind::kHitMarker, e.shooter);
+      hit.from = e.origin;
+      hit.to = e.end;
+      hit.hit = true;
+      view_.events.push_back(std::move(hit));
+    }
   }
   // A view that stopped advancing (a stalled link) must not hoard them.
   constexpr size_t kMaxPendingLasers = 256;
@@ -140,8 +165,28 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     pending_lasers_.erase(pending_lasers_.begin(),
                           pending_lasers_.end() - static_cast<std::ptrdiff_t>(kMaxPendingLasers));
   }
-  s.TakeScores();
-  s.TakeRounds();
+  for (const ScoreEvent& e : s.TakeScores()) {
+    GameEvent score = PlayerEvent(GameEvent::Kind::kScore, e.player);
+    score.target = e.target;
+    // Where the target shows now (targets on rails move).
+    if (e.target < view_.targets.size()) score.to = view_.targets[e.target].position;
+    score.score = e.score;
+    view_.events.push_back(std::move(score));
+  }
+  for (const RoundEvent& e : s.TakeRounds()) {
+    GameEvent round;
+    round.round = e.round;
+    if (e.phase == RoundPhase::kPlaying) {
+      round.kind = GameEvent::Kind::kRoundStart;
+    } else {
+      round.kind = GameEvent::Kind::kRoundEnd;
+      for (const RosterEntry& r : e.scores)
+        round.scores.push_back({r.name, r.score, r.id == s.PlayerId()});
+      std::stable_sort(round.scores.begin(), round.scores.end(),
+                       [](const auto& a, const auto& b) { return a.score > b.score; });
+    }
+    view_.events.push_back(std::move(round));
+  }
   net_ms_ = MsSince(t0);
 
   // The local match's server and bots run in this thread; their cost counts as simulation.

@@ -61,6 +61,8 @@ class NetworkGame : public Game {
   double WallNow() const;
   void Tick(const PlayerCommand& command, double now_s);
   void AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, bool hit);
+  // An event about `player`, with its name and whether it is the local player.
+  GameEvent PlayerEvent(GameEvent::Kind kind, uint32_t player) const;
 
   const Level& level_;
   const CollisionWorld& world_;

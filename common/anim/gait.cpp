@@ -241,6 +241,7 @@ bool GaitJob::Run() {
     f.position = at;
     f.stance_time = 0.0f;
     f.normal = normal;
+    ++f.landings;
   };
 
   auto start_swing = [&](size_t i) {

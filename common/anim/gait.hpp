@@ -36,6 +36,9 @@ struct FootState {
   glm::vec3 swing_to{0.0f};    // world metres, the path's end
   float stance_time = 0.0f;    // seconds planted since the last landing
   float apex_y = 0.0f;         // world metres, top of the swing path (clears what lies under it)
+  // Footfalls since the first run (the first run's planting does not count): a listener that
+  // remembers the last count hears each landing once, at `position`.
+  uint32_t landings = 0;
   // Ground normals, world unit vectors: the one the foot is turned to now, and those at the
   // swing's start and end (the foot turns from one to the other along the swing).
   glm::vec3 normal{0.0f, 1.0f, 0.0f};
