@@ -13,6 +13,9 @@ if(HOWL_CLIENT_CORE_SOURCES)
   target_link_libraries(howl_local_match PUBLIC howl_bot_brain howl_server)
   add_executable(howl-bot ${CMAKE_CURRENT_SOURCE_DIR}/bot/main.cpp)
   target_link_libraries(howl-bot PRIVATE howl_bot_brain CLI11::CLI11)
+  # howl-demo: plays a demo file headless and reports its rounds.
+  add_executable(howl-demo ${CMAKE_CURRENT_SOURCE_DIR}/demo/main.cpp)
+  target_link_libraries(howl-demo PRIVATE howl_client_core CLI11::CLI11)
 endif()
 
 # howl_rig_check: the scripted arena walk, the rig metrics and their reports, shared by howl-rig

@@ -4,7 +4,8 @@ file(GLOB HOWL_COMMON_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_CURRENT_SOURCE_DIR}/core/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/world/*.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp
-  ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp)
+  ${CMAKE_CURRENT_SOURCE_DIR}/net/*.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/demo/*.cpp)
 add_library(howl_common STATIC ${HOWL_COMMON_SOURCES})
 target_include_directories(howl_common PUBLIC ${CMAKE_SOURCE_DIR})
 target_include_directories(howl_common SYSTEM PUBLIC ${STB_INCLUDE_DIR})

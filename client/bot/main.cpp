@@ -82,6 +82,9 @@ int main(int argc, char** argv) {
   app.add_option("--bot-skill", skill,
                  "0 to 1: reaction time, aim error, turn rate and target choice (1: the best)")
       ->check(CLI::Range(0.0f, 1.0f));
+  std::string record_path;
+  app.add_option("--record", record_path,
+                 "write the first bot's connection to this demo file (play it with howl-demo)");
   CLI11_PARSE(app, argc, argv);
 
   howl::Level level;
@@ -111,6 +114,10 @@ int main(int argc, char** argv) {
     auto bot = std::make_unique<howl::BotPlayer>(
         &world, &level, seed * 7919u + static_cast<uint32_t>(i), bot_options);
     const std::string name = name_prefix + "-" + std::to_string(i);
+    if (i == 0 && !record_path.empty()) {
+      bot->session().RecordTo(std::make_unique<howl::DemoRecorder>(
+          record_path, std::vector<std::string>{"characters/wolf.rig.json"}));
+    }
     if (!bot->session().Connect(connect, name, options, NowSeconds(), &error)) {
       std::fprintf(stderr, "howl-bot: %s\n", error.c_str());
       return 1;
@@ -276,6 +283,17 @@ int main(int argc, char** argv) {
     for (auto& bot : bots)
       bot->session().Poll(NowSeconds());
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  if (!record_path.empty()) {
+    std::string demo_error;
+    if (!bots.front()->session().FinishRecording(&demo_error)) {
+      std::fprintf(stderr, "howl-bot: %s\n", demo_error.c_str());
+      all_ok = false;
+    } else if (!bots.front()->session().Recorder()->Begun()) {
+      std::fprintf(stderr, "howl-bot: %s: not written, the bot never joined the match\n",
+                   record_path.c_str());
+      all_ok = false;
+    }
   }
   bots.clear();
 

@@ -6,6 +6,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/core/log.hpp"
 #include "common/net/enet_transport.hpp"
 #include "common/sim/hitscan.hpp"
 #include "common/sim/movement_step.hpp"
@@ -70,6 +71,14 @@ void ClientSession::Connect(std::unique_ptr<ClientTransport> transport, const st
   connect_started_s_ = now_s;
 }
 
+void ClientSession::RecordTo(std::unique_ptr<DemoRecorder> recorder) {
+  recorder_ = std::move(recorder);
+}
+
+bool ClientSession::FinishRecording(std::string* error) {
+  return recorder_ == nullptr || recorder_->Finish(error);
+}
+
 template <class M>
 void ClientSession::SendMessage(const M& message) {
   const std::vector<uint8_t> bytes = Encode(message);
@@ -91,6 +100,7 @@ void ClientSession::Poll(double now_s) {
   }
   NetEvent event;
   while (transport_->Receive(now_s, &event)) {
+    if (recorder_ != nullptr) recorder_->Event(now_s, event);
     switch (event.kind) {
       case NetEvent::Kind::kConnect: {
         if (state_ != ConnectionState::kConnecting) break;
@@ -145,6 +155,14 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
       names_[r.id] = r.name;
     names_[player_id_] = name_;
     state_ = ConnectionState::kConnected;
+    if (recorder_ != nullptr) {
+      std::string error;
+      const uint32_t checksum = level_ != nullptr ? FileChecksum(level_->path) : 0;
+      if (!recorder_->Begin(welcome->level, checksum, welcome->tick_rate, welcome->snapshot_rate,
+                            name_, &error)) {
+        LogLine("demo", error + "; not recording", stderr);
+      }
+    }
   } else if (auto* snap = std::get_if<Snapshot>(&message)) {
     HandleSnapshot(*snap, now_s);
   } else if (auto* joined = std::get_if<PlayerJoined>(&message)) {
@@ -246,7 +264,7 @@ bool ClientSession::CanFire() const {
 
 void ClientSession::SendInput(float forward, float right, float yaw, const glm::vec3& aim_point,
                               bool fire, double now_s) {
-  if (state_ != ConnectionState::kConnected) return;
+  if (state_ != ConnectionState::kConnected || options_.watch_only) return;
   InputCmd cmd;
   cmd.sequence = next_sequence_++;
   cmd.forward = QuantizeAxis(forward);
@@ -333,20 +351,25 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   view->targets.clear();
   const double tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
 
-  PlayerView local;
-  local.id = player_id_;
-  local.name = name_;
-  const MoveState& predicted = prediction_.State();
-  local.position = predicted.position;
-  local.velocity = predicted.velocity;
-  local.yaw = predicted_yaw_;
-  const InputCmd* newest = prediction_.Newest();
-  local.aim_point = newest == nullptr ? predicted.position : AimPoint(*newest);
-  local.grounded = predicted.grounded;
-  local.is_local = true;
-  local.score = score_;
-  local.round_score = round_score_;
-  view->players.push_back(local);
+  // A demo being watched shows its recorded player from the snapshots, with everyone else.
+  constexpr uint8_t kNobody = 0xFF;
+  const uint8_t own_id = options_.watch_only ? kNobody : player_id_;
+  if (!options_.watch_only) {
+    PlayerView local;
+    local.id = player_id_;
+    local.name = name_;
+    const MoveState& predicted = prediction_.State();
+    local.position = predicted.position;
+    local.velocity = predicted.velocity;
+    local.yaw = predicted_yaw_;
+    const InputCmd* newest = prediction_.Newest();
+    local.aim_point = newest == nullptr ? predicted.position : AimPoint(*newest);
+    local.grounded = predicted.grounded;
+    local.is_local = true;
+    local.score = score_;
+    local.round_score = round_score_;
+    view->players.push_back(local);
+  }
   if (frames_.empty()) {
     last_view_ = *view;
     return;
@@ -367,7 +390,7 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   in.render_tick = render_tick;
   in.tick_rate = static_cast<int>(tick_rate);
   in.snapshot_rate = welcome_.snapshot_rate;
-  in.own_id = player_id_;
+  in.own_id = own_id;
   in.max_extrapolation_s = options_.max_extrapolation_s;
   in.level = level_;
   in.names = &names_;

@@ -18,6 +18,7 @@
 #include <glm/vec3.hpp>
 
 #include "client/core/clock_sync.hpp"
+#include "client/core/demo_recorder.hpp"
 #include "client/core/hit_agreement.hpp"
 #include "client/core/interpolation.hpp"
 #include "client/core/prediction.hpp"
@@ -56,6 +57,9 @@ struct ConnectOptions {
   int input_send_interval = 0;
   // Runs this client's own hit-scan on every shot it fires, for the hit-agreement statistic.
   bool measure_hit_agreement = false;
+  // Watching a demo: no inputs are sent, and the recorded player is shown from the snapshots
+  // like every other player rather than predicted.
+  bool watch_only = false;
 };
 
 struct SessionStats {
@@ -107,6 +111,11 @@ class ClientSession {
   void SendInput(float forward, float right, float yaw, const glm::vec3& aim_point, bool fire,
                  double now_s);
   void Disconnect();
+  // Records everything received from now on into `recorder` (call before Connect).
+  void RecordTo(std::unique_ptr<DemoRecorder> recorder);
+  // Ends the recording, if any; false with *error when the demo file is incomplete.
+  bool FinishRecording(std::string* error);
+  const DemoRecorder* Recorder() const { return recorder_.get(); }
 
   // Remote players interpolated for `now_s`; the local player from prediction.
   void Sample(double now_s, WorldView* view);
@@ -155,6 +164,7 @@ class ClientSession {
   const Level* level_;
   ConnectOptions options_;
   std::unique_ptr<ClientTransport> transport_;
+  std::unique_ptr<DemoRecorder> recorder_;
   ConnectionState state_ = ConnectionState::kIdle;
   DisconnectReason reason_ = DisconnectReason::kNone;
   double connect_started_s_ = 0.0;

@@ -1,0 +1,109 @@
+// howl-demo: plays a demo file headless and reports what happened in it: the level, the
+// players, and every finished round's scores (as the server's match log has them).
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+
+#include "client/core/demo_replay.hpp"
+
+namespace {
+
+// Exit codes: 0 played, 2 the demo, level or a flag is unusable.
+constexpr int kExitBadInput = 2;
+
+const char* SourceText(howl::DemoSource source) {
+  return source == howl::DemoSource::kServer ? "server" : "client";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string path;
+  std::string report = "text";
+  std::string level_path;
+  CLI::App app{"howl-demo: plays a howl demo headless and reports its rounds"};
+  app.add_option("demo", path, "demo file (howl --record, howl-bot --record)")->required();
+  app.add_option("--report", report, "report format")->check(CLI::IsMember({"text", "json"}));
+  app.add_option("--level", level_path, "level file, instead of the installed one the demo names");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : kExitBadInput;
+  }
+
+  howl::Demo demo;
+  std::string error;
+  if (!howl::LoadDemo(path, &demo, &error)) {
+    std::fprintf(stderr, "howl-demo: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  howl::Level level;
+  if (!howl::LoadDemoLevel(demo.header, level_path, &level, &error)) {
+    std::fprintf(stderr, "howl-demo: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  howl::CollisionWorld world;
+  world.Build(level.positions, level.indices);
+
+  howl::DemoReplay replay(&demo, &world, &level);
+  struct Round {
+    int number = 0;
+    std::vector<howl::RosterEntry> scores;
+  };
+  std::vector<Round> rounds;
+  std::map<uint8_t, std::string> names;
+  const double step = 1.0 / demo.header.tick_rate;
+  for (double t = 0.0;; t += step) {
+    replay.SeekTo(std::min(t, replay.Duration()));
+    howl::ClientSession& s = replay.session();
+    for (const howl::RoundEvent& e : s.TakeRounds()) {
+      if (e.phase == howl::RoundPhase::kIntermission) rounds.push_back({e.round, e.scores});
+    }
+    s.TakeShots();
+    s.TakeScores();
+    for (const auto& [id, name] : s.Names())
+      names[id] = name;
+    if (replay.Finished()) break;
+  }
+
+  if (report == "json") {
+    nlohmann::json out;
+    out["demo"] = path;
+    out["source"] = SourceText(demo.header.source);
+    out["level"] = demo.header.level;
+    out["tick_rate"] = demo.header.tick_rate;
+    out["snapshot_rate"] = demo.header.snapshot_rate;
+    out["duration_s"] = demo.DurationS();
+    out["recorded_by"] = demo.header.player_name;
+    out["rigs"] = demo.header.rigs;
+    out["players"] = nlohmann::json::array();
+    for (const auto& [id, name] : names)
+      out["players"].push_back({{"id", id}, {"name", name}});
+    out["rounds"] = nlohmann::json::array();
+    for (const Round& r : rounds) {
+      nlohmann::json round;
+      round["round"] = r.number;
+      round["players"] = nlohmann::json::array();
+      for (const howl::RosterEntry& e : r.scores)
+        round["players"].push_back({{"id", e.id}, {"name", e.name}, {"round_score", e.score}});
+      out["rounds"].push_back(round);
+    }
+    std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  }
+  std::printf("%s demo by %s on %s, %.1f s, %zu players\n", SourceText(demo.header.source),
+              demo.header.player_name.c_str(), demo.header.level.c_str(), demo.DurationS(),
+              names.size());
+  for (const Round& r : rounds) {
+    std::string line = "round " + std::to_string(r.number) + ":";
+    for (const howl::RosterEntry& e : r.scores)
+      line += " " + e.name + " " + std::to_string(e.score);
+    std::printf("%s\n", line.c_str());
+  }
+  return 0;
+}
