@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -125,7 +126,6 @@ void AppendEnd(uint32_t records, std::vector<uint8_t>* bytes) {
   out.U8(kEnd);
   out.U32(records);
 }
-
 
 }  // namespace
 
@@ -258,6 +258,11 @@ bool ParseDemo(std::span<const uint8_t> bytes, Demo* demo, std::string* error) {
 }
 
 bool LoadDemo(const std::string& path, Demo* demo, std::string* error) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    *error = path + ": is a folder, not a demo file";
+    return false;
+  }
   std::ifstream file(path, std::ios::binary);
   if (!file) {
     *error = path + ": cannot open";

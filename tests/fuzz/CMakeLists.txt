@@ -1,5 +1,6 @@
 # libFuzzer harnesses, one per parser that reads untrusted bytes: the wire protocol and the server
-# query protocol (network), the level and character loaders (glTF/GLB files) and the rig profile loader (JSON). Built only in a clang build
+# query protocol (network), the level and character loaders (glTF/GLB files), the rig profile
+# loader (JSON) and the demo file parser. Built only in a clang build
 # configured with -DHOWL_BUILD_FUZZERS=ON -DHOWL_SANITIZE=ON; see tests/fuzz/README.md.
 if(NOT HOWL_BUILD_FUZZERS)
   return()
@@ -44,6 +45,7 @@ howl_add_fuzzer(query howl_common)
 howl_add_fuzzer(level howl_common)
 howl_add_fuzzer(rig_profile howl_anim)
 howl_add_fuzzer(skinned_model howl_anim)
+howl_add_fuzzer(demo howl_common)
 
 # Writes the seed corpora (valid messages of every type, query requests and replies, self-contained
 # levels, rig profiles and

@@ -24,6 +24,7 @@
 #define STB_IMAGE_WRITE_IMPLEMENTATION
 #include <stb_image_write.h>
 
+#include "common/demo/demo_file.hpp"
 #include "common/net/a2s.hpp"
 #include "common/net/discovery.hpp"
 #include "common/net/protocol.hpp"
@@ -528,6 +529,56 @@ bool WriteQuerySeeds(const fs::path& dir) {
 
 }  // namespace
 
+// Demos of real messages: a connect, the Welcome, a full and a delta snapshot, a score and a
+// round, and a disconnect; the same cut short inside a packet; one with no records.
+bool WriteDemoSeeds(const fs::path& dir) {
+  howl::Demo demo;
+  demo.header.protocol_version = howl::kProtocolVersion;
+  demo.header.level = "arena.gltf";
+  demo.header.tick_rate = howl::fuzz::kTickRate;
+  demo.header.snapshot_rate = 30;
+  demo.header.player_name = "wolf";
+  demo.header.rigs = {"characters/wolf.rig.json"};
+  const std::vector<uint8_t> empty = howl::SerializeDemo(demo);
+  bool ok = WriteBytes(dir / "no_records", empty.data(), empty.size());
+  auto add = [&](uint64_t time_us, howl::NetEvent::Kind kind, std::vector<uint8_t> bytes,
+                 int channel) {
+    howl::NetEvent e;
+    e.kind = kind;
+    e.channel = channel;
+    e.bytes = std::move(bytes);
+    demo.records.push_back({time_us, std::move(e)});
+  };
+  add(0, howl::NetEvent::Kind::kConnect, {}, 0);
+  howl::Welcome welcome;
+  welcome.player_id = howl::fuzz::kOwnId;
+  welcome.level = "arena.gltf";
+  welcome.roster = {{1, "bot-0", 2}};
+  add(20000, howl::NetEvent::Kind::kReceive, howl::Encode(welcome), howl::kChannelReliable);
+  const howl::SnapshotFrame baseline = howl::fuzz::BaselineFrame();
+  add(40000, howl::NetEvent::Kind::kReceive, howl::Encode(MakeSnapshot(baseline, nullptr)),
+      howl::kChannelUnreliable);
+  add(73000, howl::NetEvent::Kind::kReceive,
+      howl::Encode(MakeSnapshot(NextFrame(howl::fuzz::kBaselineTick + 2), &baseline)),
+      howl::kChannelUnreliable);
+  howl::ScoreEvent score;
+  score.player = 1;
+  score.target = 3;
+  score.score = 3;
+  add(80000, howl::NetEvent::Kind::kReceive, howl::Encode(score), howl::kChannelReliable);
+  howl::RoundEvent round;
+  round.round = 1;
+  round.phase = howl::RoundPhase::kIntermission;
+  round.scores = {{howl::fuzz::kOwnId, "wolf", 1}, {1, "bot-0", 3}};
+  add(90000, howl::NetEvent::Kind::kReceive, howl::Encode(round), howl::kChannelReliable);
+  add(95000, howl::NetEvent::Kind::kDisconnect, {}, 0);
+  demo.records.back().event.data = 1;
+  const std::vector<uint8_t> bytes = howl::SerializeDemo(demo);
+  ok &= WriteBytes(dir / "match", bytes.data(), bytes.size());
+  ok &= WriteBytes(dir / "match_cut_short", bytes.data(), bytes.size() * 2 / 3);
+  return ok;
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: howl-fuzz-seeds OUT_DIR\n");
@@ -536,13 +587,14 @@ int main(int argc, char** argv) {
   const fs::path out = argv[1];
   const fs::path source_dir = HOWL_SOURCE_DIR;
   bool ok = true;
-  for (const char* harness :
-       {"fuzz_protocol", "fuzz_query", "fuzz_level", "fuzz_rig_profile", "fuzz_skinned_model"})
+  for (const char* harness : {"fuzz_protocol", "fuzz_query", "fuzz_level", "fuzz_rig_profile",
+                              "fuzz_skinned_model", "fuzz_demo"})
     fs::create_directories(out / harness);
   ok &= WriteProtocolSeeds(out / "fuzz_protocol");
   ok &= WriteQuerySeeds(out / "fuzz_query");
   ok &= WriteLevelSeeds(out / "fuzz_level", source_dir);
   ok &= WriteRigProfileSeeds(out / "fuzz_rig_profile", source_dir);
   ok &= WriteSkinnedModelSeeds(out / "fuzz_skinned_model");
+  ok &= WriteDemoSeeds(out / "fuzz_demo");
   return ok ? 0 : 1;
 }

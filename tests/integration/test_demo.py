@@ -1,0 +1,83 @@
+"""Demos: a real howl-server with a match log and four bots, one of them recording with
+`howl-bot --record`. `howl-demo --report json` on the recording gives every finished round's
+scores exactly as the match log has them. A demo cut short, one from another protocol version,
+a garbage file, a folder and a missing file each give one line on stderr and exit 2."""
+
+import json
+import os
+import subprocess
+import tempfile
+
+from howl_testlib import Process, check, free_udp_port, parse_args
+
+args = parse_args()
+demo_tool = os.path.join(args.bin_dir, "howl-demo")
+
+
+def run_demo(path, *flags):
+    return subprocess.run([demo_tool, path, *flags], capture_output=True, text=True, timeout=120)
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    log_path = os.path.join(tmp, "matches.jsonl")
+    demo_path = os.path.join(tmp, "bot.howldemo")
+    port = free_udp_port()
+    server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+                      "--match-log", log_path, "--intermission", "1", "--no-discovery"], "server")
+    try:
+        server.wait_for_line(r" start ", timeout=10)
+        # Skill-1 bots end a round in a few seconds: 12 s holds several rounds.
+        bots = Process([os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
+                        "--count", "4", "--duration", "12", "--quiet", "--bot-skill", "1",
+                        "--record", demo_path], "bots")
+        rc = bots.wait(timeout=60)
+        check(rc == 0, f"howl-bot exits 0 ({rc}): {bots.stderr()}")
+    finally:
+        server.kill()
+
+    with open(log_path) as f:
+        logged = {r["round"]: r for r in map(json.loads, f.read().splitlines())}
+    result = run_demo(demo_path, "--report", "json")
+    check(result.returncode == 0, f"howl-demo plays the recording: {result.stderr}")
+    report = json.loads(result.stdout)
+    check(report["level"] == "arena.gltf" and report["recorded_by"] == "bot-0",
+          f"the header names the level and the recording bot: {report['level']}, "
+          f"{report['recorded_by']}")
+    check(len(report["players"]) == 4, f"four players in the demo ({len(report['players'])})")
+    rounds = report["rounds"]
+    check(len(rounds) >= 2, f"at least two finished rounds in the demo ({len(rounds)})")
+    for r in rounds:
+        check(r["round"] in logged, f"round {r['round']} is in the match log")
+        demo_scores = sorted((p["name"], p["round_score"]) for p in r["players"])
+        log_scores = sorted((p["name"], p["round_score"]) for p in logged[r["round"]]["players"])
+        check(demo_scores == log_scores,
+              f"round {r['round']}: demo {demo_scores} equals the match log {log_scores}")
+    check(sum(p["round_score"] for r in rounds for p in r["players"]) > 0,
+          "the bots scored in the rounds compared")
+
+    with open(demo_path, "rb") as f:
+        data = f.read()
+    bad = {}
+    bad["cut short"] = data[: len(data) * 2 // 3]
+    # The protocol version is the u16 after the 8-byte magic and the u16 format version.
+    old = bytearray(data)
+    old[10] = (old[10] - 1) & 0xFF
+    bad["older protocol"] = bytes(old)
+    bad["garbage"] = bytes((i * 131 + 7) & 0xFF for i in range(5000))
+    expect = {"cut short": "cut short", "older protocol": "protocol version",
+              "garbage": "not a howl demo"}
+    for name, content in bad.items():
+        path = os.path.join(tmp, name.replace(" ", "_") + ".howldemo")
+        with open(path, "wb") as f:
+            f.write(content)
+        result = run_demo(path)
+        lines = result.stderr.strip().splitlines()
+        check(result.returncode == 2, f"{name}: exit 2 ({result.returncode})")
+        check(len(lines) == 1 and lines[0].startswith("howl-demo: ") and expect[name] in lines[0],
+              f"{name}: one line naming the problem: {result.stderr.strip()!r}")
+    for name, path in {"a folder": tmp, "a missing file": os.path.join(tmp, "none.howldemo")}.items():
+        result = run_demo(path)
+        check(result.returncode == 2 and len(result.stderr.strip().splitlines()) == 1
+              and ("folder" in result.stderr or "cannot open" in result.stderr),
+              f"{name}: exit 2 with one line ({result.returncode}: {result.stderr.strip()!r})")
+    print("demo: ok")
