@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include <glm/geometric.hpp>
 
@@ -85,105 +86,110 @@ float ChainPenetration(const CollisionWorld& world, std::span<const glm::vec3> j
   return deepest;
 }
 
-RigMetrics MeasureWalk(const RigShape& shape, const CollisionWorld& world,
-                       std::span<const WalkFrame> frames,
-                       std::vector<std::vector<LegFrameMeasure>>* per_frame) {
-  RigMetrics m;
-  m.frames = static_cast<int>(frames.size());
-  m.has_aim = shape.has_muzzle;
-  m.has_support_arm = shape.has_support_arm;
-  const size_t legs = shape.legs.size();
-  m.legs.resize(legs);
+RigMeter::RigMeter(RigShape shape, const CollisionWorld* world)
+    : shape_(std::move(shape)), world_(world) {
+  m_.has_aim = shape_.has_muzzle;
+  m_.has_support_arm = shape_.has_support_arm;
+  const size_t legs = shape_.legs.size();
+  m_.legs.resize(legs);
   for (size_t i = 0; i < legs; ++i)
-    m.legs[i].name = shape.legs[i].name;
-  m.overall.name = "all legs";
-  if (per_frame) per_frame->assign(frames.size(), std::vector<LegFrameMeasure>(legs));
+    m_.legs[i].name = shape_.legs[i].name;
+  m_.overall.name = "all legs";
+  stance_start_.resize(legs);
+  planted_before_.assign(legs, 0);
+}
 
-  // Where each leg's current stance began, world metres; a stance is a run of planted frames.
-  std::vector<glm::vec3> stance_start(legs);
-  std::vector<char> planted_before(legs, 0);
-  for (size_t fi = 0; fi < frames.size(); ++fi) {
-    const WalkFrame& f = frames[fi];
-    bool shaped = f.legs.size() == legs;
-    for (size_t i = 0; shaped && i < legs; ++i) {
-      shaped =
-          !f.legs[i].joints.empty() && f.legs[i].joints.size() == shape.legs[i].joint_names.size();
-    }
-    if (!shaped || !FrameFinite(f)) {
-      ++m.non_finite_frames;
-      std::fill(planted_before.begin(), planted_before.end(), 0);
-      continue;
-    }
-    for (size_t i = 0; i < legs; ++i) {
-      const WalkLegFrame& leg = f.legs[i];
-      LegMetrics& lm = m.legs[i];
-      LegFrameMeasure fm;
-      const glm::vec3 foot = leg.joints.back();
-      if (leg.planted && !planted_before[i]) {
-        stance_start[i] = foot;
-        ++lm.stances;
-      } else if (leg.planted) {
-        const float slide = glm::length(foot - stance_start[i]);
-        if (slide > lm.max_slide_m) {
-          lm.max_slide_m = slide;
-          lm.max_slide_frame = f.frame;
-        }
+void RigMeter::Break() {
+  std::fill(planted_before_.begin(), planted_before_.end(), 0);
+}
+
+void RigMeter::Add(const WalkFrame& f, std::vector<LegFrameMeasure>* per_leg) {
+  const CollisionWorld& world = *world_;
+  const size_t legs = shape_.legs.size();
+  ++m_.frames;
+  if (per_leg) per_leg->assign(legs, LegFrameMeasure{});
+  bool shaped = f.legs.size() == legs;
+  for (size_t i = 0; shaped && i < legs; ++i) {
+    shaped =
+        !f.legs[i].joints.empty() && f.legs[i].joints.size() == shape_.legs[i].joint_names.size();
+  }
+  if (!shaped || !FrameFinite(f)) {
+    ++m_.non_finite_frames;
+    Break();
+    return;
+  }
+  for (size_t i = 0; i < legs; ++i) {
+    const WalkLegFrame& leg = f.legs[i];
+    LegMetrics& lm = m_.legs[i];
+    LegFrameMeasure fm;
+    const glm::vec3 foot = leg.joints.back();
+    if (leg.planted && !planted_before_[i]) {
+      stance_start_[i] = foot;
+      ++lm.stances;
+    } else if (leg.planted) {
+      const float slide = glm::length(foot - stance_start_[i]);
+      if (slide > lm.max_slide_m) {
+        lm.max_slide_m = slide;
+        lm.max_slide_frame = f.frame;
       }
-      planted_before[i] = leg.planted ? 1 : 0;
+    }
+    planted_before_[i] = leg.planted ? 1 : 0;
 
-      fm.depth_m = ChainPenetration(world, leg.joints, &fm.depth_point);
-      if (fm.depth_m > lm.max_penetration_m) {
-        lm.max_penetration_m = fm.depth_m;
-        lm.max_penetration_frame = f.frame;
-        lm.max_penetration_where = WhereName(shape.legs[i], fm.depth_point);
-      }
+    fm.depth_m = ChainPenetration(world, leg.joints, &fm.depth_point);
+    if (fm.depth_m > lm.max_penetration_m) {
+      lm.max_penetration_m = fm.depth_m;
+      lm.max_penetration_frame = f.frame;
+      lm.max_penetration_where = WhereName(shape_.legs[i], fm.depth_point);
+    }
 
-      if (leg.planted) {
-        RayHit hit;
-        const glm::vec3 origin = foot + glm::vec3(0.0f, kGroundRayAbove_m, 0.0f);
-        if (world.Raycast(origin, glm::vec3(0, -1, 0), kGroundRayLength_m, &hit)) {
-          fm.ground_found = true;
-          fm.ground_normal = hit.normal.y >= 0.0f ? hit.normal : -hit.normal;
-          fm.foot_angle_rad = AngleBetween(leg.foot_up, fm.ground_normal);
-          fm.on_ramp = AngleBetween(fm.ground_normal, glm::vec3(0, 1, 0)) > kRampMinSlope_rad;
-          if (fm.on_ramp) {
-            ++lm.ramp_planted_frames;
-            if (fm.foot_angle_rad > lm.max_ramp_foot_angle_rad) {
-              lm.max_ramp_foot_angle_rad = fm.foot_angle_rad;
-              lm.max_ramp_foot_angle_frame = f.frame;
-            }
+    if (leg.planted) {
+      RayHit hit;
+      const glm::vec3 origin = foot + glm::vec3(0.0f, kGroundRayAbove_m, 0.0f);
+      if (world.Raycast(origin, glm::vec3(0, -1, 0), kGroundRayLength_m, &hit)) {
+        fm.ground_found = true;
+        fm.ground_normal = hit.normal.y >= 0.0f ? hit.normal : -hit.normal;
+        fm.foot_angle_rad = AngleBetween(leg.foot_up, fm.ground_normal);
+        fm.on_ramp = AngleBetween(fm.ground_normal, glm::vec3(0, 1, 0)) > kRampMinSlope_rad;
+        if (fm.on_ramp) {
+          ++lm.ramp_planted_frames;
+          if (fm.foot_angle_rad > lm.max_ramp_foot_angle_rad) {
+            lm.max_ramp_foot_angle_rad = fm.foot_angle_rad;
+            lm.max_ramp_foot_angle_frame = f.frame;
           }
         }
       }
-      if (per_frame) (*per_frame)[fi][i] = fm;
     }
+    if (per_leg) (*per_leg)[i] = fm;
+  }
 
-    if (f.roll_error_rad > m.max_roll_rad) {
-      m.max_roll_rad = f.roll_error_rad;
-      m.max_roll_frame = f.frame;
+  if (f.roll_error_rad > m_.max_roll_rad) {
+    m_.max_roll_rad = f.roll_error_rad;
+    m_.max_roll_frame = f.frame;
+  }
+  if (shape_.has_muzzle && f.aiming) {
+    ++m_.aiming_frames;
+    if (f.aim_error_rad > m_.max_aim_rad) {
+      m_.max_aim_rad = f.aim_error_rad;
+      m_.max_aim_frame = f.frame;
     }
-    if (shape.has_muzzle && f.aiming) {
-      ++m.aiming_frames;
-      if (f.aim_error_rad > m.max_aim_rad) {
-        m.max_aim_rad = f.aim_error_rad;
-        m.max_aim_frame = f.frame;
-      }
-    }
-    if (shape.has_support_arm && f.support_held) {
-      ++m.held_frames;
-      m.max_grip_m = std::max(m.max_grip_m, f.grip_error_m);
-      if (f.grip_reach_m <= shape.support_length_m) {
-        ++m.reachable_frames;
-        if (f.grip_error_m > m.max_grip_reachable_m) {
-          m.max_grip_reachable_m = f.grip_error_m;
-          m.max_grip_reachable_frame = f.frame;
-        }
+  }
+  if (shape_.has_support_arm && f.support_held) {
+    ++m_.held_frames;
+    m_.max_grip_m = std::max(m_.max_grip_m, f.grip_error_m);
+    if (f.grip_reach_m <= shape_.support_length_m) {
+      ++m_.reachable_frames;
+      if (f.grip_error_m > m_.max_grip_reachable_m) {
+        m_.max_grip_reachable_m = f.grip_error_m;
+        m_.max_grip_reachable_frame = f.frame;
       }
     }
   }
+}
 
+RigMetrics RigMeter::Result() const {
+  RigMetrics m = m_;
   LegMetrics& all = m.overall;
-  for (size_t i = 0; i < legs; ++i) {
+  for (size_t i = 0; i < m.legs.size(); ++i) {
     const LegMetrics& lm = m.legs[i];
     all.stances += lm.stances;
     all.ramp_planted_frames += lm.ramp_planted_frames;
@@ -203,6 +209,16 @@ RigMetrics MeasureWalk(const RigShape& shape, const CollisionWorld& world,
     }
   }
   return m;
+}
+
+RigMetrics MeasureWalk(const RigShape& shape, const CollisionWorld& world,
+                       std::span<const WalkFrame> frames,
+                       std::vector<std::vector<LegFrameMeasure>>* per_frame) {
+  RigMeter meter(shape, &world);
+  if (per_frame) per_frame->assign(frames.size(), {});
+  for (size_t fi = 0; fi < frames.size(); ++fi)
+    meter.Add(frames[fi], per_frame ? &(*per_frame)[fi] : nullptr);
+  return meter.Result();
 }
 
 std::vector<Bar> EvaluateBars(const RigMetrics& m) {

@@ -84,6 +84,26 @@ struct RigMetrics {
   int non_finite_frames = 0;
 };
 
+// The metrics measured frame by frame, for a record too long to keep (a live match).
+class RigMeter {
+ public:
+  // `world` must outlive the meter.
+  RigMeter(RigShape shape, const CollisionWorld* world);
+  // Measures one frame; writes its per-leg figures to *per_leg when it is not null.
+  void Add(const WalkFrame& frame, std::vector<LegFrameMeasure>* per_leg = nullptr);
+  // The record breaks here (the character was reset or went unanimated): the next planted frame
+  // begins a new stance.
+  void Break();
+  RigMetrics Result() const;
+
+ private:
+  RigShape shape_;
+  const CollisionWorld* world_;
+  RigMetrics m_;                         // without `overall`, which Result() sums
+  std::vector<glm::vec3> stance_start_;  // where each leg's current stance began, world metres
+  std::vector<char> planted_before_;     // each leg was planted in the frame before
+};
+
 // Measures `frames` (one scripted walk of a rig shaped `shape`) against `world`. Writes the
 // per-frame, per-leg figures to *per_frame (frames.size() rows of shape.legs.size()) when it is
 // not null. Frames whose legs do not match the shape are counted as non-finite and skipped.

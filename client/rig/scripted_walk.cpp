@@ -25,6 +25,47 @@ float GroundUnder(const CollisionWorld& world, const glm::vec3& p, float above) 
 
 }  // namespace
 
+void CaptureWalkFrame(const CharacterRig& rig, const CharacterAnimator& anim,
+                      const AnimateInput& in, const CollisionWorld& world, WalkFrame* out) {
+  WalkFrame& wf = *out;
+  const RigProfile& profile = rig.profile();
+  const int pelvis = profile.pelvis;
+  const std::span<const glm::mat3> rest_inverse = rig.rest_linear_inverse();
+  const size_t legs = rig.legs().size();
+  const std::span<const glm::mat4> joint_world = anim.JointWorldMatrices();
+  const std::span<const glm::mat4> joint_character = anim.JointCharacterMatrices();
+  const glm::mat3 character_to_world(anim.CharacterToWorld());
+  const AnimDebug& debug = anim.Debug();
+  wf.root = in.root_position;
+  wf.ground_y = GroundUnder(world, in.root_position, 0.5f);
+  wf.pelvis_y = joint_world[pelvis][3].y;
+  wf.roll_error_rad = MaxRollError(rig, joint_character);
+  wf.aiming = profile.has_muzzle && in.aim;
+  wf.aim_error_rad = wf.aiming ? debug.aim_error_rad : 0.0f;
+  wf.support_held = debug.support_held;
+  wf.grip_error_m = debug.grip_error_m;
+  if (const ChainRuntime* support = rig.support_arm()) {
+    const SocketProfile& grip = profile.support_grip;
+    const glm::vec3 grip_point = glm::vec3(joint_world[grip.joint] * glm::vec4(grip.offset, 1.0f));
+    wf.grip_reach_m = glm::length(grip_point - glm::vec3(joint_world[support->joints.front()][3]));
+  }
+  for (const glm::mat4& m : joint_world)
+    wf.finite = wf.finite && Finite(m);
+  wf.legs.resize(legs);
+  for (size_t i = 0; i < legs; ++i) {
+    const ChainRuntime& chain = rig.legs()[i];
+    WalkLegFrame& leg = wf.legs[i];
+    leg.planted = anim.Feet()[i].phase == FootPhase::kPlanted;
+    for (int j : chain.joints)
+      leg.joints.push_back(glm::vec3(joint_world[j][3]));
+    const int foot = chain.joints.back();
+    const glm::mat3 from_rest = glm::mat3(joint_character[foot]) * rest_inverse[foot];
+    const glm::vec3 up = character_to_world * (from_rest * glm::vec3(0.0f, 1.0f, 0.0f));
+    const float len = glm::length(up);
+    leg.foot_up = len > 1e-6f ? up / len : up;
+  }
+}
+
 ScriptedWalk ArenaWalkScript() {
   ScriptedWalk w;
   w.start = glm::vec3(12.0f, 0.0f, 1.0f);
@@ -101,44 +142,11 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
       return false;
     }
 
-    const std::span<const glm::mat4> joint_world = anim.JointWorldMatrices();
-    const std::span<const glm::mat4> joint_character = anim.JointCharacterMatrices();
-    const glm::mat3 character_to_world(anim.CharacterToWorld());
-    const AnimDebug& debug = anim.Debug();
     WalkFrame wf;
     wf.frame = f;
     wf.time_s = time;
     wf.dt = dt;
-    wf.root = state.position;
-    wf.ground_y = GroundUnder(world, state.position, 0.5f);
-    wf.pelvis_y = joint_world[pelvis][3].y;
-    wf.roll_error_rad = MaxRollError(rig, joint_character);
-    wf.aiming = profile.has_muzzle && in.aim;
-    wf.aim_error_rad = wf.aiming ? debug.aim_error_rad : 0.0f;
-    wf.support_held = debug.support_held;
-    wf.grip_error_m = debug.grip_error_m;
-    if (const ChainRuntime* support = rig.support_arm()) {
-      const SocketProfile& grip = profile.support_grip;
-      const glm::vec3 grip_point =
-          glm::vec3(joint_world[grip.joint] * glm::vec4(grip.offset, 1.0f));
-      wf.grip_reach_m =
-          glm::length(grip_point - glm::vec3(joint_world[support->joints.front()][3]));
-    }
-    for (const glm::mat4& m : joint_world)
-      wf.finite = wf.finite && Finite(m);
-    wf.legs.resize(legs);
-    for (size_t i = 0; i < legs; ++i) {
-      const ChainRuntime& chain = rig.legs()[i];
-      WalkLegFrame& leg = wf.legs[i];
-      leg.planted = anim.Feet()[i].phase == FootPhase::kPlanted;
-      for (int j : chain.joints)
-        leg.joints.push_back(glm::vec3(joint_world[j][3]));
-      const int foot = chain.joints.back();
-      const glm::mat3 from_rest = glm::mat3(joint_character[foot]) * rest_inverse[foot];
-      const glm::vec3 up = character_to_world * (from_rest * glm::vec3(0.0f, 1.0f, 0.0f));
-      const float len = glm::length(up);
-      leg.foot_up = len > 1e-6f ? up / len : up;
-    }
+    CaptureWalkFrame(rig, anim, in, world, &wf);
     frames->push_back(std::move(wf));
 
     if (segment_time >= seg.duration_s) {

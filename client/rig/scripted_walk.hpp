@@ -53,6 +53,11 @@ struct WalkFrame {
   std::vector<WalkLegFrame> legs;  // per leg, in the profile's order
 };
 
+// Fills everything of `*out` but frame, time_s and dt from the animator's pose after it ran on
+// `in` (the ground and penetration are measured against `world`).
+void CaptureWalkFrame(const CharacterRig& rig, const CharacterAnimator& anim,
+                      const AnimateInput& in, const CollisionWorld& world, WalkFrame* out);
+
 struct ScriptedWalk {
   glm::vec3 start{0.0f};  // world metres, feet
   float start_yaw = 0.0f;
