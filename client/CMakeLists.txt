@@ -15,7 +15,6 @@ if(HOWL_CLIENT_CORE_SOURCES)
   target_link_libraries(howl-bot PRIVATE howl_bot_brain CLI11::CLI11)
   # howl-demo: plays a demo file headless and reports its rounds.
   add_executable(howl-demo ${CMAKE_CURRENT_SOURCE_DIR}/demo/main.cpp)
-  target_link_libraries(howl-demo PRIVATE howl_client_core CLI11::CLI11)
 endif()
 
 # howl_rig_check: the scripted arena walk, the rig metrics and their reports, shared by howl-rig
@@ -27,6 +26,16 @@ add_library(howl_rig_check STATIC ${CMAKE_CURRENT_SOURCE_DIR}/rig/scripted_walk.
 target_link_libraries(howl_rig_check PUBLIC howl_anim howl_common)
 add_executable(howl-rig ${CMAKE_CURRENT_SOURCE_DIR}/rig/main.cpp)
 target_link_libraries(howl-rig PRIVATE howl_rig_check CLI11::CLI11)
+
+# howl_tick_anim: remote players animated on fixed server ticks from the snapshots, with their
+# footfalls and live fidelity figures. No GL: howl, howl-bot --animate and howl-demo share it.
+add_library(howl_tick_anim STATIC ${CMAKE_CURRENT_SOURCE_DIR}/anim/tick_animator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/anim/fidelity_report.cpp)
+target_link_libraries(howl_tick_anim PUBLIC howl_rig_check howl_client_core)
+if(TARGET howl-demo)
+  target_link_libraries(howl-demo PRIVATE howl_tick_anim CLI11::CLI11)
+  target_link_libraries(howl-bot PRIVATE howl_tick_anim)
+endif()
 
 if(HOWL_BUILD_CLIENT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)

@@ -201,6 +201,8 @@ class Server {
   uint64_t fire_cooldown_ticks_ = 15;
   double snapshot_accumulator_ = 0.0;
   SnapshotFanout fanout_;
+  // The players at the last kMaxHistoryFrames snapshot ticks, newest first (snapshot history).
+  std::vector<SnapshotFrame> recent_worlds_;
   std::vector<TargetSnap> rails_;          // the targets where their rails put them, this tick
   std::vector<uint8_t> snapshot_payload_;  // reused for every client's snapshot
   ServerStats stats_;

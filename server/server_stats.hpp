@@ -27,8 +27,9 @@ struct ServerStats {
   uint64_t abuse_drops = 0;
   uint64_t half_open_reset = 0;  // handshakes abandoned by the peer, reset by the transport
   uint64_t rounds_logged = 0;
-  uint64_t snapshot_bytes = 0;  // payload bytes of every snapshot sent
-  uint64_t full_snapshots = 0;  // sent without a baseline
+  uint64_t snapshot_bytes = 0;          // payload bytes of every snapshot sent, history included
+  uint64_t snapshot_history_bytes = 0;  // of those, the snapshot history's
+  uint64_t full_snapshots = 0;          // sent without a baseline
 };
 
 // "stats ticks=... violations..." with the caller's wall and CPU seconds.

@@ -57,6 +57,14 @@ void Server::SendSnapshots() {
   const bool targets_on_rails = world->targets == rails_;
   fanout_.Begin(*world, config_.tick_rate, rails_);
   Snapshot msg;
+  // The same history for every recipient: encoded once per snapshot tick.
+  msg.history.clear();
+  EncodeSnapshotHistory(*world, recent_worlds_, config_.tick_rate, &msg.history);
+  SnapshotFrame players_only;
+  players_only.tick = world->tick;
+  players_only.entities = world->entities;
+  recent_worlds_.insert(recent_worlds_.begin(), std::move(players_only));
+  if (recent_worlds_.size() > kMaxHistoryFrames) recent_worlds_.pop_back();
   for (Client& c : clients_) {
     if (!c.Playing()) continue;
     RecipientState self;
@@ -90,7 +98,8 @@ void Server::SendSnapshots() {
     msg.baseline_tick = baseline != nullptr ? baseline->world->tick : 0;
     msg.payload.assign(snapshot_payload_.begin(), snapshot_payload_.end());
     if (baseline == nullptr) ++stats_.full_snapshots;
-    stats_.snapshot_bytes += msg.payload.size();
+    stats_.snapshot_bytes += msg.payload.size() + msg.history.size();
+    stats_.snapshot_history_bytes += msg.history.size();
     SendTo(c, msg);
     ++stats_.snapshots_sent;
     c.sent.push_back({world, self});

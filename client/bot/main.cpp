@@ -16,6 +16,8 @@
 #include <glm/geometric.hpp>
 #include <nlohmann/json.hpp>
 
+#include "client/anim/fidelity_report.hpp"
+#include "client/anim/tick_animator.hpp"
 #include "client/bot/bot_player.hpp"
 #include "client/core/session.hpp"
 #include "common/core/log.hpp"
@@ -85,6 +87,14 @@ int main(int argc, char** argv) {
   std::string record_path;
   app.add_option("--record", record_path,
                  "write the first bot's connection to this demo file (play it with howl-demo)");
+  bool animate = false;
+  app.add_flag("--animate", animate,
+               "animate every player each bot sees, on server ticks, and report the fidelity");
+  std::string rig_path = std::string(HOWL_ASSET_DIR) + "/characters/wolf.rig.json";
+  app.add_option("--rig", rig_path, "rig profile the players are animated with (--animate)");
+  std::string footfalls_path;
+  app.add_option("--footfalls", footfalls_path,
+                 "with --animate: write the first bot's footfalls of the others, a JSON line each");
   CLI11_PARSE(app, argc, argv);
 
   howl::Level level;
@@ -95,6 +105,22 @@ int main(int argc, char** argv) {
   }
   howl::CollisionWorld world;
   world.Build(level.positions, level.indices);
+
+  howl::CharacterRig rig;
+  std::FILE* footfalls = nullptr;
+  if (animate) {
+    if (!howl::CharacterRig::Load(rig_path, &rig, &error)) {
+      std::fprintf(stderr, "howl-bot: %s\n", error.c_str());
+      return 1;
+    }
+    if (!footfalls_path.empty()) {
+      footfalls = std::fopen(footfalls_path.c_str(), "w");
+      if (footfalls == nullptr) {
+        std::fprintf(stderr, "howl-bot: %s: cannot create\n", footfalls_path.c_str());
+        return 1;
+      }
+    }
+  }
 
   howl::ConnectOptions options;
   options.hello_version = static_cast<uint16_t>(protocol_version);
@@ -110,6 +136,7 @@ int main(int argc, char** argv) {
   bot_options.skill = skill;
   options.measure_hit_agreement = true;
   std::vector<std::unique_ptr<howl::BotPlayer>> bots;
+  std::vector<std::unique_ptr<howl::TickAnimator>> animators;
   for (int i = 0; i < count; ++i) {
     auto bot = std::make_unique<howl::BotPlayer>(
         &world, &level, seed * 7919u + static_cast<uint32_t>(i), bot_options);
@@ -123,6 +150,10 @@ int main(int argc, char** argv) {
       return 1;
     }
     bots.push_back(std::move(bot));
+    if (animate) {
+      animators.push_back(std::make_unique<howl::TickAnimator>(&rig, &world));
+      animators.back()->RecordFootfalls(i == 0 && footfalls != nullptr);
+    }
   }
 
   std::signal(SIGINT, RequestStop);
@@ -152,6 +183,13 @@ int main(int argc, char** argv) {
           line += ": " + bot->Failure() + " at " + connect;
         }
         howl::LogLine("bot", line, stderr);
+      }
+      if (animate && s.InMatch()) {
+        howl::TickAnimator& anim = *animators[static_cast<size_t>(&bot - bots.data())];
+        // The ticks the view has reached: the animation runs where the player's eye is.
+        const double view_tick = s.EstimatedServerTick(now) - s.InterpolationDelay() * s.TickRate();
+        if (view_tick > 0.0) anim.Advance(s, static_cast<uint32_t>(view_tick));
+        howl::WriteFootfallLines(footfalls, anim.TakeFootfalls());
       }
       any_alive = any_alive || !bot->Lost();
       if (!bot->Lost() && s.InMatch() && !s.ShotsAnswered()) answered = false;
@@ -195,6 +233,7 @@ int main(int argc, char** argv) {
   uint64_t beams_checked = 0, beams_off = 0;
   double beam_error_max = 0.0;
   uint64_t unanswered = 0;
+  std::vector<howl::PlayerFidelity> all_fidelity;
   for (auto& bot : bots) {
     howl::ClientSession& s = bot->session();
     s.Poll(NowSeconds());
@@ -230,6 +269,12 @@ int main(int argc, char** argv) {
     b["beam_origins_checked"] = st.beam_origins_checked;
     b["beam_origins_off_by_more_than_1cm"] = st.beam_origins_off;
     b["beam_origin_error_max_m"] = st.beam_origin_error_max;
+    if (animate) {
+      const std::vector<howl::PlayerFidelity> fidelity =
+          animators[static_cast<size_t>(&bot - bots.data())]->Fidelity();
+      b["animation"] = howl::FidelityReport(fidelity);
+      all_fidelity.insert(all_fidelity.end(), fidelity.begin(), fidelity.end());
+    }
     out["bots"].push_back(b);
     total_score += s.Score();
     total_shots += st.shots_server;
@@ -275,6 +320,8 @@ int main(int argc, char** argv) {
       {"beam_origins_off_by_more_than_1cm", beams_off},
       {"beam_origin_error_max_m", beam_error_max},
       {"duration_s", elapsed}};
+  if (animate) out["totals"]["animation"] = howl::FidelityReport(all_fidelity)["worst"];
+  if (footfalls != nullptr) std::fclose(footfalls);
   for (auto& bot : bots)
     bot->session().Disconnect();
   // Let the disconnects be acknowledged together rather than one bot at a time.

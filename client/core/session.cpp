@@ -16,7 +16,11 @@
 namespace howl {
 namespace {
 
-constexpr size_t kMaxSnapshots = 32;    // baselines and the interpolation buffer
+// Interpolation's own_id when no player is left out (a demo shows the recorded player too).
+constexpr uint8_t kNoPlayer = 0xFF;
+constexpr size_t kMaxSnapshots = 32;  // baselines and the interpolation buffer
+// Players per snapshot tick for SampleTick: two seconds at 30 Hz snapshots.
+constexpr size_t kMaxTickStates = 64;
 constexpr size_t kRedundantInputs = 6;  // inputs repeated in each packet
 // Own shots remembered for the server's answer: at the 0.25 s cooldown, 16 s of them.
 constexpr size_t kMaxFiredShots = 64;
@@ -230,8 +234,17 @@ void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
     Fail(ConnectionState::kRefused, DisconnectReason::kMalformedPacket);
     return;
   }
+  std::vector<SnapshotFrame> older;
+  if (!DecodeSnapshotHistory(snap.history, frame, tick_rate, &older, &error)) {
+    transport_->Disconnect(static_cast<uint32_t>(DisconnectReason::kMalformedPacket));
+    Fail(ConnectionState::kRefused, DisconnectReason::kMalformedPacket);
+    return;
+  }
+  KeepTickState(frame.tick, frame.entities);
+  for (SnapshotFrame& f : older)
+    KeepTickState(f.tick, std::move(f.entities));
   ++stats_.snapshots;
-  stats_.snapshot_payload_bytes += snap.payload.size();
+  stats_.snapshot_payload_bytes += snap.payload.size() + snap.history.size();
   clock_.OnSnapshot(snap.server_tick, tick_rate, now_s);
   frames_.push_back(std::move(frame));
   while (frames_.size() > kMaxSnapshots)
@@ -352,8 +365,7 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   const double tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
 
   // A demo being watched shows its recorded player from the snapshots, with everyone else.
-  constexpr uint8_t kNobody = 0xFF;
-  const uint8_t own_id = options_.watch_only ? kNobody : player_id_;
+  const uint8_t own_id = options_.watch_only ? kNoPlayer : player_id_;
   if (!options_.watch_only) {
     PlayerView local;
     local.id = player_id_;
@@ -397,6 +409,41 @@ void ClientSession::Sample(double now_s, WorldView* view) {
   in.active_targets = latest_.active_targets;
   interpolator_.Sample(in, view);
   last_view_ = *view;
+}
+
+void ClientSession::KeepTickState(uint32_t tick, std::vector<EntityState> entities) {
+  auto at = std::lower_bound(tick_states_.begin(), tick_states_.end(), tick,
+                             [](const SnapshotFrame& f, uint32_t t) { return f.tick < t; });
+  if (at != tick_states_.end() && at->tick == tick) return;  // a snapshot or history had it
+  // Older than everything kept: a history too late to matter.
+  if (at == tick_states_.begin() && tick_states_.size() >= kMaxTickStates) return;
+  SnapshotFrame f;
+  f.tick = tick;
+  f.entities = std::move(entities);
+  tick_states_.insert(at, std::move(f));
+  while (tick_states_.size() > kMaxTickStates)
+    tick_states_.pop_front();
+}
+
+bool ClientSession::SampleTick(uint32_t tick, WorldView* view) const {
+  view->players.clear();
+  view->targets.clear();
+  if (tick_states_.empty() || tick > tick_states_.back().tick || tick < tick_states_.front().tick)
+    return false;
+  InterpolationInput in;
+  in.frames = &tick_states_;
+  in.render_tick = tick;
+  in.tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
+  in.snapshot_rate = welcome_.snapshot_rate;
+  in.own_id = options_.watch_only ? kNoPlayer : player_id_;
+  in.max_extrapolation_s = 0.0;
+  in.level = level_;
+  in.names = &names_;
+  in.active_targets = latest_.active_targets;
+  Interpolator interpolator;
+  interpolator.Sample(in, view);
+  view->render_tick = tick;
+  return true;
 }
 
 bool ClientSession::FiredGun(GunPose* gun) const {

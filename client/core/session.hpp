@@ -148,6 +148,15 @@ class ClientSession {
   std::vector<RoundEvent> TakeRounds();
   // Latest snapshot received, decoded (for target activity and scores).
   const SnapshotFrame& LatestFrame() const { return latest_; }
+  // Every remote player as the snapshots have it at server tick `tick` exactly: interpolated
+  // between the kept snapshots around it, never extrapolated, so every client holding those
+  // snapshots gets the same values. False when no snapshot at or after `tick` has arrived yet,
+  // or the snapshots before it are no longer kept.
+  bool SampleTick(uint32_t tick, WorldView* view) const;
+  // Tick of the newest snapshot received; 0 before the first.
+  uint32_t NewestSnapshotTick() const {
+    return tick_states_.empty() ? 0 : tick_states_.back().tick;
+  }
   // How far behind the server's present remote players are shown, seconds (ViewDelay).
   double InterpolationDelay() const;
   // Estimated current server time in ticks.
@@ -158,6 +167,7 @@ class ClientSession {
   template <class M>
   void SendMessage(const M& message);
   void HandleSnapshot(const Snapshot& snap, double now_s);
+  void KeepTickState(uint32_t tick, std::vector<EntityState> entities);
   void Fail(ConnectionState state, DisconnectReason reason);
 
   const CollisionWorld* world_;
@@ -182,6 +192,9 @@ class ClientSession {
   uint32_t last_answered_fire_ = 0;  // input sequence of the newest own ShotEvent
 
   std::deque<SnapshotFrame> frames_;  // baselines and interpolation, ascending tick
+  // The players at every snapshot tick received or recovered from a snapshot's history,
+  // ascending tick (only `tick` and `entities` are set): SampleTick's source.
+  std::deque<SnapshotFrame> tick_states_;
   SnapshotFrame latest_;
   ClockSync clock_;
   Interpolator interpolator_;

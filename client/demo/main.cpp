@@ -1,6 +1,8 @@
 // howl-demo: plays a demo file headless and reports what happened in it: the level, the
-// players, and every finished round's scores (as the server's match log has them).
+// players, every finished round's scores (as the server's match log has them), and the
+// animation's fidelity, each player animated on server ticks as a live client animates it.
 #include <cstdio>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -8,6 +10,8 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 
+#include "client/anim/fidelity_report.hpp"
+#include "client/anim/tick_animator.hpp"
 #include "client/core/demo_replay.hpp"
 
 namespace {
@@ -29,6 +33,11 @@ int main(int argc, char** argv) {
   app.add_option("demo", path, "demo file (howl --record, howl-bot --record)")->required();
   app.add_option("--report", report, "report format")->check(CLI::IsMember({"text", "json"}));
   app.add_option("--level", level_path, "level file, instead of the installed one the demo names");
+  std::string rig_path;
+  app.add_option("--rig", rig_path,
+                 "rig profile to animate the players with, instead of the one the demo names");
+  std::string footfalls_path;
+  app.add_option("--footfalls", footfalls_path, "write every footfall, a JSON line each");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -50,6 +59,25 @@ int main(int argc, char** argv) {
   howl::CollisionWorld world;
   world.Build(level.positions, level.indices);
 
+  if (rig_path.empty()) {
+    rig_path = demo.header.rigs.empty() ? std::string("characters/wolf.rig.json")
+                                        : demo.header.rigs.front();
+    // The header names rigs relative to the installed assets.
+    if (!std::filesystem::exists(rig_path)) rig_path = std::string(HOWL_ASSET_DIR) + "/" + rig_path;
+  }
+  howl::CharacterRig rig;
+  if (!howl::CharacterRig::Load(rig_path, &rig, &error)) {
+    std::fprintf(stderr, "howl-demo: %s\n", error.c_str());
+    return kExitBadInput;
+  }
+  std::FILE* footfalls = nullptr;
+  if (!footfalls_path.empty() && (footfalls = std::fopen(footfalls_path.c_str(), "w")) == nullptr) {
+    std::fprintf(stderr, "howl-demo: %s: cannot create\n", footfalls_path.c_str());
+    return kExitBadInput;
+  }
+  howl::TickAnimator animator(&rig, &world);
+  animator.RecordFootfalls(footfalls != nullptr);
+
   howl::DemoReplay replay(&demo, &world, &level);
   struct Round {
     int number = 0;
@@ -68,8 +96,20 @@ int main(int argc, char** argv) {
     s.TakeScores();
     for (const auto& [id, name] : s.Names())
       names[id] = name;
+    if (s.InMatch()) {
+      // As live: the animation runs at the view's tick.
+      const double view_tick =
+          s.EstimatedServerTick(replay.Time()) - s.InterpolationDelay() * s.TickRate();
+      if (view_tick > 0.0) animator.Advance(s, static_cast<uint32_t>(view_tick));
+      howl::WriteFootfallLines(footfalls, animator.TakeFootfalls());
+    }
     if (replay.Finished()) break;
   }
+  // The ticks the view had not reached when the recording ended.
+  animator.Advance(replay.session(), replay.session().NewestSnapshotTick());
+  howl::WriteFootfallLines(footfalls, animator.TakeFootfalls());
+  if (footfalls != nullptr) std::fclose(footfalls);
+  const std::vector<howl::PlayerFidelity> fidelity = animator.Fidelity();
 
   if (report == "json") {
     nlohmann::json out;
@@ -93,12 +133,21 @@ int main(int argc, char** argv) {
         round["players"].push_back({{"id", e.id}, {"name", e.name}, {"round_score", e.score}});
       out["rounds"].push_back(round);
     }
+    out["animation"] = howl::FidelityReport(fidelity);
     std::printf("%s\n", out.dump(2).c_str());
     return 0;
   }
   std::printf("%s demo by %s on %s, %.1f s, %zu players\n", SourceText(demo.header.source),
               demo.header.player_name.c_str(), demo.header.level.c_str(), demo.DurationS(),
               names.size());
+  const nlohmann::json worst = howl::FidelityReport(fidelity)["worst"];
+  std::printf(
+      "animation: %d players, %d ticks: slide %.2f mm, penetration %.1f mm, roll %.3f deg, aim "
+      "%.3f deg, grip %.2f mm, %d non-finite ticks\n",
+      worst["players"].get<int>(), worst["ticks"].get<int>(), worst["slide_max_mm"].get<double>(),
+      worst["penetration_max_mm"].get<double>(), worst["roll_max_deg"].get<double>(),
+      worst["aim_max_deg"].get<double>(), worst["grip_max_mm"].get<double>(),
+      worst["non_finite_ticks"].get<int>());
   for (const Round& r : rounds) {
     std::string line = "round " + std::to_string(r.number) + ":";
     for (const howl::RosterEntry& e : r.scores)

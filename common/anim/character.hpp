@@ -129,7 +129,7 @@ struct AnimDebug {
   std::vector<glm::vec3> points;  // solved chain joint positions, world metres, chain by chain
   std::vector<ChainDebug> chains;
   std::vector<glm::vec3> feet;  // solved foot joint positions, world metres, per leg
-  float aim_error_rad = 0.0f;   // angle between the muzzle's forward and the aim point
+  float aim_error_rad = 0.0f;   // the muzzle's forward against the simulation's barrel (GunPose)
   bool support_held = false;    // the support hand holds its grip this frame
   float grip_error_m = 0.0f;    // support hand joint to its grip point while held, metres
   float aim_hand_gap_m = 0.0f;  // how far the aim arm fell short of the hand on the gun, metres

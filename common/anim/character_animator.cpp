@@ -365,11 +365,10 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
     const glm::vec3 up = glm::cross(fwd, right);
     muzzle_world_ =
         glm::mat4(glm::vec4(right, 0), glm::vec4(up, 0), glm::vec4(fwd, 0), glm::vec4(pos, 1));
-    const glm::vec3 to = in.aim_point - pos;
-    debug_.aim_error_rad =
-        glm::length(to) > 1e-4f
-            ? std::acos(std::clamp(glm::dot(fwd, glm::normalize(to)), -1.0f, 1.0f))
-            : 0.0f;
+    // Against the simulation's barrel, which the shot follows: an aim point beyond the mount's
+    // limits (behind the player, under its feet) is clamped there by design, not an error.
+    const GunPose gun = ComputeGunPose(in.root_position, in.yaw, in.aim_point);
+    debug_.aim_error_rad = std::acos(std::clamp(glm::dot(fwd, gun.forward), -1.0f, 1.0f));
   }
   return true;
 }

@@ -21,7 +21,7 @@ namespace howl {
 // Rides in ENet's connect data as (kProtocolMagic << 16) | kProtocolVersion, and again in Hello.
 constexpr uint16_t kProtocolMagic = 0x484C;  // "HL"
 // 2: Hello carries flags (kHelloBot).
-constexpr uint16_t kProtocolVersion = 3;
+constexpr uint16_t kProtocolVersion = 4;
 constexpr uint32_t ConnectData() {
   return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion;
 }
@@ -212,10 +212,14 @@ struct Snapshot {
   uint32_t server_tick = 0;
   uint32_t baseline_tick = 0;
   std::vector<uint8_t> payload;
+  // The players at the previous few snapshot ticks (EncodeSnapshotHistory), the same for every
+  // recipient: what a lost snapshot carried, for the tick-by-tick animation.
+  std::vector<uint8_t> history;
   template <class Ar>
   void serialize(Ar& ar) {
     ar(server_tick, baseline_tick);
     BoundedVector(ar, payload, kMaxPacketBytes);
+    BoundedVector(ar, history, kMaxPacketBytes);
   }
 };
 

@@ -345,6 +345,80 @@ void SnapshotFanout::Encode(uint8_t own_id, const RecipientState& self,
   s.Writer().AppendBits(sh.bits, sh.entity_begin[own + 1], sh.bit_count);
 }
 
+namespace {
+
+// `newer`'s players carried back `gap` ticks along their velocity: where each older position
+// is predicted, so a player walking straight costs a few bits per history frame.
+void BackPredict(const SnapshotFrame& newer, uint32_t gap, int tick_rate, SnapshotFrame* out) {
+  out->tick = newer.tick - gap;
+  out->entities = newer.entities;
+  for (EntityState& e : out->entities) {
+    for (int i = 0; i < 3; ++i) {
+      const int64_t p = e.pos[i] - (static_cast<int64_t>(e.vel[i]) * gap) / tick_rate;
+      if (FitsInt16(p)) e.pos[i] = static_cast<int16_t>(p);
+    }
+  }
+}
+
+constexpr int kHistoryCountBits = 2;
+static_assert(kMaxHistoryFrames < (1u << kHistoryCountBits));
+
+template <class S>
+bool SerializeHistory(S& s, const SnapshotFrame& current, std::vector<SnapshotFrame>& older,
+                      int tick_rate) {
+  uint32_t count = static_cast<uint32_t>(older.size());
+  if (!s.Bits(count, kHistoryCountBits)) return false;
+  if (S::kReading) {
+    if (count > kMaxHistoryFrames) return false;
+    older.resize(count);
+  }
+  SnapshotFrame base;
+  const SnapshotFrame* newer = &current;
+  for (SnapshotFrame& f : older) {
+    int32_t gap = S::kReading ? 0 : static_cast<int32_t>(newer->tick - f.tick);
+    if (!s.Delta(gap)) return false;
+    if (gap < 1 || static_cast<uint32_t>(gap) > newer->tick) return false;
+    BackPredict(*newer, static_cast<uint32_t>(gap), tick_rate, &base);
+    if (S::kReading) f.tick = base.tick;
+    uint32_t entities = static_cast<uint32_t>(f.entities.size());
+    if (!s.Bits(entities, kEntityCountBits)) return false;
+    if (S::kReading) {
+      if (entities > kMaxPlayers) return false;
+      f.entities.resize(entities);
+    }
+    int prev_id = -1;
+    for (EntityState& e : f.entities) {
+      if (!SerializeEntity(s, e, &base, 0, kNobody, prev_id, tick_rate)) return false;
+      prev_id = e.id;
+    }
+    newer = &f;
+  }
+  return true;
+}
+
+}  // namespace
+
+void EncodeSnapshotHistory(const SnapshotFrame& current, std::span<const SnapshotFrame> older,
+                           int tick_rate, std::vector<uint8_t>* out) {
+  WriteBitStream s(out);
+  std::vector<SnapshotFrame> copy(older.begin(),
+                                  older.begin() + std::min(older.size(), kMaxHistoryFrames));
+  SerializeHistory(s, current, copy, tick_rate);
+}
+
+bool DecodeSnapshotHistory(std::span<const uint8_t> bytes, const SnapshotFrame& current,
+                           int tick_rate, std::vector<SnapshotFrame>* older, const char** error) {
+  *error = "corrupt snapshot history";
+  older->clear();
+  if (bytes.empty()) return true;  // a server that keeps none
+  if (tick_rate <= 0) return false;
+  ReadBitStream s(bytes);
+  std::vector<SnapshotFrame> frames;
+  if (!SerializeHistory(s, current, frames, tick_rate) || !s.AtEnd()) return false;
+  *older = std::move(frames);
+  return true;
+}
+
 bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
                          const SnapshotFrame* baseline, uint8_t own_id, int tick_rate,
                          SnapshotFrame* out, const char** error,

@@ -111,6 +111,19 @@ bool DecodeSnapshotFrame(std::span<const uint8_t> payload, uint32_t tick,
                          SnapshotFrame* out, const char** error,
                          std::span<const TargetSnap> rail_prediction = {});
 
+// Snapshot history: the players at the world's previous snapshot ticks, newest first, so a
+// client that lost a snapshot still has every tick's state (the animation advances from
+// them, and must see what every other client sees). Each older frame is encoded against the
+// one after it, carried back along its velocities. Only players (without ground normals) are
+// kept; the other fields stay at their defaults.
+constexpr size_t kMaxHistoryFrames = 3;
+// Encodes at most kMaxHistoryFrames of `older` (ticks below current.tick, descending).
+void EncodeSnapshotHistory(const SnapshotFrame& current, std::span<const SnapshotFrame> older,
+                           int tick_rate, std::vector<uint8_t>* out);
+// Inverse of EncodeSnapshotHistory against the decoded `current`; empty bytes are no history.
+bool DecodeSnapshotHistory(std::span<const uint8_t> bytes, const SnapshotFrame& current,
+                           int tick_rate, std::vector<SnapshotFrame>* older, const char** error);
+
 // The level's targets where their rails put them at `tick`, quantized.
 void PredictTargets(const Level& level, uint32_t tick, int tick_rate, std::vector<TargetSnap>* out);
 

@@ -1,0 +1,126 @@
+#include "client/anim/tick_animator.hpp"
+
+#include <algorithm>
+
+#include <glm/geometric.hpp>
+
+#include "client/core/session.hpp"
+#include "client/rig/scripted_walk.hpp"
+
+namespace howl {
+
+TickAnimator::TickAnimator(const CharacterRig* rig, const CollisionWorld* world)
+    : rig_(rig), world_(world) {}
+
+void TickAnimator::Advance(const ClientSession& session, uint32_t up_to_tick) {
+  up_to_tick = std::min(up_to_tick, session.NewestSnapshotTick());
+  if (started_ && up_to_tick <= tick_) return;
+  const int rate = session.TickRate();
+  if (!started_ || up_to_tick - tick_ > kMaxCatchUpTicks) {
+    // Nothing to carry across a jump: every player starts over at the next sync boundary.
+    for (auto& [id, p] : players_)
+      p->synced = false;
+    tick_ = up_to_tick > 0 ? up_to_tick - 1 : 0;
+    started_ = true;
+  }
+  WorldView view;
+  for (uint32_t t = tick_ + 1; t <= up_to_tick; ++t) {
+    if (!session.SampleTick(t, &view)) continue;
+    Step(view, rate);
+  }
+  tick_ = up_to_tick;
+}
+
+void TickAnimator::Step(const WorldView& view, int tick_rate) {
+  const uint32_t tick = static_cast<uint32_t>(view.render_tick);
+  const float dt = 1.0f / static_cast<float>(std::max(tick_rate, 1));
+  for (const PlayerView& v : view.players) {
+    auto it = players_.find(v.id);
+    if (it == players_.end()) {
+      auto p = std::make_unique<AnimatedPlayer>(rig_, world_);
+      p->id = v.id;
+      it = players_.emplace(v.id, std::move(p)).first;
+    }
+    AnimatedPlayer& p = *it->second;
+    // The interpolator's placeholder once the name is gone (the player's last snapshots come
+    // after the server said it left).
+    if (p.name.empty() || v.name != "?") p.name = v.name;
+    Animate(p, v.position, v.yaw, v.velocity, v.aim_point, tick, dt);
+  }
+  // Those no longer in the snapshots have left.
+  for (auto it = players_.begin(); it != players_.end();) {
+    const bool here = std::any_of(view.players.begin(), view.players.end(),
+                                  [&](const PlayerView& v) { return v.id == it->first; });
+    if (here) {
+      ++it;
+      continue;
+    }
+    const AnimatedPlayer& p = *it->second;
+    if (p.ticks > 0) departed_.push_back({p.id, p.name, p.ticks, p.meter.Result()});
+    it = players_.erase(it);
+  }
+  tick_ = std::max(tick_, tick);
+  started_ = true;
+}
+
+void TickAnimator::Animate(AnimatedPlayer& p, const glm::vec3& feet, float yaw,
+                           const glm::vec3& velocity, const glm::vec3& aim_point, uint32_t tick,
+                           float dt) {
+  CharacterAnimator& anim = p.animator;
+  const bool fresh = p.current_world.empty();
+  const bool teleported =
+      !fresh && glm::length(feet - glm::vec3(anim.CharacterToWorld()[3])) > kTeleport_m;
+  const bool boundary = tick % kSyncTicks == 0;
+  if (teleported || (!p.synced && boundary) || fresh) {
+    // Starting over plants the feet under the body: the same on every client that starts here.
+    anim.Reset();
+    p.meter.Break();
+    if (!p.synced && boundary) p.synced = true;
+  }
+  AnimateInput in;
+  in.root_position = feet;
+  in.yaw = yaw;
+  in.velocity = velocity;
+  in.aim_point = aim_point;
+  in.dt = dt;
+  in.world = world_;
+  if (!anim.Update(in)) return;
+  p.tick = tick;
+  p.previous_world = fresh ? std::vector<glm::mat4>(anim.JointWorldMatrices().begin(),
+                                                    anim.JointWorldMatrices().end())
+                           : std::move(p.current_world);
+  p.current_world.assign(anim.JointWorldMatrices().begin(), anim.JointWorldMatrices().end());
+
+  const std::span<const FootState> legs = anim.Feet();
+  if (p.landings.size() != legs.size()) p.landings.assign(legs.size(), 0);
+  for (size_t i = 0; i < legs.size(); ++i) {
+    // A reset zeroes the count; only a count that went up is a landing.
+    if (legs[i].landings > p.landings[i] && p.synced && record_footfalls_) {
+      footfalls_.push_back({p.id, static_cast<uint8_t>(i), tick, legs[i].position});
+    }
+    p.landings[i] = legs[i].landings;
+  }
+  if (!p.synced) return;
+  WalkFrame frame;
+  frame.frame = static_cast<int>(tick);
+  frame.dt = dt;
+  CaptureWalkFrame(*rig_, anim, in, *world_, &frame);
+  p.meter.Add(frame);
+  ++p.ticks;
+}
+
+std::vector<Footfall> TickAnimator::TakeFootfalls() {
+  std::vector<Footfall> out;
+  out.swap(footfalls_);
+  return out;
+}
+
+std::vector<PlayerFidelity> TickAnimator::Fidelity() const {
+  std::vector<PlayerFidelity> out = departed_;
+  for (const auto& [id, p] : players_) {
+    if (p->ticks > 0) out.push_back({p->id, p->name, p->ticks, p->meter.Result()});
+  }
+  return out;
+}
+
+}  // namespace howl

@@ -1,0 +1,104 @@
+// Every remote player animated on fixed simulation ticks from replicated state: at each server
+// tick the player's state is what the snapshots around that tick give (ClientSession::SampleTick)
+// and the animator advances by exactly one tick. Every client holding the same snapshots thus
+// computes the same poses and places the same footfalls on the same ticks, whatever its frame
+// rate; rendering blends the poses of the two ticks around the view time.
+//
+// A player's animation starts (or starts over, after a teleport such as a respawn) on the first
+// tick that is a multiple of kSyncTicks, so clients that first saw a player on different ticks
+// still agree from there on. Each player also carries the live fidelity figures (RigMeter).
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <glm/mat4x4.hpp>
+#include <glm/vec3.hpp>
+
+#include "client/rig/rig_metrics.hpp"
+#include "common/anim/character.hpp"
+
+namespace howl {
+
+class ClientSession;
+class CollisionWorld;
+struct WorldView;
+
+struct Footfall {
+  uint8_t player = 0;
+  uint8_t leg = 0;
+  uint32_t tick = 0;         // the server tick whose step landed the foot
+  glm::vec3 position{0.0f};  // the foot joint target, world metres
+};
+
+// One player's animation state, at its newest tick.
+struct AnimatedPlayer {
+  explicit AnimatedPlayer(const CharacterRig* rig, const CollisionWorld* world)
+      : animator(rig), meter(ShapeOf(*rig), world) {}
+  uint8_t id = 0;
+  std::string name;
+  CharacterAnimator animator;
+  RigMeter meter;
+  uint32_t tick = 0;    // the newest tick animated
+  bool synced = false;  // started on a kSyncTicks boundary: agrees with every other client
+  uint32_t ticks = 0;   // ticks animated since it synced
+  std::vector<uint32_t> landings;  // per leg, FootState::landings at the newest tick
+  // Joint transforms (joint local -> world) at the tick before the newest and at the newest.
+  std::vector<glm::mat4> previous_world, current_world;
+};
+
+struct PlayerFidelity {
+  uint8_t id = 0;
+  std::string name;
+  uint32_t ticks = 0;  // synced ticks measured
+  RigMetrics metrics;
+};
+
+class TickAnimator {
+ public:
+  // A sync boundary every half second at 60 Hz; any multiple works, all clients use the same.
+  static constexpr uint32_t kSyncTicks = 32;
+  // Farther than this between two ticks is a teleport (a respawn), metres.
+  static constexpr float kTeleport_m = 3.0f;
+  static constexpr uint32_t kMaxCatchUpTicks = 256;
+
+  // `rig` and `world` must outlive the animator.
+  TickAnimator(const CharacterRig* rig, const CollisionWorld* world);
+
+  // Animates every tick after the last one animated, up to `up_to_tick` and no further than
+  // the newest snapshot, from `session`'s snapshots. Players gone from the snapshots are
+  // dropped (their fidelity figures are kept). More than kMaxCatchUpTicks behind, it jumps
+  // ahead and every player starts over.
+  void Advance(const ClientSession& session, uint32_t up_to_tick);
+  // Feeds one tick's state directly (what Advance does per tick), for callers with their own
+  // per-tick source. `view.render_tick` is the tick; `tick_rate` in Hz.
+  void Step(const WorldView& view, int tick_rate);
+
+  uint32_t Tick() const { return tick_; }
+  const std::map<uint8_t, std::unique_ptr<AnimatedPlayer>>& Players() const { return players_; }
+  // Footfalls since the last call, in tick order; synced players only, and only while
+  // RecordFootfalls is on.
+  std::vector<Footfall> TakeFootfalls();
+  void RecordFootfalls(bool on) { record_footfalls_ = on; }
+  // The fidelity figures of every player animated since the start, synced ticks only: those
+  // that left first (in the order they left), then those still here.
+  std::vector<PlayerFidelity> Fidelity() const;
+
+ private:
+  void Animate(AnimatedPlayer& p, const glm::vec3& feet, float yaw, const glm::vec3& velocity,
+               const glm::vec3& aim_point, uint32_t tick, float dt);
+
+  const CharacterRig* rig_;
+  const CollisionWorld* world_;
+  std::map<uint8_t, std::unique_ptr<AnimatedPlayer>> players_;
+  std::vector<Footfall> footfalls_;
+  std::vector<PlayerFidelity> departed_;
+  uint32_t tick_ = 0;
+  bool started_ = false;
+  bool record_footfalls_ = false;
+};
+
+}  // namespace howl

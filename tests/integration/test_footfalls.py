@@ -1,0 +1,107 @@
+"""The same footfalls everywhere: a real howl-server, four bots playing on it directly, and two
+idle bots that animate every player they see (howl-bot --animate) through howl-netsim at 150 ms
+round trip and 5% loss each way. Both record the footfalls of every other player; for the
+players both saw, the footfalls are the same set of (player, leg, tick) within one tick, at
+positions within 1 mm. One watcher also records its connection, and howl-demo replaying it puts
+every footfall where that watcher saw it live, within 1 mm.
+
+Why this holds under loss: the animation advances per server tick from the snapshots' players at
+that tick, and each snapshot repeats the previous few snapshot ticks' players, so a lost one is
+recovered. It could fail only if a watcher lost more than kMaxHistoryFrames + 1 = 4 snapshots in a
+row while a watched player changed course: at 5% independent loss that is 0.05^4 = 6e-6 per
+snapshot, about 0.01 such runs per test run of ~1,300 snapshots per watcher; netsim's seed
+fixes the loss pattern per packet order, so most runs see none at all."""
+
+import json
+import math
+import os
+import subprocess
+import tempfile
+
+from howl_testlib import Process, check, free_udp_port, parse_args, start_netsim, stop_netsim
+
+args = parse_args()
+bin_dir = args.bin_dir
+
+
+def load(path):
+    with open(path) as f:
+        return [json.loads(line) for line in f]
+
+
+def by_key(footfalls):
+    return {(f["player"], f["leg"], f["tick"]): (f["x"], f["y"], f["z"]) for f in footfalls}
+
+
+def compare(a, b, what):
+    """Every footfall of a player both saw appears in both, within one tick and 1 mm."""
+    players = {f["player"] for f in a} & {f["player"] for f in b}
+    check(len(players) >= 4, f"{what}: both saw at least the four playing bots ({sorted(players)})")
+    ka = {k: v for k, v in by_key(a).items() if k[0] in players}
+    kb = {k: v for k, v in by_key(b).items() if k[0] in players}
+    worst = 0.0
+    unmatched = []
+    for key, pos in ka.items():
+        player, leg, tick = key
+        near = [kb[(player, leg, t)] for t in (tick, tick - 1, tick + 1) if (player, leg, t) in kb]
+        if not near:
+            unmatched.append(key)
+            continue
+        worst = max(worst, min(math.dist(pos, p) for p in near))
+    check(len(ka) > 200, f"{what}: enough footfalls to compare ({len(ka)} and {len(kb)})")
+    check(not unmatched and len(ka) == len(kb),
+          f"{what}: every footfall is in both within one tick ({len(ka)} and {len(kb)}; "
+          f"unmatched {unmatched[:5]})")
+    check(worst <= 0.001, f"{what}: footfalls within 1 mm (worst {worst * 1000:.3f} mm)")
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    port = free_udp_port()
+    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), "--no-discovery"],
+                     "server")
+    netsim = None
+    watchers = []
+    try:
+        server.wait_for_line(r" start ", timeout=10)
+        # No loss for the first 2 s, so both watchers' hellos get through before it starts.
+        netsim, sim_port = start_netsim(bin_dir, port, "--latency", "75", "--loss", "5",
+                                        "--loss-after", "2", "--seed", "11")
+        for name in ("watchA", "watchB"):
+            flags = ["--connect", f"127.0.0.1:{sim_port}", "--count", "1", "--duration", "24",
+                     "--idle", "--quiet", "--animate", "--name", name,
+                     "--footfalls", os.path.join(tmp, f"{name}.jsonl"), "--report", "json"]
+            if name == "watchA":
+                flags += ["--record", os.path.join(tmp, "watchA.howldemo")]
+            watchers.append(Process([os.path.join(bin_dir, "howl-bot"), *flags], name))
+        # The playing bots join once both watchers are in, so both see them from the start.
+        server.wait_for_line(r"watchB-0", timeout=10)
+        players = Process([os.path.join(bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
+                           "--count", "4", "--duration", "18", "--quiet", "--seed", "5"], "players")
+        check(players.wait(timeout=60) == 0, "the four playing bots stayed connected")
+        for w in watchers:
+            check(w.wait(timeout=60) == 0, f"{w.name} stayed connected: {w.stderr()[-300:]}")
+    finally:
+        for w in watchers:
+            w.kill()
+        if netsim is not None:
+            stats = stop_netsim(netsim)
+            check(stats["down"]["dropped_loss"] > 20,
+                  f"netsim dropped snapshots ({stats['down']['dropped_loss']})")
+        server.kill()
+
+    a = load(os.path.join(tmp, "watchA.jsonl"))
+    b = load(os.path.join(tmp, "watchB.jsonl"))
+    compare(a, b, "two watchers at 150 ms, 5% loss")
+    for w in watchers:
+        report = json.loads(w.stdout())
+        fidelity = report["totals"]["animation"]
+        check(fidelity["non_finite_ticks"] == 0 and fidelity["ticks"] > 1000,
+              f"{w.name}: {fidelity['ticks']} ticks animated, none non-finite")
+
+    replayed = os.path.join(tmp, "replayed.jsonl")
+    result = subprocess.run([os.path.join(bin_dir, "howl-demo"),
+                             os.path.join(tmp, "watchA.howldemo"), "--footfalls", replayed],
+                            capture_output=True, text=True, timeout=120)
+    check(result.returncode == 0, f"howl-demo replays watchA's recording: {result.stderr}")
+    compare(a, load(replayed), "watchA live and its demo replayed")
+    print("footfalls: ok")
