@@ -1,6 +1,7 @@
 # Generator programs: each assets/generators/<name>.cpp becomes howl-gen-<name>, which writes
-# glTF files into a directory given as its first argument. Their output is committed under
-# assets/levels and assets/characters; the `assets` test regenerates it and compares bytes.
+# glTF files (howl-gen-sounds: WAV files) into a directory given as its first argument. Their
+# output is committed under assets/levels, assets/characters and assets/sounds; the asset unit
+# tests regenerate it and compare bytes.
 file(GLOB HOWL_GENERATORS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/generators/*.cpp)
 set(targets "")
 foreach(gen ${HOWL_GENERATORS})
