@@ -25,6 +25,17 @@ target_link_libraries(howl_rig_check PUBLIC howl_anim howl_common)
 add_executable(howl-rig ${CMAKE_CURRENT_SOURCE_DIR}/rig/main.cpp)
 target_link_libraries(howl-rig PRIVATE howl_rig_check CLI11::CLI11)
 
+# howl_audio: sound through OpenAL (the WAV reader, the events-to-sounds choice, the device).
+# Only the graphical client links it; the server and howl-bot never do.
+if(HOWL_BUILD_CLIENT)
+  add_library(howl_audio STATIC ${CMAKE_CURRENT_SOURCE_DIR}/audio/wav_file.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/audio/game_sounds.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/audio/audio_device.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/audio/sound_bank.cpp
+    ${CMAKE_CURRENT_SOURCE_DIR}/audio/sound_system.cpp)
+  target_link_libraries(howl_audio PUBLIC howl_anim howl_common PkgConfig::OPENAL)
+endif()
+
 if(HOWL_BUILD_CLIENT AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/app/CMakeLists.txt)
   add_subdirectory(app)
 endif()

@@ -19,6 +19,7 @@ if(HOWL_BUILD_CLIENT)
   pkg_check_modules(EPOXY REQUIRED IMPORTED_TARGET epoxy)
   pkg_check_modules(IMGUI REQUIRED IMPORTED_TARGET imgui)
   pkg_check_modules(STB REQUIRED IMPORTED_TARGET stb)
+  pkg_check_modules(OPENAL REQUIRED IMPORTED_TARGET openal)
 endif()
 
 if(HOWL_BUILD_TESTS)

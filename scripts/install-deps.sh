@@ -7,7 +7,7 @@ packages=(
   build-essential cmake ninja-build pkg-config clang clang-format libclang-rt-14-dev
   libenet-dev libglm-dev libcereal-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
-  libglfw3-dev libepoxy-dev libimgui-dev libgl-dev
+  libglfw3-dev libepoxy-dev libimgui-dev libgl-dev libopenal-dev libopenal1 libopenal-data
   libcpp-httplib-dev qstat
   xvfb xauth libgl1-mesa-dri mesa-utils python3
 )

@@ -11,14 +11,21 @@ set(HOWL_UNIT_LIBS_anim howl_rig_check howl_anim howl_common)
 set(HOWL_UNIT_LIBS_client howl_client_core)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
 set(HOWL_UNIT_LIBS_netcode howl_local_match)
-set(HOWL_UNIT_AREAS_WITH_ASSET_TESTS world anim)
-foreach(area world sim net server anim client netcode)
+# Sound (client/audio): the WAV reader, the events-to-sounds choice and OpenAL on a loopback
+# device; built with the graphical client, as OpenAL is.
+set(HOWL_UNIT_LIBS_audio howl_audio)
+set(HOWL_UNIT_AREAS world sim net server anim client netcode)
+if(TARGET howl_audio)
+  list(APPEND HOWL_UNIT_AREAS audio)
+endif()
+set(HOWL_UNIT_AREAS_WITH_ASSET_TESTS world anim audio)
+foreach(area ${HOWL_UNIT_AREAS})
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
   if(sources)
     add_executable(howl-unit-${area} ${sources})
     target_link_libraries(howl-unit-${area} PRIVATE ${HOWL_UNIT_LIBS_${area}} GTest::gtest_main)
     target_compile_definitions(howl-unit-${area} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-    # Asset tests (world: the arena, anim: the characters) run the generators, so they must be
+    # Asset tests (world: the arena, anim: the characters, audio: the sounds) run the generators, so they must be
     # built first.
     if(area IN_LIST HOWL_UNIT_AREAS_WITH_ASSET_TESTS)
       foreach(gen ${HOWL_GENERATOR_TARGETS})
