@@ -244,6 +244,9 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
   changed |= ImGui::Checkbox("Invert vertical", &s->camera.invert_y);
   changed |= ImGui::Checkbox("Fullscreen", &s->fullscreen);
   changed |= ImGui::Checkbox("Vsync", &s->vsync);
+  // Sound: the master volume and mute, applied by the audio system each frame.
+  changed |= ImGui::SliderFloat("Volume", &s->volume, kMinVolume, kMaxVolume, "%.2f");
+  changed |= ImGui::Checkbox("Mute", &s->mute);
   ImGui::Separator();
   ImGui::TextUnformatted("Keys");
   struct Binding {

@@ -84,6 +84,8 @@ bool LoadSettings(const std::string& path, Settings* s, std::string* error,
     Read(j, "invert_y", &s->camera.invert_y);
     Read(j, "fullscreen", &s->fullscreen);
     Read(j, "vsync", &s->vsync);
+    ReadClamped(j, path, "volume", kMinVolume, kMaxVolume, &s->volume, warnings);
+    Read(j, "mute", &s->mute);
     if (auto k = j.find("keys"); k != j.end() && k->is_object()) {
       ReadKey(*k, path, "forward", &s->keys.forward, warnings);
       ReadKey(*k, path, "back", &s->keys.back, warnings);
@@ -119,6 +121,8 @@ bool SaveSettings(const std::string& path, const Settings& s, std::string* error
   j["invert_y"] = s.camera.invert_y;
   j["fullscreen"] = s.fullscreen;
   j["vsync"] = s.vsync;
+  j["volume"] = s.volume;
+  j["mute"] = s.mute;
   j["keys"] = {{"forward", s.keys.forward},
                {"back", s.keys.back},
                {"left", s.keys.left},

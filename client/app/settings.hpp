@@ -26,14 +26,17 @@ struct Settings {
   KeyBindings keys;
   bool fullscreen = false;
   bool vsync = true;
+  float volume = 0.8f;  // master gain of every sound, kMinVolume..kMaxVolume
+  bool mute = false;    // silences every sound, keeping `volume` for when it is unmuted
 };
 
 // What the config file may set. Outside these, the view breaks (a field of view near 0 or 180
 // degrees) or a control stops working.
 inline constexpr float kMinFovDeg = 40.0f, kMaxFovDeg = 110.0f;
 inline constexpr float kMinSensitivity = 0.05f, kMaxSensitivity = 20.0f;
-inline constexpr float kMaxEdgePanSpeed = 10.0f;           // radians/s
-inline constexpr int kMinKeyCode = 32, kMaxKeyCode = 348;  // GLFW's printable .. last key
+inline constexpr float kMaxEdgePanSpeed = 10.0f;              // radians/s
+inline constexpr float kMinVolume = 0.0f, kMaxVolume = 1.0f;  // master gain (1: as recorded)
+inline constexpr int kMinKeyCode = 32, kMaxKeyCode = 348;     // GLFW's printable .. last key
 
 // The config file's path; empty when neither XDG_CONFIG_HOME nor HOME is set.
 std::string SettingsPath();
