@@ -9,6 +9,7 @@ target_link_libraries(howl_app PUBLIC howl_common howl_anim glfw PkgConfig::EPOX
   OpenGL::GL CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The network game needs the client session, and the local match (server and bots in-process).
 target_link_libraries(howl_app PUBLIC howl_local_match howl_client_core)
+target_link_libraries(howl_app PUBLIC howl_audio)
 target_compile_definitions(howl_app PRIVATE HOWL_SHADER_DIR="${HOWL_ASSET_DIR}/shaders")
 
 add_executable(howl ${CMAKE_CURRENT_SOURCE_DIR}/main.cpp)

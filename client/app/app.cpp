@@ -20,6 +20,7 @@
 #include "client/app/platform.hpp"
 #include "client/app/renderer.hpp"
 #include "client/app/settings.hpp"
+#include "client/audio/sound_system.hpp"
 #include "client/core/favourites.hpp"
 #include "common/sim/gun_pose.hpp"
 #include "common/world/collision.hpp"
@@ -81,6 +82,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   for (const std::string& w : warnings)
     std::fprintf(stderr, "howl: %s\n", w.c_str());
   if (opt.fullscreen) settings.fullscreen = true;
+  if (opt.mute) settings.mute = true;
 
   Level level;
   if (!LoadLevel(opt.level_path, &level, &error)) return Fail(error);
@@ -108,6 +110,12 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   renderer.SetCharacterModel(characters->mesh());
   Hud hud;
   if (!hud.Init(&platform, &error)) return Fail(error);
+  SoundSystem sound;
+  SoundSystemOptions sound_options;
+  sound_options.sound_dir = opt.sound_dir;
+  sound_options.log = opt.audio_log;
+  sound.Start(sound_options);
+  std::vector<PlayerFeet> feet;
 
   OrbitCamera camera;
   NetworkGameConfig net;
@@ -213,6 +221,19 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       camera.FollowPlayer(local->feet, arena_middle, fov_deg, &world);
     }
 
+    // Sound hears from the camera. A frame that is only advanced plays none (the check mode's
+    // staging), but its footfalls still count.
+    feet.resize(view.players.size());
+    for (size_t i = 0; i < view.players.size(); ++i)
+      feet[i] = {view.players[i].id, poses[i].feet};
+    const glm::mat4 eye_view = camera.View();
+    SoundSystem::Listener listener;
+    listener.position = camera.eye();
+    listener.forward = -glm::vec3(eye_view[0][2], eye_view[1][2], eye_view[2][2]);
+    listener.up = glm::vec3(eye_view[0][1], eye_view[1][1], eye_view[2][1]);
+    sound.Update(view, feet, listener, settings.mute ? 0.0f : settings.volume,
+                 gate != FrameGate::kAdvance);
+
     // A frame the hook does not want drawn only advances the game (a staged scene gets ready in
     // game time, at the speed of the simulation rather than of software GL).
     if (gate == FrameGate::kAdvance) {
@@ -279,6 +300,8 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
 
   // ---- Shutdown ----
   if (opt.stats) stats.Print(game->view().players.size());
+  // Fixed steps end a recorded run (the check mode): its last frames' sounds play out.
+  if (fixed_steps) sound.Drain(2.0);
   hud.Shutdown();
   return hook->ExitCode();
 }

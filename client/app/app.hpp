@@ -22,7 +22,10 @@ struct AppOptions {
   std::string level_path;
   std::string character_path;
   std::string shader_dir;
-  bool stats = false;  // print CPU ms per frame split by phase at exit
+  std::string sound_dir;   // the WAV files of client/audio/sound_id.hpp
+  bool mute = false;       // start muted (the Mute setting; overrides the saved one)
+  bool audio_log = false;  // print each sound as it starts, with the output clock
+  bool stats = false;      // print CPU ms per frame split by phase at exit
   int width = 1280, height = 720;
   bool fullscreen = false;                   // overrides the saved setting when set
   bool debug_view = false;                   // start with the IK debug view (F1) on

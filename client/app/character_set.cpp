@@ -59,6 +59,7 @@ class AnimWolf : public CharacterSet {
     pose->joints.assign(skin.begin(), skin.end());
     pose->muzzle = glm::vec3(anim.MuzzleWorld()[3]);
     pose->head = glm::vec3(anim.CharacterToWorld() * glm::vec4(0.0f, 1.75f, 0.0f, 1.0f));
+    pose->feet.assign(anim.Feet().begin(), anim.Feet().end());
     const AnimDebug& d = anim.Debug();
     pose->ik_targets.clear();
     pose->poles.clear();

@@ -12,6 +12,7 @@
 
 #include "client/app/game_view.hpp"
 #include "client/app/renderer.hpp"
+#include "common/anim/gait.hpp"
 
 namespace howl {
 
@@ -25,6 +26,8 @@ struct CharacterPose {
   std::vector<glm::mat4> joints;
   glm::vec3 muzzle{0.0f};  // gun muzzle, world metres
   glm::vec3 head{0.0f};    // top of the head, world metres (name tags)
+  // The gait's feet, one per leg (where each last landed, world metres, and how many times).
+  std::vector<FootState> feet;
   // IK debug view, world metres.
   std::vector<glm::vec3> ik_targets;
   std::vector<glm::vec3> poles;

@@ -8,6 +8,7 @@ CLI::Option* AddPlayerFlags(CLI::App* cli, AppOptions* opt) {
   opt->level_path = std::string(HOWL_ASSET_DIR) + "/levels/arena.gltf";
   opt->character_path = std::string(HOWL_ASSET_DIR) + "/characters/wolf.rig.json";
   opt->shader_dir = HOWL_SHADER_DIR;
+  opt->sound_dir = std::string(HOWL_ASSET_DIR) + "/sounds";
 
   CLI::Option* connect = cli->add_option(
       "--connect", opt->connect, "server HOST:PORT; without it a local server and bots start");
@@ -27,6 +28,12 @@ CLI::Option* AddPlayerFlags(CLI::App* cli, AppOptions* opt) {
                   "character rig profile (JSON beside its glTF)");
   cli->add_option("--shaders", opt->shader_dir, "folder with the GLSL shaders")
       ->check(CLI::ExistingDirectory);
+  cli->add_option("--sounds", opt->sound_dir,
+                  "folder with the WAV sounds (a missing or bad one is silent, with a warning)")
+      ->check(CLI::ExistingDirectory);
+  cli->add_flag("--mute", opt->mute, "start muted (overrides the saved setting)");
+  cli->add_flag("--audio-log", opt->audio_log,
+                "print each sound as it starts: output clock seconds, name, length, position");
   cli->add_flag("--stats", opt->stats,
                 "print CPU ms per frame: net, simulation, animation, render");
   cli->add_option("--width", opt->width, "window width, pixels")->check(CLI::Range(64, 16384));
