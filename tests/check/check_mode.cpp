@@ -108,6 +108,10 @@ void CheckMode::Steer(FrameSteer* steer) {
     steer->command->yaw = m.yaw;
     steer->aim_point = SceneAimPoint(steer->local->feet, m);
   }
+  if (counting_ && counted_ >= options_.script_walk.first &&
+      counted_ < options_.script_walk.second) {
+    steer->command->forward = 1.0f;
+  }
   if (options_.script_fire) ScriptFire(steer);
 }
 

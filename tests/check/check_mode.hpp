@@ -8,6 +8,7 @@
 
 #include <memory>
 #include <string>
+#include <utility>
 
 #include "client/app/frame_hook.hpp"
 #include "tests/check/scene.hpp"
@@ -20,6 +21,9 @@ struct CheckOptions {
   // The local player aims at the inactive target nearest the view's centre and shoots it
   // shortly before the last frame.
   bool script_fire = false;
+  // The local player walks forward (along the camera's facing) from counted frame `first` to
+  // before `second`; {0, 0}: it stands.
+  std::pair<int, int> script_walk{0, 0};
   // A staged scene: the local player and the embedded bots walk to set spots before the frames
   // count; the camera holds the scene's angle.
   SceneKind scene = SceneKind::kNone;

@@ -1,6 +1,6 @@
 // howl-check: the client in its check mode, for the screenshot tests. The player's flags of howl,
 // plus --frames N (fixed 1/60 s steps, counted once the player is in the match), --screenshot,
-// --script-fire and --scene.
+// --script-fire, --script-walk and --scene.
 #include <cstdio>
 #include <string>
 
@@ -22,6 +22,10 @@ int main(int argc, char** argv) {
                  "write the last frame to this PNG (with --frames)");
   cli.add_flag("--script-fire", check.script_fire,
                "the local player shoots the target nearest the view centre near the last frame");
+  cli.add_option("--script-walk", check.script_walk,
+                 "FIRST LAST: the local player walks forward from counted frame FIRST to before "
+                 "LAST (the sound test's footsteps)")
+      ->check(CLI::NonNegativeNumber);
   std::string scene = "none";
   cli.add_option(
          "--scene", scene,

@@ -2,6 +2,7 @@
 # Each test_<name>.py is one CTest test labelled "integration", plus the labels in
 # HOWL_INTEGRATION_LABELS_<name>.
 set(HOWL_INTEGRATION_LABELS_rig rig)
+set(HOWL_INTEGRATION_LABELS_sound audio)
 file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(script ${scripts})
   get_filename_component(name ${script} NAME_WE)
