@@ -51,6 +51,30 @@ void CheckInputs(const howl::InputPacket& packet) {
   if (decoded != inputs) Fail("re-encoded inputs decode to other values");
 }
 
+// The history against the frame it came with: bounded, ticks descending below the frame's, and
+// what decodes re-encodes to the same values.
+void CheckHistory(const howl::Snapshot& snap, const howl::SnapshotFrame& frame) {
+  std::vector<howl::SnapshotFrame> older;
+  const char* error = nullptr;
+  if (!howl::DecodeSnapshotHistory(snap.history, frame, howl::fuzz::kTickRate, &older, &error)) {
+    if (error == nullptr) Fail("DecodeSnapshotHistory failed without an error");
+    return;
+  }
+  if (older.size() > howl::kMaxHistoryFrames) Fail("history over its limit");
+  uint32_t newer = frame.tick;
+  for (const howl::SnapshotFrame& f : older) {
+    if (f.tick >= newer) Fail("history ticks not descending below the snapshot's");
+    if (f.entities.size() > howl::kMaxPlayers) Fail("history frame over its limits");
+    newer = f.tick;
+  }
+  std::vector<uint8_t> again;
+  howl::EncodeSnapshotHistory(frame, older, howl::fuzz::kTickRate, &again);
+  std::vector<howl::SnapshotFrame> decoded;
+  if (!howl::DecodeSnapshotHistory(again, frame, howl::fuzz::kTickRate, &decoded, &error))
+    Fail("re-encoded history does not decode");
+  if (decoded != older) Fail("re-encoded history decodes to other values");
+}
+
 void CheckFrame(const howl::Snapshot& snap, const howl::SnapshotFrame* baseline) {
   howl::SnapshotFrame frame;
   const char* error = nullptr;
@@ -72,6 +96,7 @@ void CheckFrame(const howl::Snapshot& snap, const howl::SnapshotFrame* baseline)
     Fail("re-encoded snapshot does not decode");
   }
   if (!(decoded == frame)) Fail("re-encoded snapshot decodes to other values");
+  CheckHistory(snap, frame);
 }
 
 void CheckSnapshot(const howl::Snapshot& snap) {

@@ -113,6 +113,17 @@ howl::Snapshot MakeSnapshot(const howl::SnapshotFrame& frame, const howl::Snapsh
   snap.baseline_tick = baseline != nullptr ? baseline->tick : 0;
   howl::EncodeSnapshotFrame(frame, baseline, howl::fuzz::kOwnId, howl::fuzz::kTickRate,
                             &snap.payload);
+  // Two earlier snapshot ticks of the same players, the first moved back a little.
+  std::vector<howl::SnapshotFrame> older(2);
+  for (size_t k = 0; k < older.size() && frame.tick > 2 * (k + 1); ++k) {
+    older[k].tick = frame.tick - 2 * static_cast<uint32_t>(k + 1);
+    older[k].entities = frame.entities;
+    for (howl::EntityState& e : older[k].entities)
+      e.pos[0] = static_cast<int16_t>(e.pos[0] - 9 * static_cast<int>(k + 1));
+  }
+  if (frame.tick > 4) {
+    howl::EncodeSnapshotHistory(frame, older, howl::fuzz::kTickRate, &snap.history);
+  }
   return snap;
 }
 
