@@ -9,13 +9,16 @@ set(HOWL_UNIT_LIBS_server howl_server howl_agones PkgConfig::HTTPLIB howl_common
 set(HOWL_UNIT_LIBS_anim howl_rig_check howl_anim howl_common)
 # The client's core without GL: favourites and the server browser (over loopback sockets).
 set(HOWL_UNIT_LIBS_client howl_client_core)
+# The HUD's match feedback (client/app, but plain data without GL) is tested with the client's
+# core.
+set(HOWL_UNIT_EXTRA_SOURCES_client ${CMAKE_SOURCE_DIR}/client/app/match_feedback.cpp)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
 set(HOWL_UNIT_LIBS_netcode howl_local_match)
 set(HOWL_UNIT_AREAS_WITH_ASSET_TESTS world anim)
 foreach(area world sim net server anim client netcode)
   file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/${area}/*.cpp)
   if(sources)
-    add_executable(howl-unit-${area} ${sources})
+    add_executable(howl-unit-${area} ${sources} ${HOWL_UNIT_EXTRA_SOURCES_${area}})
     target_link_libraries(howl-unit-${area} PRIVATE ${HOWL_UNIT_LIBS_${area}} GTest::gtest_main)
     target_compile_definitions(howl-unit-${area} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
     # Asset tests (world: the arena, anim: the characters) run the generators, so they must be
