@@ -16,6 +16,7 @@
 #include "client/app/gl.hpp"
 #include "client/app/hud.hpp"
 #include "client/app/input_map.hpp"
+#include "client/app/match_feedback.hpp"
 #include "client/app/network_game.hpp"
 #include "client/app/platform.hpp"
 #include "client/app/renderer.hpp"
@@ -132,6 +133,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   bool debug_view = opt.debug_view;
   FrameStats stats(game->EmbeddedServerCpuMs());
   FrameTimes times;
+  MatchFeedback feedback;  // the HUD's hit marker, "+1"s, feed and banner, from the events
   std::vector<CharacterPose> poses;
   RenderFrame frame;
   double last_time = platform.TimeS();
@@ -199,6 +201,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     game->Update(command, dt);
     times.net_ms = static_cast<float>(game->LastNetMs());
     times.simulation_ms = MsSince(t0) - times.net_ms;
+    feedback.Update(game->view().events, dt);
 
     t0 = Clock::now();
     const GameView& view = game->view();
@@ -239,6 +242,11 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
             camera.WorldToScreen(hit.point, window_px, fov_deg, &hud_in.blocked_px);
       }
     }
+    hud_in.feedback = &feedback;
+    for (const ScorePopup& p : feedback.popups()) {
+      ScorePopupPx px{glm::vec2(0.0f), p.age_s};
+      if (camera.WorldToScreen(p.world, window_px, fov_deg, &px.pixel)) hud_in.popups.push_back(px);
+    }
     hud_in.show_scoreboard = playing && input.KeyDown(settings.keys.scoreboard);
     hud_in.debug_view = debug_view;
     hud_in.screen_open = find_games.IsOpen();
@@ -260,6 +268,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       if (next->Start(remote, &error)) {
         game->Disconnect();
         game = std::move(next);
+        feedback = MatchFeedback{};
         stats.AddUndrawn(game->EmbeddedServerCpuMs());  // the new game's server CPU starts at 0
         find_games.Close();
       } else {

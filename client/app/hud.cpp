@@ -1,7 +1,9 @@
 #include "client/app/hud.hpp"
 
 #include <algorithm>
+#include <cfloat>
 #include <cstdio>
+#include <string>
 
 #include <backends/imgui_impl_opengl3.h>
 #include <imgui.h>
@@ -59,6 +61,52 @@ void DrawBlockedMarker(ImDrawList* dl, glm::vec2 c) {
     dl->AddLine(ImVec2(p.x - 6, p.y - 6), ImVec2(p.x + 6, p.y + 6), colour, w);
     dl->AddLine(ImVec2(p.x - 6, p.y + 6), ImVec2(p.x + 6, p.y - 6), colour, w);
   }
+}
+
+// Four short diagonal ticks round the crosshair: a shot of ours hit. White on a dark outline,
+// fading out over its last half.
+void DrawHitMarker(ImDrawList* dl, glm::vec2 c, float strength) {
+  const float alpha = std::clamp(strength * 2.0f, 0.0f, 1.0f);
+  const ImU32 shadow = IM_COL32(0, 0, 0, static_cast<int>(180 * alpha));
+  const ImU32 col = IM_COL32(255, 255, 255, static_cast<int>(255 * alpha));
+  constexpr float kInner = 12.0f, kOuter = 21.0f;  // pixels from the centre, along the diagonal
+  constexpr float kDiag = 0.70710678f;
+  for (int pass = 0; pass < 2; ++pass) {
+    const ImU32 colour = pass == 0 ? shadow : col;
+    const float w = pass == 0 ? 5.0f : 2.5f;
+    for (int i = 0; i < 4; ++i) {
+      const float sx = (i & 1) ? 1.0f : -1.0f, sy = (i & 2) ? 1.0f : -1.0f;
+      dl->AddLine(ImVec2(c.x + sx * kInner * kDiag, c.y + sy * kInner * kDiag),
+                  ImVec2(c.x + sx * kOuter * kDiag, c.y + sy * kOuter * kDiag), colour, w);
+    }
+  }
+}
+
+// "+1" rising from the activated target's screen position and fading in its last 40%: light
+// yellow on a dark outline, so it reads against the sky, the walls and the red targets alike.
+void DrawScorePopup(ImDrawList* dl, const ScorePopupPx& p) {
+  constexpr float kRise_px = 40.0f, kStart_px = 22.0f, kSize_px = 28.0f;
+  const float t = std::clamp(p.age_s / MatchFeedback::kPopupLife_s, 0.0f, 1.0f);
+  const float alpha = t < 0.6f ? 1.0f : (1.0f - t) / 0.4f;
+  const char* text = "+1";
+  ImFont* font = ImGui::GetFont();
+  const ImVec2 size = font->CalcTextSizeA(kSize_px, FLT_MAX, 0.0f, text);
+  const ImVec2 at(p.pixel.x - size.x * 0.5f, p.pixel.y - kStart_px - kRise_px * t - size.y);
+  const ImU32 outline = IM_COL32(0, 0, 0, static_cast<int>(200 * alpha));
+  for (int dy = -2; dy <= 2; dy += 2) {
+    for (int dx = -2; dx <= 2; dx += 2) {
+      if (dx != 0 || dy != 0)
+        dl->AddText(font, kSize_px, ImVec2(at.x + dx, at.y + dy), outline, text);
+    }
+  }
+  dl->AddText(font, kSize_px, at, IM_COL32(255, 240, 100, static_cast<int>(255 * alpha)), text);
+}
+
+// Text centred in the current window's width.
+void CentredText(const ImVec4& colour, const std::string& text) {
+  const float width = ImGui::CalcTextSize(text.c_str()).x;
+  ImGui::SetCursorPosX(std::max((ImGui::GetWindowSize().x - width) * 0.5f, 0.0f));
+  ImGui::TextColored(colour, "%s", text.c_str());
 }
 
 }  // namespace
@@ -183,10 +231,17 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
     ImGui::End();
   }
 
+  if (g.round.phase == GameRound::Phase::kEnded) BuildRoundBanner(g, in.feedback);
   if (net_graph_) BuildNetGraph(in);
+  if (in.feedback) BuildFeed(*in.feedback);
+  for (const ScorePopupPx& p : in.popups)
+    DrawScorePopup(bg, p);
   if (menu_open_) BuildMenu(&actions, settings);
   if (!menu_open_ && !in.screen_open) {
     DrawCrosshair(fg, in.cursor_px, !in.shot_blocked);
+    if (in.feedback && in.feedback->HitMarkerShown()) {
+      DrawHitMarker(fg, in.cursor_px, in.feedback->HitMarkerStrength());
+    }
     if (in.shot_blocked) DrawBlockedMarker(fg, in.blocked_px);
   }
   return actions;
@@ -209,6 +264,73 @@ void Hud::BuildNetGraph(const HudInput& in) {
               in.times.net_ms, in.times.simulation_ms, in.times.animation_ms, in.times.render_ms);
   ImGui::PlotLines("frame", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0,
                    nullptr, 0.0f, 50.0f, ImVec2(220, 36));
+  net_graph_height_px_ = ImGui::GetWindowHeight();
+  ImGui::End();
+}
+
+void Hud::BuildFeed(const MatchFeedback& feedback) {
+  if (feedback.feed().empty()) return;
+  const ImGuiIO& io = ImGui::GetIO();
+  // Top right, under the net graph while it shows; newest line last. Light text on the dark
+  // panel; the panel fades with the last line.
+  const float top = 12.0f + (net_graph_ ? net_graph_height_px_ + 8.0f : 0.0f);
+  float panel_alpha = 0.0f;
+  for (const FeedLine& line : feedback.feed())
+    panel_alpha = std::max(panel_alpha, FeedLineAlpha(line));
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x - 12, top), ImGuiCond_Always, ImVec2(1, 0));
+  ImGui::SetNextWindowBgAlpha(0.6f * panel_alpha);
+  ImGui::Begin("##feed", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+  for (const FeedLine& line : feedback.feed()) {
+    const float a = FeedLineAlpha(line);
+    ImVec4 colour(0.95f, 0.95f, 0.95f, a);
+    if (line.kind == FeedLine::Kind::kLocalScore) colour = ImVec4(1.0f, 0.9f, 0.45f, a);
+    if (line.kind == FeedLine::Kind::kRound) colour = ImVec4(0.70f, 0.85f, 1.0f, a);
+    ImGui::TextColored(colour, "%s", line.text.c_str());
+  }
+  ImGui::End();
+}
+
+void Hud::BuildRoundBanner(const GameView& g, const MatchFeedback* feedback) {
+  const ImGuiIO& io = ImGui::GetIO();
+  const RoundBanner* banner = feedback ? feedback->banner() : nullptr;
+  // Centred, its bottom just above the scoreboard that shows during the intermission.
+  constexpr float kWidth_px = 380.0f;
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.3f - 10.0f),
+                          ImGuiCond_Always, ImVec2(0.5f, 1.0f));
+  ImGui::SetNextWindowSizeConstraints(ImVec2(kWidth_px, 0.0f), ImVec2(kWidth_px, FLT_MAX));
+  ImGui::SetNextWindowBgAlpha(0.8f);
+  ImGui::Begin("##round_banner", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings |
+                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+  const ImVec4 white(1.0f, 1.0f, 1.0f, 1.0f), gold(1.0f, 0.9f, 0.45f, 1.0f);
+  const ImVec4 grey(0.8f, 0.8f, 0.8f, 1.0f);
+  ImGui::SetWindowFontScale(2.0f);
+  CentredText(white, banner ? "Round " + std::to_string(banner->round) + " over" : "Round over");
+  ImGui::SetWindowFontScale(1.0f);
+  if (banner && !banner->headline.empty()) {
+    const bool local_won =
+        !banner->scores.empty() && banner->scores.front().local && banner->scores.front().score > 0;
+    ImGui::SetWindowFontScale(1.4f);
+    CentredText(local_won ? gold : white, banner->headline);
+    ImGui::SetWindowFontScale(1.0f);
+    ImGui::Separator();
+    constexpr size_t kShown = 4;  // the scoreboard below lists everyone
+    for (size_t i = 0; i < banner->scores.size() && i < kShown; ++i) {
+      const GameEvent::RoundScore& s = banner->scores[i];
+      char points[32];
+      std::snprintf(points, sizeof points, "%d point%s", s.score, s.score == 1 ? "" : "s");
+      CentredText(s.local ? gold : grey, s.name + "  " + points);
+    }
+  }
+  if (g.round.countdown_s > 0.0f) {
+    char next[48];
+    std::snprintf(next, sizeof next, "Next round in %.0f s", g.round.countdown_s);
+    CentredText(ImVec4(0.70f, 0.85f, 1.0f, 1.0f), next);
+  }
   ImGui::End();
 }
 

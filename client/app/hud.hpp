@@ -1,5 +1,6 @@
-// The HUD and menus on Dear ImGui: crosshair, score, targets left, round state, name tags,
-// scoreboard, net graph, the Esc menu and settings. Reads plain data, returns what the player
+// The HUD and menus on Dear ImGui: crosshair, hit marker, "+1" over an activated target, score,
+// targets left, round state, event feed, round-end banner, name tags, scoreboard, net graph, the
+// Esc menu and settings. Reads plain data, returns what the player
 // chose; it never changes the game itself.
 #pragma once
 
@@ -9,6 +10,7 @@
 #include <glm/vec2.hpp>
 
 #include "client/app/game_view.hpp"
+#include "client/app/match_feedback.hpp"
 #include "client/app/settings.hpp"
 
 namespace howl {
@@ -19,6 +21,12 @@ struct NameTag {
   glm::vec2 pixel{0.0f};  // window pixels, where the tag's bottom centre goes
   std::string text;
   bool is_local = false;
+};
+
+// A "+1" placed on screen this frame.
+struct ScorePopupPx {
+  glm::vec2 pixel{0.0f};  // window pixels, the target's centre projected
+  float age_s = 0.0f;     // seconds since the point (ScorePopup::age_s)
 };
 
 struct FrameTimes {
@@ -34,7 +42,10 @@ struct HudInput {
   // crosshair.
   bool shot_blocked = false;
   glm::vec2 blocked_px{0.0f};
-  bool show_scoreboard = false;  // binding held
+  // The hit marker, the event feed and the round banner; null shows none of them.
+  const MatchFeedback* feedback = nullptr;
+  std::vector<ScorePopupPx> popups;  // feedback's popups in front of the eye
+  bool show_scoreboard = false;      // binding held
   bool debug_view = false;
   bool screen_open = false;  // another screen (Find games) has the mouse: no crosshair
   FrameTimes times;
@@ -71,13 +82,16 @@ class Hud {
  private:
   void BuildMenu(HudActions* actions, Settings* settings);
   void BuildNetGraph(const HudInput& in);
+  void BuildFeed(const MatchFeedback& feedback);
+  void BuildRoundBanner(const GameView& game, const MatchFeedback* feedback);
 
   Platform* platform_ = nullptr;
   bool initialised_ = false;
   bool menu_open_ = false;
   bool settings_open_ = false;
   bool net_graph_ = false;
-  int* rebinding_ = nullptr;  // the binding waiting for a key press
+  float net_graph_height_px_ = 0.0f;  // the net graph window's height last frame, pixels
+  int* rebinding_ = nullptr;          // the binding waiting for a key press
   std::vector<float> frame_ms_history_;
   std::vector<float> ping_history_;
 };
