@@ -19,7 +19,6 @@ namespace howl {
 
 namespace {
 
-constexpr int kScriptFireLead = 6;              // frames before the last one the shot fires
 constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's beam must show
 // Seconds the check mode waits for the match (and a staged scene) before counting frames, both
 // on the game's clock and on the wall clock (a remote server runs on the latter).
@@ -109,6 +108,7 @@ void CheckMode::Steer(FrameSteer* steer) {
     steer->aim_point = SceneAimPoint(steer->local->feet, m);
   }
   if (options_.script_fire) ScriptFire(steer);
+  cursor_px_ = *steer->cursor_px;
 }
 
 void CheckMode::ScriptFire(FrameSteer* steer) {
@@ -119,7 +119,7 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
     // Aim at the inactive target nearest the view's centre until the shot, shortly before the
     // last frame; the cursor (and so the crosshair) follows it.
     const int frames_left = options_.frames - counted_;
-    if (frames_left >= kScriptFireLead) {
+    if (frames_left >= options_.fire_lead) {
       float best = 1e9f;
       for (size_t i = 0; i < targets.size(); ++i) {
         glm::vec2 px;
@@ -137,7 +137,7 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
         }
       }
     }
-    if (script_target_ < 0 && frames_left >= kScriptFireLead && !scene_) {
+    if (script_target_ < 0 && frames_left >= options_.fire_lead && !scene_) {
       // No inactive target on screen from this spawn: turn the camera toward the nearest one,
       // so the next frames see it and the shot is in the picture.
       float nearest = 1e9f;
@@ -153,7 +153,7 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
     if (script_target_ >= 0 && script_target_ < static_cast<int>(targets.size())) {
       camera.WorldToScreen(targets[script_target_].position, steer->window_px, steer->fov_deg,
                            steer->cursor_px);
-      steer->command->fire = frames_left == kScriptFireLead;
+      steer->command->fire = frames_left == options_.fire_lead;
     }
   }
   if (script_target_ >= 0 && script_target_ < static_cast<int>(targets.size())) {
@@ -170,8 +170,8 @@ FrameEnd CheckMode::AfterDraw(glm::ivec2 framebuffer_px) {
       failed_ = true;
       return FrameEnd::kAbort;
     }
-    std::printf("howl: wrote %s (%dx%d)\n", options_.screenshot.c_str(), framebuffer_px.x,
-                framebuffer_px.y);
+    std::printf("howl: wrote %s (%dx%d), crosshair at %.0f %.0f\n", options_.screenshot.c_str(),
+                framebuffer_px.x, framebuffer_px.y, cursor_px_.x, cursor_px_.y);
   }
   if (counting_) ++counted_;
   return last ? FrameEnd::kLast : FrameEnd::kContinue;

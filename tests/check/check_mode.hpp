@@ -9,6 +9,8 @@
 #include <memory>
 #include <string>
 
+#include <glm/vec2.hpp>
+
 #include "client/app/frame_hook.hpp"
 #include "tests/check/scene.hpp"
 
@@ -20,6 +22,9 @@ struct CheckOptions {
   // The local player aims at the inactive target nearest the view's centre and shoots it
   // shortly before the last frame.
   bool script_fire = false;
+  // The counted frame, from the end, the scripted shot fires on: 1 the last, 6 the sixth from the
+  // end; 0 aims the same way and never fires.
+  int fire_lead = 6;
   // A staged scene: the local player and the embedded bots walk to set spots before the frames
   // count; the camera holds the scene's angle.
   SceneKind scene = SceneKind::kNone;
@@ -50,8 +55,9 @@ class CheckMode : public FrameHook {
   bool counting_ = false;
   int counted_ = 0;  // counted frames drawn so far
   bool ready_timed_out_ = false;
-  bool failed_ = false;     // the game failed or the picture could not be written
-  int script_target_ = -1;  // index into the view's targets the scripted shot aims at
+  bool failed_ = false;        // the game failed or the picture could not be written
+  int script_target_ = -1;     // index into the view's targets the scripted shot aims at
+  glm::vec2 cursor_px_{0.0f};  // the crosshair of the frame being drawn, window pixels
 };
 
 }  // namespace howl

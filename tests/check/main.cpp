@@ -1,6 +1,6 @@
 // howl-check: the client in its check mode, for the screenshot tests. The player's flags of howl,
 // plus --frames N (fixed 1/60 s steps, counted once the player is in the match), --screenshot,
-// --script-fire and --scene.
+// --script-fire (with --fire-lead) and --scene.
 #include <cstdio>
 #include <string>
 
@@ -22,13 +22,20 @@ int main(int argc, char** argv) {
                  "write the last frame to this PNG (with --frames)");
   cli.add_flag("--script-fire", check.script_fire,
                "the local player shoots the target nearest the view centre near the last frame");
+  cli.add_option(
+         "--fire-lead", check.fire_lead,
+         "with --script-fire: the shot fires on the Nth frame from the end (1: the last; 0: "
+         "never, the aim alone)")
+      ->check(CLI::NonNegativeNumber);
   std::string scene = "none";
   cli.add_option(
          "--scene", scene,
          "stage a scene before counting --frames: 'stairs' walks the player and two bots "
          "onto the stairs (more bots onto the ramp); 'aim' stands three in file, aiming level, "
-         "up and down, seen from the side")
-      ->check(CLI::IsMember({"none", "stairs", "aim"}))
+         "up and down, seen from the side; 'wall' stands the player beside a wall on its camera's "
+         "shoulder side; 'blocked' stands it behind a pillar that blocks its gun's line to the "
+         "target the camera sees past the pillar")
+      ->check(CLI::IsMember({"none", "stairs", "aim", "wall", "blocked"}))
       ->excludes(connect);
   CLI11_PARSE(cli, argc, argv);
   howl::ParseScene(scene, &check.scene);

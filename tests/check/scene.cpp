@@ -25,6 +25,7 @@ constexpr float kCellRadius = 0.45f;   // free room a cell centre needs, metres
 constexpr float kRouteLift = 0.5f;
 constexpr float kClimbSpeed = 0.3f;      // fraction of the top speed on the steps (1.5 m/s)
 constexpr float kStandTolerance = 0.1f;  // metres from the spot that counts as standing on it
+constexpr float kPi = 3.14159265f;
 
 glm::vec3 Flat(glm::vec3 v) {
   v.y = 0.0f;
@@ -48,6 +49,14 @@ bool ParseScene(const std::string& name, SceneKind* kind) {
   }
   if (name == "aim") {
     *kind = SceneKind::kAim;
+    return true;
+  }
+  if (name == "wall") {
+    *kind = SceneKind::kWall;
+    return true;
+  }
+  if (name == "blocked") {
+    *kind = SceneKind::kBlocked;
     return true;
   }
   return false;
@@ -84,6 +93,26 @@ SceneDirector::SceneDirector(SceneKind kind, const CollisionWorld& world, int ac
     camera_yaw_ = 2.0f;
     camera_pitch_ = 0.05f;
     camera_distance_ = 3.2f;
+  }
+  if (kind == SceneKind::kWall) {
+    // The player alone, facing -Z along the arena's east wall (inner face x = 19.5) with the
+    // wall 0.2 m beyond its capsule on the right: the side the camera's shoulder point is on.
+    // The camera holds the usual play angle behind it.
+    spots_ = {{stairs_hub, {18.2f, 0.0f, 1.3f}, {19.0f, 0.0f, 0.5f}, kPi, 0.0f}};
+    camera_yaw_ = kPi;
+    camera_pitch_ = 0.3f;
+    camera_distance_ = 6.0f;
+  }
+  if (kind == SceneKind::kBlocked) {
+    // The player alone, facing -Z 1.1 m in front of the pillar at (-6, -5) (x in [-6.4, -5.6]),
+    // with target 9 at (-6, 2, -14) behind it. The gun, centred on the chest, is 0.15 m inside
+    // the pillar's right edge; the camera's ray, from over the right shoulder, passes 0.15 m
+    // clear of it: the crosshair sees the target, the gun's line to it is blocked. The camera
+    // turns 3 degrees left so target 9 is the one nearest the view's centre.
+    spots_ = {{ramp_hub, {-5.75f, 0.0f, -2.6f}, {-5.75f, 0.0f, -3.5f}, kPi, 0.0f}};
+    camera_yaw_ = kPi + 0.055f;
+    camera_pitch_ = 0.12f;
+    camera_distance_ = 6.0f;
   }
   spots_.resize(std::min(spots_.size(), static_cast<size_t>(std::max(actors, 0))));
 

@@ -1,6 +1,7 @@
 // Staged scenes for the check mode: the local player and the embedded bots walk, with ordinary
 // movement inputs through the real server, to fixed spots on the arena's stairs and ramp, so a
-// screenshot shows animated wolves standing on steps. World space, metres, radians.
+// screenshot shows animated wolves standing on steps; or the player alone to a spot that tests
+// the camera or the HUD (beside a wall, behind a pillar). World space, metres, radians.
 #pragma once
 
 #include <string>
@@ -12,9 +13,9 @@ namespace howl {
 
 class CollisionWorld;
 
-enum class SceneKind { kNone, kStairs, kAim };
+enum class SceneKind { kNone, kStairs, kAim, kWall, kBlocked };
 
-// "none", "stairs" or "aim"; false for anything else.
+// "none", "stairs", "aim", "wall" or "blocked"; false for anything else.
 bool ParseScene(const std::string& name, SceneKind* kind);
 
 // One tick's movement for an actor: the world-space direction to walk and the yaw to face.
