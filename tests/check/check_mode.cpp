@@ -23,6 +23,7 @@ constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's b
 // Seconds the check mode waits for the match (and a staged scene) before counting frames, both
 // on the game's clock and on the wall clock (a remote server runs on the latter).
 constexpr double kReadyTimeout_s = 30.0;
+constexpr double kRoundTimeout_s = 120.0;    // the same for the bots to clear a round
 constexpr float kSceneBotLookAhead = 10.0f;  // metres ahead of a scene actor's gun it aims at
 
 // A staged actor aims straight ahead of its gun's pivot at the scene's pitch.
@@ -73,8 +74,9 @@ void CheckMode::Prepare(const CollisionWorld& world, NetworkGameConfig* config,
 }
 
 FrameGate CheckMode::Gate(const Game& game, double now_s, float dt_s) {
+  const double timeout_s = options_.after_round_end ? kRoundTimeout_s : kReadyTimeout_s;
   if (!started_) {
-    ready_deadline_s_ = now_s + kReadyTimeout_s;
+    ready_deadline_s_ = now_s + timeout_s;
     started_ = true;
   }
   if (game.Failed()) {
@@ -82,16 +84,21 @@ FrameGate CheckMode::Gate(const Game& game, double now_s, float dt_s) {
     failed_ = true;
     return FrameGate::kStop;
   }
-  if (!counting_ && game.InMatch() && (!scene_ || scene_->Staged())) {
+  const bool round_over = game.view().round.phase == GameRound::Phase::kEnded;
+  if (!counting_ && game.InMatch() && (!scene_ || scene_->Staged()) &&
+      (!options_.after_round_end || round_over)) {
     counting_ = true;
     if (scene_) std::printf("howl: scene staged after %.1f s\n", now_s);
+    if (options_.after_round_end) std::printf("howl: round over after %.1f s\n", game_clock_s_);
   }
   game_clock_s_ += dt_s;
-  if (!counting_ && now_s > ready_deadline_s_ && game_clock_s_ > kReadyTimeout_s) {
-    std::fprintf(
-        stderr, "howl: %s after %.0f s (%s); counting frames anyway\n",
-        game.InMatch() ? "the scene's players did not reach their spots" : "not in the match",
-        kReadyTimeout_s, scene_ ? scene_->Describe().c_str() : game.view().net.status.c_str());
+  if (!counting_ && now_s > ready_deadline_s_ && game_clock_s_ > timeout_s) {
+    const char* what = !game.InMatch() ? "not in the match"
+                       : scene_ && !scene_->Staged()
+                           ? "the scene's players did not reach their spots"
+                           : "no round ended";
+    std::fprintf(stderr, "howl: %s after %.0f s (%s); counting frames anyway\n", what, timeout_s,
+                 scene_ ? scene_->Describe().c_str() : game.view().net.status.c_str());
     ready_timed_out_ = true;
     counting_ = true;
   }

@@ -2,8 +2,8 @@
 // Fixed 1/60 s steps; frames count from when the local player is in the match (and a staged
 // scene stands), and until then only advance the game; after the last counted frame it writes
 // the picture and ends the loop. Exit code 0, or 1 when the game fails, the picture cannot be
-// written, or the match (or the scene) is not ready within 30 s on both the game's clock and the
-// wall clock (the frames are then counted anyway).
+// written, or the match (or the scene, or a round's end) is not ready within 30 s (120 s for a
+// round's end) on both the game's clock and the wall clock (the frames are then counted anyway).
 #pragma once
 
 #include <memory>
@@ -28,6 +28,9 @@ struct CheckOptions {
   // A staged scene: the local player and the embedded bots walk to set spots before the frames
   // count; the camera holds the scene's angle.
   SceneKind scene = SceneKind::kNone;
+  // Frames count from the first intermission: the embedded bots clear a round first, within
+  // kRoundTimeout_s.
+  bool after_round_end = false;
   int bots = 0;  // embedded bots in the match (the scene's actors are the player and these)
 };
 

@@ -27,6 +27,8 @@ int main(int argc, char** argv) {
          "with --script-fire: the shot fires on the Nth frame from the end (1: the last; 0: "
          "never, the aim alone)")
       ->check(CLI::NonNegativeNumber);
+  cli.add_flag("--after-round-end", check.after_round_end,
+               "count --frames from the first intermission (the embedded bots clear a round)");
   std::string scene = "none";
   cli.add_option(
          "--scene", scene,

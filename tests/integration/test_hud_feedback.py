@@ -11,18 +11,22 @@
 - blocked shot (--scene blocked): the crosshair is on a target past a pillar that stands in the
   gun's line; the crosshair dims and the red cross marks where the shot would land, on the
   pillar left of and below the crosshair. The other two pictures have no red cross.
+- round-end banner (--after-round-end, three skilled bots clear the round in a few seconds): a
+  dark panel with light lines centred above the scoreboard; the wall picture is the control.
 
-HOWL_KEEP_SCREENSHOT=DIR keeps the pictures (hit_marker.png, wall.png, blocked.png)."""
+HOWL_KEEP_SCREENSHOT=DIR keeps the pictures (hit_marker.png, wall.png, blocked.png,
+round_end.png)."""
 
 import os
 import re
 import shutil
+import subprocess
 import sys
 import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import howl_testlib as lib  # noqa: E402
-from test_client_screenshot import expect, is_wolf_orange, run_client  # noqa: E402
+from test_client_screenshot import expect, is_wolf_orange, read_png, run_client  # noqa: E402
 
 # Frames counted in the hit run and the frame from the end its shot fires on: the local match's
 # server confirms the hit 3 frames after the shot, the marker then shows for 15 frames (0.25 s)
@@ -113,6 +117,7 @@ def check_hit_marker_and_wall(check, xvfb, tmp):
     expect(max(ticks0) == 0, f"wall: white on the crosshair's diagonals without a hit {ticks0}")
     expect(popup0 == 0, "wall: '+1'-yellow pixels above the target without a point")
     check_wall_view(rows)
+    return rows
 
 
 def check_wall_view(rows):
@@ -154,6 +159,53 @@ def check_blocked(check, xvfb, tmp):
     expect(white == 0, f"blocked: {white} white crosshair pixels; it should dim while blocked")
 
 
+def run_round_end(check, xvfb, tmp):
+    """The match with three skilled bots that fire freely (run_client's slow bots would take
+    minutes to clear a round), from the first intermission; returns (stdout, rows)."""
+    shot = os.path.join(tmp, "round_end.png")
+    env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
+    if "ASAN_OPTIONS" in env:
+        env["ASAN_OPTIONS"] += ":detect_leaks=0"  # Mesa's, as in run_client
+    cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", check, "--screenshot", shot, "--bots", "3",
+           "--bot-skill", "1", "--after-round-end", "--frames", "10", "--width", "1280",
+           "--height", "720"]
+    proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=180)
+    sys.stdout.write(proc.stdout)
+    sys.stderr.write(proc.stderr)
+    expect(proc.returncode == 0, f"round_end: howl-check exited with {proc.returncode}")
+    expect("round over after" in proc.stdout, "round_end: no round ended")
+    keep = os.environ.get("HOWL_KEEP_SCREENSHOT")
+    if keep:
+        shutil.copyfile(shot, os.path.join(keep, "round_end.png"))
+    width, height, rows = read_png(shot)
+    expect((width, height) == (1280, 720), f"round_end: screenshot is {width}x{height}")
+    return proc.stdout, rows
+
+
+def banner_figures(rows):
+    """(dark, light) pixel fractions where the round-end banner goes: 380 px wide, centred,
+    its bottom 10 px above the scoreboard at 0.3 of the height (here x 460..820, y 60..200)."""
+    dark = light = n = 0
+    for y in range(60, 201):
+        for x in range(460, 821):
+            r, g, b = rows[y][x]
+            dark += max(r, g, b) < 75
+            light += min(r, g, b) >= 200
+            n += 1
+    return dark / n, light / n
+
+
+def check_round_end(check, xvfb, tmp, control_rows):
+    _, rows = run_round_end(check, xvfb, tmp)
+    dark, light = banner_figures(rows)
+    dark0, light0 = banner_figures(control_rows)
+    print(f"round_end: banner box {dark:.0%} dark panel, {light:.1%} light text "
+          f"(without a round end: {dark0:.0%}, {light0:.1%})")
+    # The dark translucent panel with light lines on it ("Round 1 over", the winner, points).
+    expect(dark >= 0.6 and light >= 0.01, "round_end: no round-end banner")
+    expect(dark0 < 0.3, "round_end: the picture without a round end is dark there too")
+
+
 def main():
     args = lib.parse_args()
     check = os.path.join(args.bin_dir, "howl-check")
@@ -161,8 +213,9 @@ def main():
     xvfb = shutil.which("xvfb-run")
     expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
     with tempfile.TemporaryDirectory() as tmp:
-        check_hit_marker_and_wall(check, xvfb, tmp)
+        wall_rows = check_hit_marker_and_wall(check, xvfb, tmp)
         check_blocked(check, xvfb, tmp)
+        check_round_end(check, xvfb, tmp, wall_rows)
     print("hud feedback: ok")
 
 
