@@ -19,11 +19,11 @@ namespace howl {
 
 namespace {
 
-constexpr int kScriptFireLead = 6;              // frames before the last one the shot fires
 constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's beam must show
 // Seconds the check mode waits for the match (and a staged scene) before counting frames, both
 // on the game's clock and on the wall clock (a remote server runs on the latter).
 constexpr double kReadyTimeout_s = 30.0;
+constexpr double kRoundTimeout_s = 120.0;    // the same for the bots to clear a round
 constexpr float kSceneBotLookAhead = 10.0f;  // metres ahead of a scene actor's gun it aims at
 
 // A staged actor aims straight ahead of its gun's pivot at the scene's pitch.
@@ -74,8 +74,9 @@ void CheckMode::Prepare(const CollisionWorld& world, NetworkGameConfig* config,
 }
 
 FrameGate CheckMode::Gate(const Game& game, double now_s, float dt_s) {
+  const double timeout_s = options_.after_round_end ? kRoundTimeout_s : kReadyTimeout_s;
   if (!started_) {
-    ready_deadline_s_ = now_s + kReadyTimeout_s;
+    ready_deadline_s_ = now_s + timeout_s;
     started_ = true;
   }
   if (game.Failed()) {
@@ -83,16 +84,21 @@ FrameGate CheckMode::Gate(const Game& game, double now_s, float dt_s) {
     failed_ = true;
     return FrameGate::kStop;
   }
-  if (!counting_ && game.InMatch() && (!scene_ || scene_->Staged())) {
+  const bool round_over = game.view().round.phase == GameRound::Phase::kEnded;
+  if (!counting_ && game.InMatch() && (!scene_ || scene_->Staged()) &&
+      (!options_.after_round_end || round_over)) {
     counting_ = true;
     if (scene_) std::printf("howl: scene staged after %.1f s\n", now_s);
+    if (options_.after_round_end) std::printf("howl: round over after %.1f s\n", game_clock_s_);
   }
   game_clock_s_ += dt_s;
-  if (!counting_ && now_s > ready_deadline_s_ && game_clock_s_ > kReadyTimeout_s) {
-    std::fprintf(
-        stderr, "howl: %s after %.0f s (%s); counting frames anyway\n",
-        game.InMatch() ? "the scene's players did not reach their spots" : "not in the match",
-        kReadyTimeout_s, scene_ ? scene_->Describe().c_str() : game.view().net.status.c_str());
+  if (!counting_ && now_s > ready_deadline_s_ && game_clock_s_ > timeout_s) {
+    const char* what = !game.InMatch() ? "not in the match"
+                       : scene_ && !scene_->Staged()
+                           ? "the scene's players did not reach their spots"
+                           : "no round ended";
+    std::fprintf(stderr, "howl: %s after %.0f s (%s); counting frames anyway\n", what, timeout_s,
+                 scene_ ? scene_->Describe().c_str() : game.view().net.status.c_str());
     ready_timed_out_ = true;
     counting_ = true;
   }
@@ -113,6 +119,7 @@ void CheckMode::Steer(FrameSteer* steer) {
     steer->command->forward = 1.0f;
   }
   if (options_.script_fire) ScriptFire(steer);
+  cursor_px_ = *steer->cursor_px;
 }
 
 void CheckMode::ScriptFire(FrameSteer* steer) {
@@ -123,7 +130,7 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
     // Aim at the inactive target nearest the view's centre until the shot, shortly before the
     // last frame; the cursor (and so the crosshair) follows it.
     const int frames_left = options_.frames - counted_;
-    if (frames_left >= kScriptFireLead) {
+    if (frames_left >= options_.fire_lead) {
       float best = 1e9f;
       for (size_t i = 0; i < targets.size(); ++i) {
         glm::vec2 px;
@@ -141,7 +148,7 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
         }
       }
     }
-    if (script_target_ < 0 && frames_left >= kScriptFireLead && !scene_) {
+    if (script_target_ < 0 && frames_left >= options_.fire_lead && !scene_) {
       // No inactive target on screen from this spawn: turn the camera toward the nearest one,
       // so the next frames see it and the shot is in the picture.
       float nearest = 1e9f;
@@ -157,7 +164,7 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
     if (script_target_ >= 0 && script_target_ < static_cast<int>(targets.size())) {
       camera.WorldToScreen(targets[script_target_].position, steer->window_px, steer->fov_deg,
                            steer->cursor_px);
-      steer->command->fire = frames_left == kScriptFireLead;
+      steer->command->fire = frames_left == options_.fire_lead;
     }
   }
   if (script_target_ >= 0 && script_target_ < static_cast<int>(targets.size())) {
@@ -174,8 +181,8 @@ FrameEnd CheckMode::AfterDraw(glm::ivec2 framebuffer_px) {
       failed_ = true;
       return FrameEnd::kAbort;
     }
-    std::printf("howl: wrote %s (%dx%d)\n", options_.screenshot.c_str(), framebuffer_px.x,
-                framebuffer_px.y);
+    std::printf("howl: wrote %s (%dx%d), crosshair at %.0f %.0f\n", options_.screenshot.c_str(),
+                framebuffer_px.x, framebuffer_px.y, cursor_px_.x, cursor_px_.y);
   }
   if (counting_) ++counted_;
   return last ? FrameEnd::kLast : FrameEnd::kContinue;

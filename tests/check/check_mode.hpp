@@ -2,13 +2,15 @@
 // Fixed 1/60 s steps; frames count from when the local player is in the match (and a staged
 // scene stands), and until then only advance the game; after the last counted frame it writes
 // the picture and ends the loop. Exit code 0, or 1 when the game fails, the picture cannot be
-// written, or the match (or the scene) is not ready within 30 s on both the game's clock and the
-// wall clock (the frames are then counted anyway).
+// written, or the match (or the scene, or a round's end) is not ready within 30 s (120 s for a
+// round's end) on both the game's clock and the wall clock (the frames are then counted anyway).
 #pragma once
 
 #include <memory>
 #include <string>
 #include <utility>
+
+#include <glm/vec2.hpp>
 
 #include "client/app/frame_hook.hpp"
 #include "tests/check/scene.hpp"
@@ -24,9 +26,15 @@ struct CheckOptions {
   // The local player walks forward (along the camera's facing) from counted frame `first` to
   // before `second`; {0, 0}: it stands.
   std::pair<int, int> script_walk{0, 0};
+  // The counted frame, from the end, the scripted shot fires on: 1 the last, 6 the sixth from the
+  // end; 0 aims the same way and never fires.
+  int fire_lead = 6;
   // A staged scene: the local player and the embedded bots walk to set spots before the frames
   // count; the camera holds the scene's angle.
   SceneKind scene = SceneKind::kNone;
+  // Frames count from the first intermission: the embedded bots clear a round first, within
+  // kRoundTimeout_s.
+  bool after_round_end = false;
   int bots = 0;  // embedded bots in the match (the scene's actors are the player and these)
 };
 
@@ -54,8 +62,9 @@ class CheckMode : public FrameHook {
   bool counting_ = false;
   int counted_ = 0;  // counted frames drawn so far
   bool ready_timed_out_ = false;
-  bool failed_ = false;     // the game failed or the picture could not be written
-  int script_target_ = -1;  // index into the view's targets the scripted shot aims at
+  bool failed_ = false;        // the game failed or the picture could not be written
+  int script_target_ = -1;     // index into the view's targets the scripted shot aims at
+  glm::vec2 cursor_px_{0.0f};  // the crosshair of the frame being drawn, window pixels
 };
 
 }  // namespace howl
