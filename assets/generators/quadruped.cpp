@@ -187,10 +187,11 @@ int main(int argc, char** argv) {
                  {"idle_threshold", 0.07},  {"max_lift", 0.25},
                  {"max_drop", 0.25},        {"reach", 0.97}};
   rig["tail"] = {{"joints", {"TailA", "TailB", "TailC", "TailD", "TailE"}},
-                 {"stiffness", 80.0},
-                 {"damping", 10.0},
-                 {"max_stretch", 0.2},
-                 {"gravity", 2.0}};
+                 {"stiffness", 250.0},
+                 {"damping", 12.0},
+                 {"max_deflection", 0.05},
+                 {"gravity", 0.4},
+                 {"clearance", 0.02}};
   rig["look"] = {{"joints", {"NeckBase", "Skull"}},
                  {"weights", {0.5, 0.5}},
                  {"max_yaw_deg", 60.0},

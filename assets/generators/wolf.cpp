@@ -182,10 +182,11 @@ int main(int argc, char** argv) {
       {"joints", {"tail_0", "tail_1", "tail_2", "tail_3", "tail_4", "tail_5", "tail_6", "tail_7"}},
       {"tolerance", 0.001},
       {"max_iterations", 10},
-      {"stiffness", 60.0},
-      {"damping", 9.0},
-      {"max_stretch", 0.35},
-      {"gravity", 3.0}};
+      {"stiffness", 250.0},
+      {"damping", 12.0},
+      {"max_deflection", 0.06},
+      {"gravity", 0.4},
+      {"clearance", 0.02}};
   // The upper body takes 45% of the aim's turn, bringing the shoulders round to the gun.
   rig["spine"] = {{"joints", {"spine", "chest"}},
                   {"weights", {0.2, 0.25}},

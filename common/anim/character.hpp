@@ -168,6 +168,10 @@ class CharacterAnimator {
   void SolveChain(const ChainRuntime& chain, const glm::vec3& target, int end_mode,
                   const glm::mat3* end_rotation, uint32_t debug_index,
                   const glm::vec4* floor = nullptr, float floor_clearance = 0.0f);
+  // Joint rotations of `chain` from its joint positions p[0..joints) (character space): each
+  // bone turns from its rest direction with the least twist from its parent.
+  void PoseChain(const ChainRuntime& chain, const glm::vec3* p, int end_mode,
+                 const glm::mat3* end_rotation);
   // Turns `chain` toward `aim` (character space) by its weights on top of `base_share`;
   // returns the chain's total weight.
   float PoseTurn(const LookProfile& chain, const glm::vec3& aim, float base_share);
@@ -181,7 +185,7 @@ class CharacterAnimator {
   std::vector<FootState> feet_;
   float body_offset_ = 0.0f;
   bool gait_initialized_ = false;
-  TailSpringState tail_state_;
+  TailState tail_state_;
   bool support_held_ = true;
   glm::mat4 character_to_world_{1.0f};
   glm::mat4 muzzle_world_{1.0f};

@@ -95,7 +95,7 @@ CharacterAnimator::CharacterAnimator(const CharacterRig* rig) : rig_(rig) {
 
 void CharacterAnimator::Reset() {
   gait_initialized_ = false;
-  tail_state_ = TailSpringState{};
+  tail_state_ = TailState{};
   body_offset_ = 0.0f;
   support_held_ = true;
 }
@@ -116,9 +116,6 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
                                    const glm::vec4* floor, float floor_clearance) {
   const size_t m = c.joints.size();
   const int parent = rig_->skeleton().parents[c.joints[0]];
-  const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
-  const glm::mat3 parent_delta =
-      parent >= 0 ? glm::mat3(Global(parent)) * rest_inv[parent] : glm::mat3(1.0f);
   // Start from the rest pose under the current parent, so every frame solves from the same
   // configuration and nothing accumulates.
   glm::vec3* p = scratch_.data();
@@ -151,7 +148,22 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
     }
   }
 
-  glm::mat3 delta = parent_delta;
+  PoseChain(c, p, end_mode, end_rotation);
+
+  ChainDebug& dbg = debug_.chains[debug_index];
+  dbg.target = glm::vec3(character_to_world_ * glm::vec4(target, 1.0f));
+  dbg.pole = glm::vec3(character_to_world_ * glm::vec4(job.pole, 1.0f));
+  for (size_t i = 0; i < m; ++i) {
+    debug_.points[dbg.first_point + i] = glm::vec3(character_to_world_ * glm::vec4(p[i], 1.0f));
+  }
+}
+
+void CharacterAnimator::PoseChain(const ChainRuntime& c, const glm::vec3* p, int end_mode,
+                                  const glm::mat3* end_rotation) {
+  const size_t m = c.joints.size();
+  const int parent = rig_->skeleton().parents[c.joints[0]];
+  const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
+  glm::mat3 delta = parent >= 0 ? glm::mat3(Global(parent)) * rest_inv[parent] : glm::mat3(1.0f);
   for (size_t i = 0; i < m; ++i) {
     const int joint = c.joints[i];
     if (i + 1 < m) {
@@ -168,13 +180,6 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
     out = glm::mat4(linear);
     out[3] = glm::vec4(p[i], 1.0f);
     computed_[joint] = 1;
-  }
-
-  ChainDebug& dbg = debug_.chains[debug_index];
-  dbg.target = glm::vec3(character_to_world_ * glm::vec4(target, 1.0f));
-  dbg.pole = glm::vec3(character_to_world_ * glm::vec4(job.pole, 1.0f));
-  for (size_t i = 0; i < m; ++i) {
-    debug_.points[dbg.first_point + i] = glm::vec3(character_to_world_ * glm::vec4(p[i], 1.0f));
   }
 }
 
@@ -331,17 +336,36 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
   chain_index += (rig.aim_arm() ? 1 : 0) + (rig.support_arm() ? 1 : 0);
 
   if (const ChainRuntime* tail = rig.tail()) {
+    // The tail's particles live in the world; the body carries their rest shape: the character's
+    // placement times the tail parent's turn from its rest (rest character space -> world).
     const int parent = rig.skeleton().parents[tail->joints.front()];
-    glm::mat4 g = parent >= 0 ? Global(parent) : prof.model_to_character;
-    for (int j : tail->joints)
-      g = g * rig.skeleton().rest_local[j];
-    TailSpringJob spring;
-    spring.profile = &prof.tail;
-    spring.state = &tail_state_;
-    spring.anchor = glm::vec3(character_to_world_ * glm::vec4(Translation(g), 1.0f));
-    spring.dt = in.dt;
-    spring.Run();
-    SolveChain(*tail, to_character(spring.tip), kEndInherit, nullptr, chain_index++);
+    glm::mat4 body = character_to_world_;
+    if (parent >= 0) body = body * Global(parent) * glm::inverse(rig.rest_character()[parent]);
+    const size_t m = tail->joints.size();
+    glm::vec3 rest[kMaxTailJoints];
+    for (size_t i = 0; i < m; ++i)
+      rest[i] = Translation(rig.rest_character()[tail->joints[i]]);
+    glm::vec3* p = scratch_.data();
+    TailJob job;
+    job.profile = &prof.tail;
+    job.state = &tail_state_;
+    job.rest = std::span<const glm::vec3>(rest, m);
+    job.body = body;
+    job.world = in.world;
+    job.floor_height = in.root_position.y;
+    job.dt = in.dt;
+    job.out = std::span<glm::vec3>(p, m);
+    if (job.Run()) {
+      ChainDebug& dbg = debug_.chains[chain_index];
+      // The debug target: where the rest shape puts the tip, world metres.
+      dbg.target = glm::vec3(body * glm::vec4(rest[m - 1], 1.0f));
+      for (size_t i = 0; i < m; ++i) {
+        debug_.points[dbg.first_point + i] = p[i];
+        p[i] = to_character(p[i]);
+      }
+      PoseChain(*tail, p, kEndInherit, nullptr);
+    }
+    ++chain_index;
   }
 
   for (int j : rig.skeleton().order)

@@ -336,12 +336,30 @@ bool ParseRigProfileUnchecked(const std::string& json_text, const std::string& p
     const json& t = j["tail"];
     TailProfile& tp = r.tail;
     if (!p.Chain(t, "tail", 2, &tp.chain)) return false;
+    if (tp.chain.joints.size() > static_cast<size_t>(kMaxTailJoints)) {
+      return p.Fail("tail: at most " + std::to_string(kMaxTailJoints) + " joints");
+    }
+    if (t.contains("max_stretch")) {
+      return p.Fail(
+          "tail: 'max_stretch' is no longer read; 'max_deflection' (metres a joint may be from "
+          "its rest place beside its parent) replaces it");
+    }
     if (!p.Number(t, "stiffness", &tp.stiffness, "tail", 0.0f, 1e5f) ||
         !p.Number(t, "damping", &tp.damping, "tail", 0.0f, 1e4f) ||
-        !p.Number(t, "max_stretch", &tp.max_stretch, "tail", 0.0f, 100.0f) ||
+        !p.Number(t, "max_deflection", &tp.max_deflection, "tail", 0.0f, 10.0f) ||
         !p.Number(t, "gravity", &tp.gravity, "tail", -100.0f, 100.0f) ||
+        !p.Number(t, "vertical_inertia", &tp.vertical_inertia, "tail", 0.0f, 1.0f) ||
+        !p.Number(t, "clearance", &tp.clearance, "tail", 0.0f, 1.0f) ||
         !p.Number(t, "substep", &tp.substep, "tail", 1e-4f, 0.1f)) {
       return false;
+    }
+    // Semi-implicit Euler's stability bound for the sub-step (tail_spring.hpp).
+    const float h = tp.substep;
+    if (!(h * tp.damping < 2.0f && h * h * tp.stiffness + 2.0f * h * tp.damping < 4.0f)) {
+      return p.Fail("tail: substep " + std::to_string(h) + " s is unstable with stiffness " +
+                    std::to_string(tp.stiffness) + " and damping " + std::to_string(tp.damping) +
+                    " (needs substep * damping < 2 and substep^2 * stiffness + 2 * substep * "
+                    "damping < 4)");
     }
   }
   if (j.contains("spine")) {

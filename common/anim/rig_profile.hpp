@@ -65,15 +65,24 @@ struct GaitProfile {
   float foot_max_tilt = 0.5236f;  // radians the foot turns from its rest to meet the ground
 };
 
+// Most joints a tail may have (the tail's state is a fixed-size value).
+inline constexpr int kMaxTailJoints = 16;
+
+// The tail: a chain of particles sprung toward the rest shape the body carries (tail_spring.hpp).
 struct TailProfile {
-  ChainProfile chain;
-  float stiffness = 60.0f;    // 1/s^2, spring acceleration per metre of stretch
-  float damping = 9.0f;       // 1/s, velocity damping
-  float max_stretch = 0.35f;  // metres the tip may be away from its anchor
-  float gravity = 3.0f;       // m/s^2 pulling the tip down (world -Y)
-  // Seconds per fixed integration step. The parser accepts up to 0.1 s, but the spring is only
-  // stable while substep * damping < 2 and substep^2 * stiffness + 2 * substep * damping < 4
-  // (see tail_spring.hpp); the profile's author keeps to that.
+  ChainProfile chain;  // 2..kMaxTailJoints joints
+  // 1/s^2: each joint's spring acceleration per metre away from where the rest shape puts it
+  // beside its parent joint. At rest, gravity sags each joint gravity / stiffness below that.
+  float stiffness = 250.0f;
+  float damping = 12.0f;         // 1/s, damps each joint's velocity relative to that place
+  float max_deflection = 0.06f;  // metres a joint may be from that place
+  float gravity = 0.4f;          // m/s^2 pulling the joints down (world -Y)
+  // Fraction of the body's vertical motion the joints feel (0..1); the rest carries them with the
+  // body, so the gait's bob does not whip the tail up and down.
+  float vertical_inertia = 0.3f;
+  float clearance = 0.02f;  // metres every joint and bone keeps above the ground under it
+  // Seconds per fixed integration step; the parser requires substep * damping < 2 and
+  // substep^2 * stiffness + 2 * substep * damping < 4, the sub-step's stability bound.
   float substep = 1.0f / 240.0f;
 };
 
