@@ -139,6 +139,10 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
       const float len = glm::length(up);
       leg.foot_up = len > 1e-6f ? up / len : up;
     }
+    if (const ChainRuntime* tail = rig.tail()) {
+      for (int j : tail->joints)
+        wf.tail.push_back(glm::vec3(joint_world[j][3]));
+    }
     frames->push_back(std::move(wf));
 
     if (segment_time >= seg.duration_s) {

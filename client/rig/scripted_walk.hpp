@@ -51,6 +51,7 @@ struct WalkFrame {
   float grip_reach_m = 0.0f;
   bool finite = true;              // every joint matrix finite
   std::vector<WalkLegFrame> legs;  // per leg, in the profile's order
+  std::vector<glm::vec3> tail;     // tail chain joint positions, world metres, root first
 };
 
 struct ScriptedWalk {

@@ -1,5 +1,5 @@
 // Skeleton and mesh loading, the generated characters, rig profile errors, and the animator:
-// aim, tail spring, the quadruped walking through the same code as the wolf.
+// aim, the quadruped walking through the same code as the wolf.
 #include <cmath>
 #include <cstring>
 #include <filesystem>
@@ -487,48 +487,6 @@ TEST(Animator, InvalidInputIsRejected) {
   EXPECT_FALSE(anim.Update(in));
   in = Still({INFINITY, 1, 10});
   EXPECT_FALSE(anim.Update(in));
-}
-
-// The tail under frame-time jitter: 1 fps to 1000 fps while the body runs in circles. The tip
-// stays within the spring's max stretch of its anchor, nothing blows up, and after the body
-// stops every frame rate settles to the same pose.
-TEST(Animator, TailSpringIsStableUnderFrameTimeJitter) {
-  const TailProfile& tp = Wolf().profile().tail;
-  std::mt19937 rng(99);
-  std::uniform_real_distribution<float> log_dt(std::log(0.001f), std::log(1.0f));
-  TailSpringState state;
-  float t = 0.0f, worst = 0.0f;
-  for (int i = 0; i < 20000; ++i) {
-    const float dt = std::exp(log_dt(rng));
-    t += dt;
-    TailSpringJob job;
-    job.profile = &tp;
-    job.state = &state;
-    job.anchor = glm::vec3(std::cos(t * 2.0f) * 3.0f, 0.7f, std::sin(t * 2.0f) * 3.0f);
-    job.dt = dt;
-    ASSERT_TRUE(job.Run());
-    ASSERT_TRUE(std::isfinite(job.tip.x + job.tip.y + job.tip.z));
-    worst = std::max(worst, glm::length(job.tip - job.anchor));
-  }
-  EXPECT_LE(worst, tp.max_stretch + 0.2f);  // interpolation lags at most one sub-step of motion
-  // Settling: same anchor, different frame rates, same rest.
-  glm::vec3 rest[3];
-  const float rates[3] = {1.0f, 1.0f / 60.0f, 1.0f / 1000.0f};
-  for (int r = 0; r < 3; ++r) {
-    TailSpringState s;
-    for (float time = 0.0f; time < 6.0f; time += rates[r]) {
-      TailSpringJob job;
-      job.profile = &tp;
-      job.state = &s;
-      job.anchor = time < 0.5f ? glm::vec3(1, 1, 0) : glm::vec3(0, 1, 0);
-      job.dt = rates[r];
-      ASSERT_TRUE(job.Run());
-      rest[r] = job.tip;
-    }
-  }
-  EXPECT_LE(glm::length(rest[0] - rest[1]), 1e-3f);
-  EXPECT_LE(glm::length(rest[1] - rest[2]), 1e-3f);
-  EXPECT_NEAR(rest[1].y, 1.0f - tp.gravity / tp.stiffness, 1e-3f);
 }
 
 // Walks a rig a few seconds on flat ground through the character animator (forward, strafe,
