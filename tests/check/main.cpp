@@ -27,8 +27,9 @@ int main(int argc, char** argv) {
          "--scene", scene,
          "stage a scene before counting --frames: 'stairs' walks the player and two bots "
          "onto the stairs (more bots onto the ramp); 'aim' stands three in file, aiming level, "
-         "up and down, seen from the side")
-      ->check(CLI::IsMember({"none", "stairs", "aim"}))
+         "up and down, seen from the side; 'tail' stands the player seen from its right, then "
+         "turns it a quarter turn left from frame 90")
+      ->check(CLI::IsMember({"none", "stairs", "aim", "tail"}))
       ->excludes(connect);
   CLI11_PARSE(cli, argc, argv);
   howl::ParseScene(scene, &check.scene);

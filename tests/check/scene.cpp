@@ -25,6 +25,12 @@ constexpr float kCellRadius = 0.45f;   // free room a cell centre needs, metres
 constexpr float kRouteLift = 0.5f;
 constexpr float kClimbSpeed = 0.3f;      // fraction of the top speed on the steps (1.5 m/s)
 constexpr float kStandTolerance = 0.1f;  // metres from the spot that counts as standing on it
+// The tail scene: the player stands this many ticks (1/60 s frames, counted from when it reaches
+// its spot, as the check mode counts frames), then turns a quarter turn to its left over
+// kTailTurnTicks, and stands again.
+constexpr int kTailRestTicks = 90;
+constexpr int kTailTurnTicks = 24;
+constexpr float kTailTurn = 1.5707963f;  // radians
 
 glm::vec3 Flat(glm::vec3 v) {
   v.y = 0.0f;
@@ -48,6 +54,10 @@ bool ParseScene(const std::string& name, SceneKind* kind) {
   }
   if (name == "aim") {
     *kind = SceneKind::kAim;
+    return true;
+  }
+  if (name == "tail") {
+    *kind = SceneKind::kTail;
     return true;
   }
   return false;
@@ -84,6 +94,15 @@ SceneDirector::SceneDirector(SceneKind kind, const CollisionWorld& world, int ac
     camera_yaw_ = 2.0f;
     camera_pitch_ = 0.05f;
     camera_distance_ = 3.2f;
+  }
+  if (kind == SceneKind::kTail) {
+    // The player alone on open ground in front of the stairs, facing +Z; the camera looks at its
+    // right side, a little from above, so the tail's curve shows against the floor.
+    spots_ = {{stairs_hub, {12.0f, 0.0f, 2.7f}, {12.0f, 0.0f, 3.0f}, 0.0f, 0.0f}};
+    camera_yaw_ = 1.5707963f;
+    camera_pitch_ = 0.35f;
+    camera_distance_ = 2.7f;
+    turn_on_spot_ = true;
   }
   spots_.resize(std::min(spots_.size(), static_cast<size_t>(std::max(actors, 0))));
 
@@ -240,6 +259,14 @@ SceneMove SceneDirector::Steer(int slot, const glm::vec3& feet) {
     }
     case Phase::kStand:
       if (glm::length(Flat(spot.stand - feet)) > 0.3f) actor.phase = Phase::kClimb;
+      if (turn_on_spot_) {
+        const float u = std::clamp(static_cast<float>(actor.stand_ticks - kTailRestTicks) /
+                                       static_cast<float>(kTailTurnTicks),
+                                   0.0f, 1.0f);
+        // Eased in and out, as a player's mouse would turn it.
+        move.yaw += kTailTurn * u * u * (3.0f - 2.0f * u);
+        ++actor.stand_ticks;
+      }
       return move;  // facing up the steps, no walk
   }
   const glm::vec3 to_goal = Flat(goal - feet);

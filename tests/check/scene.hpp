@@ -1,6 +1,8 @@
 // Staged scenes for the check mode: the local player and the embedded bots walk, with ordinary
 // movement inputs through the real server, to fixed spots on the arena's stairs and ramp, so a
-// screenshot shows animated wolves standing on steps. World space, metres, radians.
+// screenshot shows animated wolves standing on steps; the tail scene stands the player alone
+// on flat ground, seen from the side, and then turns it on the spot. World space, metres,
+// radians.
 #pragma once
 
 #include <string>
@@ -12,9 +14,9 @@ namespace howl {
 
 class CollisionWorld;
 
-enum class SceneKind { kNone, kStairs, kAim };
+enum class SceneKind { kNone, kStairs, kAim, kTail };
 
-// "none", "stairs" or "aim"; false for anything else.
+// "none", "stairs", "aim" or "tail"; false for anything else.
 bool ParseScene(const std::string& name, SceneKind* kind);
 
 // One tick's movement for an actor: the world-space direction to walk and the yaw to face.
@@ -59,6 +61,7 @@ class SceneDirector {
     Phase phase = Phase::kRoute;
     bool seen = false;
     glm::vec3 feet{0.0f};  // last position steered from, world metres
+    int stand_ticks = 0;   // Steer calls since it reached its spot
   };
   // Dijkstra over the walkable cells toward `hub`, for one distance field.
   std::vector<float> Field(const glm::vec3& hub) const;
@@ -74,6 +77,7 @@ class SceneDirector {
   std::vector<bool> walkable_;              // per cell
   std::vector<Actor> actors_;               // per slot
   float camera_yaw_ = 0.0f, camera_pitch_ = 0.5f, camera_distance_ = 6.0f;
+  bool turn_on_spot_ = false;  // the tail scene: the player turns once it has stood a while
 };
 
 }  // namespace howl
