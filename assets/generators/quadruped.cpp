@@ -191,6 +191,7 @@ int main(int argc, char** argv) {
                  {"damping", 12.0},
                  {"max_deflection", 0.05},
                  {"gravity", 0.4},
+                 {"vertical_inertia", 0.3},
                  {"clearance", 0.02}};
   rig["look"] = {{"joints", {"NeckBase", "Skull"}},
                  {"weights", {0.5, 0.5}},

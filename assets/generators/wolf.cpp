@@ -186,6 +186,7 @@ int main(int argc, char** argv) {
       {"damping", 12.0},
       {"max_deflection", 0.06},
       {"gravity", 0.4},
+      {"vertical_inertia", 0.3},
       {"clearance", 0.02}};
   // The upper body takes 45% of the aim's turn, bringing the shoulders round to the gun.
   rig["spine"] = {{"joints", {"spine", "chest"}},

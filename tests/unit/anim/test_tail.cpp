@@ -4,8 +4,10 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <fstream>
 #include <map>
 #include <random>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -444,6 +446,36 @@ TEST(Tail, RefusesBadInput) {
   job.out = short_out;
   EXPECT_FALSE(job.Run());
   EXPECT_FALSE(state.initialized);
+}
+
+// The profile's tail block: an unstable sub-step, an out-of-range key and the old key each get
+// an error that names the file and the problem.
+std::string TailProfileError(const std::string& from, const std::string& to) {
+  std::ifstream f(kSource + "/assets/characters/wolf.rig.json");
+  std::stringstream ss;
+  ss << f.rdbuf();
+  std::string text = ss.str();
+  const size_t at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  if (at != std::string::npos) text.replace(at, from.size(), to);
+  SkinnedModel model;
+  std::string error;
+  EXPECT_TRUE(LoadSkinnedModel(kSource + "/assets/characters/wolf.gltf", &model, &error));
+  CharacterRig rig;
+  EXPECT_FALSE(CharacterRig::Build(model, text, "wolf.rig.json", &rig, &error));
+  return error;
+}
+
+TEST(Tail, ProfileErrorsNameTheProblem) {
+  std::string e = TailProfileError("\"clearance\": 0.02", "\"clearance\": 0.02, \"substep\": 0.1");
+  EXPECT_NE(e.find("unstable"), std::string::npos) << e;
+  EXPECT_NE(e.find("wolf.rig.json"), std::string::npos) << e;
+  e = TailProfileError("\"clearance\": 0.02", "\"clearance\": 2.0");
+  EXPECT_NE(e.find("'clearance'"), std::string::npos) << e;
+  e = TailProfileError("\"clearance\": 0.02", "\"clearance\": 0.02, \"max_stretch\": 0.3");
+  EXPECT_NE(e.find("max_deflection"), std::string::npos) << e;
+  e = TailProfileError("\"vertical_inertia\": 0.3", "\"vertical_inertia\": -1");
+  EXPECT_NE(e.find("'vertical_inertia'"), std::string::npos) << e;
 }
 
 }  // namespace
