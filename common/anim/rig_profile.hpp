@@ -83,7 +83,7 @@ struct TailProfile {
   float clearance = 0.02f;  // metres every joint and bone keeps above the ground under it
   // Seconds per fixed integration step; the parser requires substep * damping < 2 and
   // substep^2 * stiffness + 2 * substep * damping < 4, the sub-step's stability bound.
-  float substep = 1.0f / 240.0f;
+  float substep = 1.0f / 120.0f;
 };
 
 struct ArmProfile {

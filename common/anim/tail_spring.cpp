@@ -165,7 +165,18 @@ bool TailJob::Run() {
   const float total = s.accumulator + frame;
   const int steps = static_cast<int>(std::floor(total / h));
   const glm::vec3 gravity(0.0f, -p.gravity, 0.0f);
-  glm::mat3 turn_before = glm::mat3_cast(s.step_rotation);
+  // Rest bones (character space) and their lengths, and the bones turned with the body at the
+  // last sub-step.
+  glm::vec3 bones[kMaxTailJoints], turned_before[kMaxTailJoints], turned[kMaxTailJoints];
+  float lengths[kMaxTailJoints];
+  {
+    const glm::mat3 turn_before = glm::mat3_cast(s.step_rotation);
+    for (int i = 1; i < n; ++i) {
+      bones[i] = rest[i] - rest[i - 1];
+      lengths[i] = glm::length(bones[i]);
+      turned_before[i] = turn_before * bones[i];
+    }
+  }
   for (int k = 0; k < steps; ++k) {
     if (k > 0 && k % kGroundRefreshSteps == 0) QueryFloor(*this, s.position.data(), n, false, &s);
     // Sub-step k ends (k + 1) * h - accumulator into this frame; the body is blended along the
@@ -187,13 +198,13 @@ bool TailJob::Run() {
       s.position[i].y += carried;
     parent_before.y += carried;
     for (int i = 1; i < n; ++i) {
-      const glm::vec3 bone = rest[i] - rest[i - 1];
-      const float length = glm::length(bone);
+      const float length = lengths[i];
+      turned[i] = turn * bones[i];
       // Where the rest shape puts this joint beside its parent one sub-step ago (when x and v
       // were) and now. The spring pulls toward the first and damps motion relative to it, so a
       // steady walk or turn does not bend the tail.
-      const glm::vec3 target_before = parent_before + turn_before * bone;
-      const glm::vec3 target = s.position[i - 1] + turn * bone;
+      const glm::vec3 target_before = parent_before + turned_before[i];
+      const glm::vec3 target = s.position[i - 1] + turned[i];
       const glm::vec3 target_velocity = (target - target_before) * (1.0f / h);
       glm::vec3 x = s.position[i];
       glm::vec3 v = s.velocity[i];
@@ -205,19 +216,23 @@ bool TailJob::Run() {
       const glm::vec3 off = x - target;
       const float off_len = glm::length(off);
       if (off_len > p.max_deflection) x = target + off * (p.max_deflection / off_len);
-      const glm::vec3 fallback = length > 0.0f ? turn * bone / length : glm::vec3(0, 0, -1);
+      const glm::vec3 fallback = length > 0.0f ? turned[i] / length : glm::vec3(0, 0, -1);
       x = Place(s.position[i - 1], x, length, s.floor[i], fallback);
       const glm::vec3 before = s.position[i];
       s.velocity[i] = (x - before) / h;
       s.position[i] = x;
       parent_before = before;
     }
-    s.previous_local = s.local;
-    const glm::mat3 inverse = glm::transpose(turn);
-    for (int i = 0; i < n; ++i)
-      s.local[i] = inverse * (s.position[i] - t);
-    s.local[0] = rest[0];
-    turn_before = turn;
+    // Only the last two sub-steps' joints are read (the output interpolates between them).
+    if (k + 2 >= steps) {
+      const glm::mat3 inverse = glm::transpose(turn);
+      for (int i = 0; i < n; ++i) {
+        s.previous_local[i] = s.local[i];
+        s.local[i] = i == 0 ? rest[0] : inverse * (s.position[i] - t);
+      }
+    }
+    for (int i = 1; i < n; ++i)
+      turned_before[i] = turned[i];
     s.step_rotation = q;
   }
   s.accumulator = total - static_cast<float>(steps) * h;
