@@ -47,21 +47,20 @@ float GroundUnder(const TailJob& job, const glm::vec3& p, float top) {
   return hit.point.y;
 }
 
-// Per joint, the highest ground under it and under the middle of each bone beside it, plus the
-// clearance: both ends of a bone held above the higher tread keep the bone clear of a step's
-// edge between them. `merge`: keep the higher of this and the last query (the joint moves from
-// where that query looked to where this one looks during the frame).
+// Per joint, the highest ground under it and under its neighbours along the chain, plus the
+// clearance: both ends of a bone held above the higher of the treads under them keep the bone
+// clear of a step's edge between them. `merge`: keep the higher of this and the last query (the
+// joint moves from where that query looked to where this one looks during the frame).
 void QueryFloor(const TailJob& job, const glm::vec3* p, int n, bool merge, TailState* s) {
   const float clearance = job.profile->clearance;
-  float joint[kMaxTailJoints], mid[kMaxTailJoints];
+  float ground[kMaxTailJoints];
   const float top = p[0].y;
+  ground[0] = kNoGround;  // the root hangs from the body
+  for (int i = 1; i < n; ++i)
+    ground[i] = GroundUnder(job, p[i], top);
   for (int i = 1; i < n; ++i) {
-    joint[i] = GroundUnder(job, p[i], top);
-    mid[i] = GroundUnder(job, (p[i - 1] + p[i]) * 0.5f, top);
-  }
-  for (int i = 1; i < n; ++i) {
-    float g = std::max(joint[i], mid[i]);
-    if (i + 1 < n) g = std::max(g, mid[i + 1]);
+    float g = std::max(ground[i], ground[i - 1]);
+    if (i + 1 < n) g = std::max(g, ground[i + 1]);
     const float f = g == kNoGround ? kNoGround : g + clearance;
     s->floor[i] = merge ? std::max(s->floor[i], f) : f;
   }

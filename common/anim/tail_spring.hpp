@@ -37,7 +37,7 @@ struct TailState {
   std::array<glm::vec3, kMaxTailJoints> local{};
   std::array<glm::vec3, kMaxTailJoints> previous_local{};
   // World height (metres) below which each joint may not go: the highest ground found under it
-  // and under the bones beside it at the last query, plus the clearance.
+  // and its neighbours at the last query, plus the clearance.
   std::array<float, kMaxTailJoints> floor{};
   glm::quat body_rotation{1.0f, 0.0f, 0.0f, 0.0f};  // TailJob::body at the end of the last run
   glm::vec3 body_translation{0.0f};                 // world metres
