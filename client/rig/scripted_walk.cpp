@@ -64,6 +64,10 @@ void CaptureWalkFrame(const CharacterRig& rig, const CharacterAnimator& anim,
     const float len = glm::length(up);
     leg.foot_up = len > 1e-6f ? up / len : up;
   }
+  if (const ChainRuntime* tail = rig.tail()) {
+    for (int j : tail->joints)
+      wf.tail.push_back(glm::vec3(joint_world[j][3]));
+  }
 }
 
 ScriptedWalk ArenaWalkScript() {

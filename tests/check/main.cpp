@@ -40,8 +40,9 @@ int main(int argc, char** argv) {
          "onto the stairs (more bots onto the ramp); 'aim' stands three in file, aiming level, "
          "up and down, seen from the side; 'wall' stands the player beside a wall on its camera's "
          "shoulder side; 'blocked' stands it behind a pillar that blocks its gun's line to the "
-         "target the camera sees past the pillar")
-      ->check(CLI::IsMember({"none", "stairs", "aim", "wall", "blocked"}))
+         "target the camera sees past the pillar; 'tail' stands the player seen from its right, "
+         "then turns it a quarter turn left from frame 90")
+      ->check(CLI::IsMember({"none", "stairs", "aim", "wall", "blocked", "tail"}))
       ->excludes(connect);
   CLI11_PARSE(cli, argc, argv);
   howl::ParseScene(scene, &check.scene);

@@ -1,7 +1,9 @@
 // Staged scenes for the check mode: the local player and the embedded bots walk, with ordinary
 // movement inputs through the real server, to fixed spots on the arena's stairs and ramp, so a
 // screenshot shows animated wolves standing on steps; or the player alone to a spot that tests
-// the camera or the HUD (beside a wall, behind a pillar). World space, metres, radians.
+// the camera or the HUD (beside a wall, behind a pillar); the tail scene stands the player alone
+// on flat ground, seen from the side, and then turns it on the spot. World space, metres,
+// radians.
 #pragma once
 
 #include <string>
@@ -13,9 +15,9 @@ namespace howl {
 
 class CollisionWorld;
 
-enum class SceneKind { kNone, kStairs, kAim, kWall, kBlocked };
+enum class SceneKind { kNone, kStairs, kAim, kWall, kBlocked, kTail };
 
-// "none", "stairs", "aim", "wall" or "blocked"; false for anything else.
+// "none", "stairs", "aim", "wall", "blocked" or "tail"; false for anything else.
 bool ParseScene(const std::string& name, SceneKind* kind);
 
 // One tick's movement for an actor: the world-space direction to walk and the yaw to face.
@@ -60,6 +62,7 @@ class SceneDirector {
     Phase phase = Phase::kRoute;
     bool seen = false;
     glm::vec3 feet{0.0f};  // last position steered from, world metres
+    int stand_ticks = 0;   // Steer calls since it reached its spot
   };
   // Dijkstra over the walkable cells toward `hub`, for one distance field.
   std::vector<float> Field(const glm::vec3& hub) const;
@@ -75,6 +78,7 @@ class SceneDirector {
   std::vector<bool> walkable_;              // per cell
   std::vector<Actor> actors_;               // per slot
   float camera_yaw_ = 0.0f, camera_pitch_ = 0.5f, camera_distance_ = 6.0f;
+  bool turn_on_spot_ = false;  // the tail scene: the player turns once it has stood a while
 };
 
 }  // namespace howl
