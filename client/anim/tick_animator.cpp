@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include <glm/geometric.hpp>
+#include <glm/gtc/quaternion.hpp>
 
 #include "client/core/session.hpp"
 #include "client/rig/scripted_walk.hpp"
@@ -90,6 +91,12 @@ void TickAnimator::Animate(AnimatedPlayer& p, const glm::vec3& feet, float yaw,
                                                     anim.JointWorldMatrices().end())
                            : std::move(p.current_world);
   p.current_world.assign(anim.JointWorldMatrices().begin(), anim.JointWorldMatrices().end());
+  const std::span<const glm::mat4> skin = anim.SkinningMatrices();
+  if (fresh)
+    p.previous_skin.assign(skin.begin(), skin.end());
+  else
+    p.previous_skin.swap(p.current_skin);
+  p.current_skin.assign(skin.begin(), skin.end());
 
   const std::span<const FootState> legs = anim.Feet();
   if (p.landings.size() != legs.size()) p.landings.assign(legs.size(), 0);
@@ -107,6 +114,37 @@ void TickAnimator::Animate(AnimatedPlayer& p, const glm::vec3& feet, float yaw,
   CaptureWalkFrame(*rig_, anim, in, *world_, &frame);
   p.meter.Add(frame);
   ++p.ticks;
+}
+
+bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* skin) const {
+  const AnimatedPlayer* p = Find(id);
+  if (p == nullptr || p->current_skin.empty()) return false;
+  const float t =
+      static_cast<float>(std::clamp(tick - (static_cast<double>(p->tick) - 1.0), 0.0, 1.0));
+  skin->resize(p->current_skin.size());
+  for (size_t j = 0; j < skin->size(); ++j) {
+    const glm::mat4& a = p->previous_skin[j];
+    const glm::mat4& b = p->current_skin[j];
+    // Rotation (with the rig's unit scale) slerped, translation lerped: one tick apart, the
+    // two poses are close, so this stays on the path the animation took.
+    const glm::vec3 scale_a(glm::length(glm::vec3(a[0])), glm::length(glm::vec3(a[1])),
+                            glm::length(glm::vec3(a[2])));
+    const glm::vec3 scale_b(glm::length(glm::vec3(b[0])), glm::length(glm::vec3(b[1])),
+                            glm::length(glm::vec3(b[2])));
+    const glm::mat3 ra(glm::vec3(a[0]) / scale_a.x, glm::vec3(a[1]) / scale_a.y,
+                       glm::vec3(a[2]) / scale_a.z);
+    const glm::mat3 rb(glm::vec3(b[0]) / scale_b.x, glm::vec3(b[1]) / scale_b.y,
+                       glm::vec3(b[2]) / scale_b.z);
+    const glm::mat3 r = glm::mat3_cast(glm::slerp(glm::quat_cast(ra), glm::quat_cast(rb), t));
+    const glm::vec3 scale = glm::mix(scale_a, scale_b, t);
+    glm::mat4 m(1.0f);
+    m[0] = glm::vec4(r[0] * scale.x, 0.0f);
+    m[1] = glm::vec4(r[1] * scale.y, 0.0f);
+    m[2] = glm::vec4(r[2] * scale.z, 0.0f);
+    m[3] = glm::mix(a[3], b[3], t);
+    (*skin)[j] = m;
+  }
+  return true;
 }
 
 std::vector<Footfall> TickAnimator::TakeFootfalls() {

@@ -46,8 +46,10 @@ struct AnimatedPlayer {
   bool synced = false;  // started on a kSyncTicks boundary: agrees with every other client
   uint32_t ticks = 0;   // ticks animated since it synced
   std::vector<uint32_t> landings;  // per leg, FootState::landings at the newest tick
-  // Joint transforms (joint local -> world) at the tick before the newest and at the newest.
+  // Joint transforms (joint local -> world) at the tick before the newest and at the newest,
+  // and the skinning matrices (bind-space vertex -> world) likewise, for drawing in between.
   std::vector<glm::mat4> previous_world, current_world;
+  std::vector<glm::mat4> previous_skin, current_skin;
 };
 
 struct PlayerFidelity {
@@ -78,6 +80,13 @@ class TickAnimator {
   void Step(const WorldView& view, int tick_rate);
 
   uint32_t Tick() const { return tick_; }
+  // The player's skinning matrices at fractional server tick `tick`, blended between its last
+  // two animated ticks (held at the newest beyond it); false when the player is not animated.
+  bool BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* skin) const;
+  const AnimatedPlayer* Find(uint8_t id) const {
+    auto it = players_.find(id);
+    return it != players_.end() ? it->second.get() : nullptr;
+  }
   const std::map<uint8_t, std::unique_ptr<AnimatedPlayer>>& Players() const { return players_; }
   // Footfalls since the last call, in tick order; synced players only, and only while
   // RecordFootfalls is on.

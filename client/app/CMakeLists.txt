@@ -8,7 +8,7 @@ add_library(howl_app STATIC ${HOWL_APP_SOURCES})
 target_link_libraries(howl_app PUBLIC howl_common howl_anim glfw PkgConfig::EPOXY PkgConfig::IMGUI
   OpenGL::GL CLI11::CLI11 nlohmann_json::nlohmann_json)
 # The network game needs the client session, and the local match (server and bots in-process).
-target_link_libraries(howl_app PUBLIC howl_local_match howl_client_core)
+target_link_libraries(howl_app PUBLIC howl_local_match howl_client_core howl_tick_anim)
 target_link_libraries(howl_app PUBLIC howl_audio)
 target_compile_definitions(howl_app PRIVATE HOWL_SHADER_DIR="${HOWL_ASSET_DIR}/shaders")
 

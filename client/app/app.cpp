@@ -23,6 +23,7 @@
 #include "client/app/settings.hpp"
 #include "client/audio/sound_system.hpp"
 #include "client/core/favourites.hpp"
+#include "client/core/session.hpp"
 #include "common/sim/gun_pose.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
@@ -214,6 +215,8 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     t0 = Clock::now();
     const GameView& view = game->view();
     characters->Retain(view.players);
+    if (const ClientSession* session = game->Session(); session != nullptr && session->InMatch())
+      characters->AdvanceTicks(*session, view.render_tick);
     poses.resize(view.players.size());
     for (size_t i = 0; i < view.players.size(); ++i) {
       characters->Animate(view.players[i], anim_dt, &poses[i]);

@@ -1,5 +1,6 @@
 // The animation library's skinned wolf behind the CharacterSet interface: one shared rig, one
 // CharacterAnimator per player, GPU skinning from its world-space skinning matrices.
+#include <cmath>
 #include <map>
 
 #include <glm/geometric.hpp>
@@ -7,6 +8,7 @@
 
 #include "client/app/character_set.hpp"
 #include "common/anim/character.hpp"
+#include "common/net/snapshot_codec.hpp"
 
 namespace howl {
 
@@ -15,7 +17,7 @@ namespace {
 class AnimWolf : public CharacterSet {
  public:
   AnimWolf(std::unique_ptr<CharacterRig> rig, const CollisionWorld* world)
-      : rig_(std::move(rig)), world_(world) {
+      : rig_(std::move(rig)), world_(world), ticks_(rig_.get(), world) {
     const SkinnedMesh& m = rig_->model().mesh;
     mesh_.positions = m.positions;
     mesh_.normals = m.normals;
@@ -38,7 +40,22 @@ class AnimWolf : public CharacterSet {
 
   const SkinnedMeshData& mesh() const override { return mesh_; }
 
+  void AdvanceTicks(const ClientSession& session, double render_tick) override {
+    render_tick_ = render_tick;
+    // The tick after the view too, so the view falls between two animated ticks.
+    if (render_tick > 0.0) ticks_.Advance(session, static_cast<uint32_t>(std::ceil(render_tick)));
+  }
+
+  std::vector<PlayerFidelity> Fidelity() const override { return ticks_.Fidelity(); }
+
   void Animate(const GamePlayer& p, float dt_s, CharacterPose* pose) override {
+    if (!p.is_local && p.id <= kMaxEntityId) {
+      const AnimatedPlayer* ticked = ticks_.Find(static_cast<uint8_t>(p.id));
+      if (ticked != nullptr && ticks_.BlendedSkin(ticked->id, render_tick_, &pose->joints)) {
+        Describe(ticked->animator, pose);
+        return;
+      }
+    }
     auto it = animators_.find(p.id);
     if (it == animators_.end()) {
       it = animators_.emplace(p.id, std::make_unique<CharacterAnimator>(rig_.get())).first;
@@ -54,9 +71,24 @@ class AnimWolf : public CharacterSet {
     // A teleport (respawn, first snapshot) would drag the planted feet across the arena.
     if (glm::length(p.feet - glm::vec3(anim.CharacterToWorld()[3])) > 3.0f) anim.Reset();
     anim.Update(in);
-    pose->model = glm::mat4(1.0f);  // skinning matrices are already in world space
     const auto skin = anim.SkinningMatrices();
     pose->joints.assign(skin.begin(), skin.end());
+    Describe(anim, pose);
+  }
+
+  void Retain(const std::vector<GamePlayer>& players) override {
+    std::erase_if(animators_, [&](const auto& entry) {
+      for (const GamePlayer& p : players) {
+        if (p.id == entry.first) return false;
+      }
+      return true;
+    });
+  }
+
+ private:
+  // Everything of the pose but the skinning matrices, from the animator's latest update.
+  static void Describe(const CharacterAnimator& anim, CharacterPose* pose) {
+    pose->model = glm::mat4(1.0f);  // skinning matrices are already in world space
     pose->muzzle = glm::vec3(anim.MuzzleWorld()[3]);
     pose->head = glm::vec3(anim.CharacterToWorld() * glm::vec4(0.0f, 1.75f, 0.0f, 1.0f));
     pose->feet.assign(anim.Feet().begin(), anim.Feet().end());
@@ -74,20 +106,12 @@ class AnimWolf : public CharacterSet {
     }
   }
 
-  void Retain(const std::vector<GamePlayer>& players) override {
-    std::erase_if(animators_, [&](const auto& entry) {
-      for (const GamePlayer& p : players) {
-        if (p.id == entry.first) return false;
-      }
-      return true;
-    });
-  }
-
- private:
   std::unique_ptr<CharacterRig> rig_;
   const CollisionWorld* world_;
   SkinnedMeshData mesh_;
   std::map<uint32_t, std::unique_ptr<CharacterAnimator>> animators_;
+  TickAnimator ticks_;
+  double render_tick_ = 0.0;
 };
 
 }  // namespace

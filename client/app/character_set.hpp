@@ -10,6 +10,7 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "client/anim/tick_animator.hpp"
 #include "client/app/game_view.hpp"
 #include "client/app/renderer.hpp"
 #include "common/anim/gait.hpp"
@@ -41,8 +42,15 @@ class CharacterSet {
   virtual ~CharacterSet() = default;
   // The bind-pose mesh to upload to the renderer.
   virtual const SkinnedMeshData& mesh() const = 0;
-  // Advances player `id`'s animation by `dt_s` and writes its pose. Creates state for new ids.
+  // Animates the other players on every server tick up to the view's `render_tick` from
+  // `session`'s snapshots (TickAnimator): Animate then draws them between their last two ticks.
+  virtual void AdvanceTicks(const ClientSession& session, double render_tick) = 0;
+  // Writes player `id`'s pose: another player's from the ticks AdvanceTicks animated; the local
+  // player's (and anyone not animated on ticks yet) advanced by `dt_s` here. Creates state for
+  // new ids.
   virtual void Animate(const GamePlayer& player, float dt_s, CharacterPose* pose) = 0;
+  // The live fidelity figures of the players animated on ticks.
+  virtual std::vector<PlayerFidelity> Fidelity() const = 0;
   // Drops state of players no longer in the game.
   virtual void Retain(const std::vector<GamePlayer>& players) = 0;
 };

@@ -12,6 +12,8 @@
 
 namespace howl {
 
+class ClientSession;
+
 struct GamePlayer {
   uint32_t id = 0;
   std::string name;
@@ -86,7 +88,8 @@ struct GameNet {
 };
 
 struct GameView {
-  double time_s = 0.0;  // match time, seconds
+  double time_s = 0.0;       // match time, seconds
+  double render_tick = 0.0;  // the server tick (fractional) other players are shown at
   std::vector<GamePlayer> players;
   std::vector<GameTarget> targets;
   std::vector<GameLaser> lasers;
@@ -135,6 +138,9 @@ class Game {
   // True when the game runs on the wall clock whatever dt it is given (a network session), so
   // animation must follow the wall clock too.
   virtual bool UsesWallClock() const { return false; }
+  // The session behind the view, whose snapshots animate the other players tick by tick; null
+  // when there is none yet.
+  virtual const ClientSession* Session() const { return nullptr; }
 };
 
 }  // namespace howl

@@ -201,6 +201,7 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   WorldView w;
   s.Sample(now, &w);
   view_.time_s = w.render_tick / s.TickRate();
+  view_.render_tick = w.render_tick;
   // Another player's laser shows when the view of that player reaches the tick it fired on, so
   // the beam leaves the gun as it is drawn; it starts where the server's ray did.
   std::erase_if(pending_lasers_, [&](const ShotEvent& e) {

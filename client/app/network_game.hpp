@@ -56,6 +56,7 @@ class NetworkGame : public Game {
   bool Failed() const override;
   bool ServerShutDown() const override;
   double EmbeddedServerCpuMs() const override;
+  const ClientSession* Session() const override { return session_.get(); }
 
  private:
   double WallNow() const;
