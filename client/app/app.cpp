@@ -6,8 +6,10 @@
 #include <memory>
 #include <vector>
 
+#include "client/anim/fidelity_report.hpp"
 #include "client/app/camera.hpp"
 #include "client/app/character_set.hpp"
+#include "client/app/demo_controls.hpp"
 #include "client/app/find_games.hpp"
 #include "client/app/frame_builder.hpp"
 #include "client/app/frame_hook.hpp"
@@ -22,6 +24,7 @@
 #include "client/app/renderer.hpp"
 #include "client/app/settings.hpp"
 #include "client/audio/sound_system.hpp"
+#include "client/core/demo_replay.hpp"
 #include "client/core/favourites.hpp"
 #include "client/core/session.hpp"
 #include "common/sim/gun_pose.hpp"
@@ -40,6 +43,26 @@ using Clock = std::chrono::steady_clock;
 
 float MsSince(Clock::time_point t0) {
   return std::chrono::duration<float, std::milli>(Clock::now() - t0).count();
+}
+
+// The --stats lines of the other players' live animation fidelity (as howl-bot --animate
+// reports it).
+void PrintFidelity(const std::vector<PlayerFidelity>& players) {
+  const nlohmann::json report = FidelityReport(players);
+  const nlohmann::json& w = report["worst"];
+  std::printf(
+      "howl: animation fidelity over %d players, %d ticks: slide %.2f mm, penetration %.1f mm, "
+      "roll %.3f deg, aim %.3f deg, grip %.2f mm, %d non-finite ticks\n",
+      w["players"].get<int>(), w["ticks"].get<int>(), w["slide_max_mm"].get<double>(),
+      w["penetration_max_mm"].get<double>(), w["roll_max_deg"].get<double>(),
+      w["aim_max_deg"].get<double>(), w["grip_max_mm"].get<double>(),
+      w["non_finite_ticks"].get<int>());
+  for (const nlohmann::json& p : report["players"]) {
+    std::printf("howl:   %-16s %6d ticks  slide %.2f mm  penetration %.1f mm  roll %.3f deg\n",
+                p["name"].get<std::string>().c_str(), p["ticks"].get<int>(),
+                p["slide_max_mm"].get<double>(), p["penetration_max_mm"].get<double>(),
+                p["roll_max_deg"].get<double>());
+  }
 }
 
 int Fail(const std::string& error) {
@@ -87,7 +110,17 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   if (opt.mute) settings.mute = true;
 
   Level level;
-  if (!LoadLevel(opt.level_path, &level, &error)) return Fail(error);
+  Demo demo;
+  if (!opt.demo_path.empty()) {
+    // A demo that cannot be played is a bad input, not a failure to start: exit 2.
+    if (!LoadDemo(opt.demo_path, &demo, &error) ||
+        !LoadDemoLevel(demo.header, "", &level, &error)) {
+      std::fprintf(stderr, "howl: %s\n", error.c_str());
+      return 2;
+    }
+  } else if (!LoadLevel(opt.level_path, &level, &error)) {
+    return Fail(error);
+  }
   CollisionWorld world;
   world.Build(level.positions, level.indices);
   // The character is loaded before any window opens so a bad file fails fast and cleanly.
@@ -127,9 +160,14 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   net.bot_fire_interval_s = opt.bot_fire_interval_s;
   net.bot_skill = opt.bot_skill;
   net.level_path = opt.level_path;
+  net.record_path = opt.record_path;
+  net.record_rigs = {DemoRigName(opt.character_path)};
+  if (!opt.demo_path.empty()) net.demo = &demo;
   hook->Prepare(world, &net, &camera);
   auto game = std::make_unique<NetworkGame>(level, world);
   if (!game->Start(net, &error)) return Fail(error);
+  DemoControls demo_controls;
+  if (game->Watching()) game->SeekDemo(opt.demo_seek_s);
   if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
   FindGamesScreen find_games;
   BrowserOptions browser;
@@ -144,6 +182,8 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   FrameTimes times;
   MatchFeedback feedback;  // the HUD's hit marker, "+1"s, feed and banner, from the events
   std::vector<CharacterPose> poses;
+  std::vector<PlayerFidelity> fidelity;
+  double fidelity_refresh_s = 0.0;
   RenderFrame frame;
   double last_time = platform.TimeS();
 
@@ -176,6 +216,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       }
       if (toggles.debug_view) debug_view = !debug_view;
       if (toggles.net_graph) hud.ToggleNetGraph();
+      if (toggles.fidelity) hud.ToggleFidelity();
       if (toggles.swap_shoulder) camera.SwapShoulder();
     }
     const bool playing = !hud.menu_open() && !find_games.IsOpen();
@@ -206,6 +247,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
         steer.aim_point ? *steer.aim_point
                         : AimPoint(camera.ScreenRay(cursor, window_px, fov_deg), &world, kAimRange);
 
+    if (game->Watching() && playing) demo_controls.Apply(input, camera.yaw(), dt, game.get());
     Clock::time_point t0 = Clock::now();
     game->Update(command, dt);
     times.net_ms = static_cast<float>(game->LastNetMs());
@@ -225,6 +267,8 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
 
     if (const GamePlayer* local = LocalPlayer(view)) {
       camera.FollowPlayer(local->feet, arena_middle, fov_deg, &world);
+    } else if (game->Watching()) {
+      camera.FollowPlayer(demo_controls.Focus(view), arena_middle, fov_deg, &world);
     }
 
     // Sound hears from the camera. A frame that is only advanced plays none (the check mode's
@@ -273,6 +317,13 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     }
     hud_in.show_scoreboard = playing && input.KeyDown(settings.keys.scoreboard);
     hud_in.debug_view = debug_view;
+    // Measured every tick whether shown or not; the overlay copies it at most twice a second.
+    if (fidelity_refresh_s <= 0.0) {
+      fidelity = characters->Fidelity();
+      fidelity_refresh_s = 0.5;
+    }
+    fidelity_refresh_s -= dt;
+    hud_in.fidelity = &fidelity;
     hud_in.screen_open = find_games.IsOpen();
     hud_in.times = times;
     hud_in.tags = BuildNameTags(view, poses, camera, window_px, fov_deg);
@@ -311,7 +362,10 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   }
 
   // ---- Shutdown ----
-  if (opt.stats) stats.Print(game->view().players.size());
+  if (opt.stats) {
+    stats.Print(game->view().players.size());
+    PrintFidelity(characters->Fidelity());
+  }
   // Fixed steps end a recorded run (the check mode): its last frames' sounds play out.
   if (fixed_steps) sound.Drain(2.0);
   hud.Shutdown();

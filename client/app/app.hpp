@@ -32,11 +32,14 @@ struct AppOptions {
   bool find_games = false;                   // start with the Find games screen open
   uint16_t discovery_port = kDiscoveryPort;  // where the Find games screen pings for LAN servers
   std::vector<std::string> lan_addresses;    // broadcast addresses it pings; empty: every LAN's
+  std::string record_path;                   // write what the session receives to this demo
+  std::string demo_path;                     // play this demo back instead of playing
+  double demo_seek_s = 0.0;                  // where the demo starts, seconds
 };
 
 // Runs until the window closes, the player quits or `hook` (may be null; not owned) ends the
 // loop. Returns the process exit code: 1 when an asset, the window or the game fails to start,
-// else the hook's ExitCode() (0 without a hook).
+// 2 when the demo to play cannot be used, else the hook's ExitCode() (0 without a hook).
 int RunApp(const AppOptions& options, FrameHook* hook = nullptr);
 
 }  // namespace howl

@@ -233,6 +233,7 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
 
   if (g.round.phase == GameRound::Phase::kEnded) BuildRoundBanner(g, in.feedback);
   if (net_graph_) BuildNetGraph(in);
+  if (fidelity_ && in.fidelity != nullptr) BuildFidelity(*in.fidelity);
   if (in.feedback) BuildFeed(*in.feedback);
   for (const ScorePopupPx& p : in.popups)
     DrawScorePopup(bg, p);
@@ -265,6 +266,31 @@ void Hud::BuildNetGraph(const HudInput& in) {
   ImGui::PlotLines("frame", frame_ms_history_.data(), static_cast<int>(frame_ms_history_.size()), 0,
                    nullptr, 0.0f, 50.0f, ImVec2(220, 36));
   net_graph_height_px_ = ImGui::GetWindowHeight();
+  ImGui::End();
+}
+
+void Hud::BuildFidelity(const std::vector<PlayerFidelity>& players) {
+  const ImGuiIO& io = ImGui::GetIO();
+  // Bottom left, clear of the crosshair and the feed: the other players' animation as measured
+  // live, worst per player over the ticks since each was first animated.
+  ImGui::SetNextWindowPos(ImVec2(12, io.DisplaySize.y - 12), ImGuiCond_Always, ImVec2(0, 1));
+  ImGui::SetNextWindowBgAlpha(0.6f);
+  ImGui::Begin("Fidelity", nullptr,
+               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
+  ImGui::Text("animation fidelity (worst per player)");
+  ImGui::Text("%-16s %6s %8s %8s %7s %7s %7s %4s", "player", "ticks", "slide", "penetr", "roll",
+              "aim", "grip", "nan");
+  ImGui::Text("%-16s %6s %8s %8s %7s %7s %7s %4s", "", "", "mm", "mm", "deg", "deg", "mm", "");
+  for (const PlayerFidelity& p : players) {
+    const RigMetrics& m = p.metrics;
+    constexpr float kDeg = 57.2957795f;
+    ImGui::Text("%-16s %6u %8.2f %8.1f %7.3f %7.3f %7.2f %4d", p.name.c_str(), p.ticks,
+                m.overall.max_slide_m * 1000.0f, m.overall.max_penetration_m * 1000.0f,
+                m.max_roll_rad * kDeg, m.max_aim_rad * kDeg, m.max_grip_reachable_m * 1000.0f,
+                m.non_finite_frames);
+  }
+  if (players.empty()) ImGui::Text("no other player animated yet");
   ImGui::End();
 }
 
@@ -382,7 +408,8 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
                               {"Scoreboard", &s->keys.scoreboard},
                               {"Debug view", &s->keys.debug_view},
                               {"Net graph", &s->keys.net_graph},
-                              {"Swap shoulder", &s->keys.swap_shoulder}};
+                              {"Swap shoulder", &s->keys.swap_shoulder},
+                              {"Fidelity", &s->keys.fidelity}};
   for (const Binding& b : bindings) {
     ImGui::PushID(b.label);
     ImGui::Text("%-12s", b.label);

@@ -9,6 +9,7 @@
 
 #include <glm/vec2.hpp>
 
+#include "client/anim/tick_animator.hpp"
 #include "client/app/game_view.hpp"
 #include "client/app/match_feedback.hpp"
 #include "client/app/settings.hpp"
@@ -49,6 +50,8 @@ struct HudInput {
   bool debug_view = false;
   bool screen_open = false;  // another screen (Find games) has the mouse: no crosshair
   FrameTimes times;
+  // The other players' live animation fidelity (the F3 overlay); null: none to show.
+  const std::vector<PlayerFidelity>* fidelity = nullptr;
 };
 
 struct HudActions {
@@ -72,6 +75,7 @@ class Hud {
   bool menu_open() const { return menu_open_; }
   void SetMenuOpen(bool open) { menu_open_ = open; }
   void ToggleNetGraph() { net_graph_ = !net_graph_; }
+  void ToggleFidelity() { fidelity_ = !fidelity_; }
   // True while ImGui wants the mouse (a menu window under the cursor).
   bool WantsMouse() const;
   // True while a settings key binding waits for a key; the game should not act on keys.
@@ -82,6 +86,7 @@ class Hud {
  private:
   void BuildMenu(HudActions* actions, Settings* settings);
   void BuildNetGraph(const HudInput& in);
+  void BuildFidelity(const std::vector<PlayerFidelity>& players);
   void BuildFeed(const MatchFeedback& feedback);
   void BuildRoundBanner(const GameView& game, const MatchFeedback* feedback);
 
@@ -90,6 +95,7 @@ class Hud {
   bool menu_open_ = false;
   bool settings_open_ = false;
   bool net_graph_ = false;
+  bool fidelity_ = false;
   float net_graph_height_px_ = 0.0f;  // the net graph window's height last frame, pixels
   int* rebinding_ = nullptr;          // the binding waiting for a key press
   std::vector<float> frame_ms_history_;

@@ -16,6 +16,7 @@ ToggleKeys MapToggleKeys(const InputState& input, const KeyBindings& keys) {
   t.debug_view = input.KeyPressed(keys.debug_view);
   t.net_graph = input.KeyPressed(keys.net_graph);
   t.swap_shoulder = input.KeyPressed(keys.swap_shoulder);
+  t.fidelity = input.KeyPressed(keys.fidelity);
   return t;
 }
 

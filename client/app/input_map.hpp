@@ -14,6 +14,7 @@ struct ToggleKeys {
   bool debug_view = false;     // keys.debug_view (F1)
   bool net_graph = false;      // keys.net_graph (F2)
   bool swap_shoulder = false;  // keys.swap_shoulder (Q)
+  bool fidelity = false;       // keys.fidelity (F3)
 };
 
 ToggleKeys MapToggleKeys(const InputState& input, const KeyBindings& keys);

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 
 #include "client/bot/bot_player.hpp"
+#include "client/core/demo_replay.hpp"
 #include "client/core/session.hpp"
 #include "client/local/local_match.hpp"
 #include "common/sim/hitscan.hpp"
@@ -30,7 +32,16 @@ NetworkGame::NetworkGame(const Level& level, const CollisionWorld& world)
 
 NetworkGame::~NetworkGame() {
   Disconnect();
-  session_.reset();
+  std::string error;
+  if (session_ != nullptr && !session_->FinishRecording(&error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
+  } else if (session_ != nullptr && session_->Recorder() != nullptr &&
+             session_->Recorder()->Begun()) {
+    std::printf("howl: demo written to %s\n", session_->Recorder()->Path().c_str());
+  }
+  session_ = nullptr;
+  owned_session_.reset();
+  replay_.reset();
   local_.reset();
 }
 
@@ -40,7 +51,18 @@ double NetworkGame::WallNow() const {
 
 bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
   address_ = config.connect;
-  session_ = std::make_unique<ClientSession>(&world_, &level_);
+  if (config.demo != nullptr) {
+    replay_ = std::make_unique<DemoReplay>(config.demo, &world_, &level_);
+    session_ = &replay_->session();
+    view_.net.online = true;
+    view_.net.status = "demo";
+    return true;
+  }
+  owned_session_ = std::make_unique<ClientSession>(&world_, &level_);
+  session_ = owned_session_.get();
+  if (!config.record_path.empty()) {
+    session_->RecordTo(std::make_unique<DemoRecorder>(config.record_path, config.record_rigs));
+  }
   if (!address_.empty()) {
     if (!session_->Connect(address_, config.name, ConnectOptions{}, WallNow(), error)) {
       return false;
@@ -64,12 +86,44 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
     for (size_t i = 0; config.bot_steering && i < local_->bots().size(); ++i) {
       local_->bots()[i]->SetSteering(config.bot_steering(static_cast<int>(i) + 1));
     }
-    local_->Join(session_.get(), config.name, ConnectOptions{}, local_clock_s_);
+    local_->Join(session_, config.name, ConnectOptions{}, local_clock_s_);
     view_.net.status = "starting the local match";
   }
   view_.net.online = true;
   rate_window_start_s_ = 0.0;
   return true;
+}
+
+void NetworkGame::SetPlayback(double speed, bool paused) {
+  demo_speed_ = std::clamp(speed, 0.25, 4.0);
+  demo_paused_ = paused;
+}
+
+void NetworkGame::SeekDemo(double time_s) {
+  if (replay_ == nullptr) return;
+  demo_clock_s_ = std::clamp(time_s, 0.0, DemoDuration());
+  // Lasers, the pending ones and the events played through on the way belong to the time left
+  // behind.
+  view_.lasers.clear();
+  pending_lasers_.clear();
+  drop_events_ = true;
+}
+
+double NetworkGame::DemoDuration() const {
+  if (replay_ == nullptr) return 0.0;
+  // Up to the last packet: the recorded disconnect after it would empty the view.
+  const auto& records = replay_->demo().records;
+  for (auto it = records.rbegin(); it != records.rend(); ++it) {
+    if (it->event.kind == NetEvent::Kind::kReceive) return static_cast<double>(it->time_us) * 1e-6;
+  }
+  return 0.0;
+}
+
+std::string NetworkGame::DemoStatus() const {
+  char text[96];
+  std::snprintf(text, sizeof(text), "demo %.1f / %.1f s, %gx%s", demo_clock_s_, DemoDuration(),
+                demo_speed_, demo_paused_ ? ", paused" : "");
+  return text;
 }
 
 void NetworkGame::Disconnect() {
@@ -126,6 +180,7 @@ bool NetworkGame::ServerShutDown() const {
 }
 
 bool NetworkGame::Failed() const {
+  if (replay_ != nullptr) return false;  // a demo's end is where it stops, not a failure
   if (!session_) return true;
   if (ServerShutDown()) return false;
   const ConnectionState s = session_->State();
@@ -143,9 +198,19 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   // simulation, which the caller takes as the rest of Update.
   if (command.fire) pending_fire_ = true;
   if (local_ != nullptr) local_clock_s_ += dt_s;
-  const double now = local_ != nullptr ? local_clock_s_ : WallNow();
+  if (replay_ != nullptr && !demo_paused_) {
+    demo_clock_s_ = std::min(demo_clock_s_ + dt_s * demo_speed_, DemoDuration());
+  }
+  const double now = replay_ != nullptr  ? demo_clock_s_
+                     : local_ != nullptr ? local_clock_s_
+                                         : WallNow();
   Clock::time_point t0 = Clock::now();
-  session_->Poll(now);
+  if (replay_ != nullptr) {
+    replay_->SeekTo(now);
+    session_ = &replay_->session();
+  } else {
+    session_->Poll(now);
+  }
   ClientSession& s = *session_;
   view_.events.clear();
   for (const ShotEvent& e : s.TakeShots()) {
@@ -264,7 +329,9 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   n.loss = n.snapshot_hz > 0.0f ? std::clamp(1.0f - n.snapshot_hz / promised, 0.0f, 1.0f) : 0.0f;
   switch (s.State()) {
     case ConnectionState::kConnected:
-      n.status = local_ != nullptr ? "local match" : "connected to " + address_;
+      n.status = replay_ != nullptr  ? DemoStatus()
+                 : local_ != nullptr ? "local match"
+                                     : "connected to " + address_;
       break;
     case ConnectionState::kRefused:
       n.status = ServerShutDown() ? std::string("server shut down")
@@ -273,6 +340,12 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     default:
       n.status = std::string(StateText(s.State())) + " (" + address_ + ")";
       break;
+  }
+  if (drop_events_) {
+    view_.events.clear();
+    view_.lasers.clear();
+    pending_lasers_.clear();
+    drop_events_ = false;
   }
   for (GameLaser& l : view_.lasers)
     l.age_s += static_cast<float>(dt_s);

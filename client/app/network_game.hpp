@@ -24,8 +24,16 @@ struct MoveState;
 // Replaces an embedded bot's command for one tick; `self` is the bot's predicted state.
 using BotSteering = std::function<void(const MoveState& self, BotCommand* command)>;
 
+struct Demo;
+class DemoReplay;
+
 struct NetworkGameConfig {
   std::string connect;  // HOST:PORT; empty starts the local match
+  // Plays this demo back instead (watch only: no inputs, no local player); must outlive the game.
+  const Demo* demo = nullptr;
+  // Records what the session receives into this demo file, naming `record_rigs` in its header.
+  std::string record_path;
+  std::vector<std::string> record_rigs;
   std::string name = "player";
   int bots = 3;  // bots in the local match
   std::string level_path;
@@ -56,19 +64,35 @@ class NetworkGame : public Game {
   bool Failed() const override;
   bool ServerShutDown() const override;
   double EmbeddedServerCpuMs() const override;
-  const ClientSession* Session() const override { return session_.get(); }
+  const ClientSession* Session() const override { return session_; }
+
+  // Demo playback: the demo's clock runs at `speed` times real time (0.25 to 4) unless paused;
+  // seeking jumps to `time_s` (seconds since the recording began; back means playing it again
+  // from the start, at once).
+  bool Watching() const { return replay_ != nullptr; }
+  void SetPlayback(double speed, bool paused);
+  void SeekDemo(double time_s);
+  double DemoTime() const { return demo_clock_s_; }
+  double DemoDuration() const;
 
  private:
   double WallNow() const;
   void Tick(const PlayerCommand& command, double now_s);
   void AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, bool hit);
+  std::string DemoStatus() const;
   // An event about `player`, with its name and whether it is the local player.
   GameEvent PlayerEvent(GameEvent::Kind kind, uint32_t player) const;
 
   const Level& level_;
   const CollisionWorld& world_;
   std::unique_ptr<LocalMatch> local_;
-  std::unique_ptr<ClientSession> session_;
+  std::unique_ptr<ClientSession> owned_session_;
+  std::unique_ptr<DemoReplay> replay_;
+  ClientSession* session_ = nullptr;  // owned_session_ or the replay's (which a seek replaces)
+  double demo_clock_s_ = 0.0;
+  double demo_speed_ = 1.0;
+  bool demo_paused_ = false;
+  bool drop_events_ = false;  // a seek played through them: the next Update shows none
   std::string address_;
   GameView view_;
   std::vector<ShotEvent> pending_lasers_;  // others' shots the view has not reached yet

@@ -95,6 +95,7 @@ bool LoadSettings(const std::string& path, Settings* s, std::string* error,
       ReadKey(*k, path, "debug_view", &s->keys.debug_view, warnings);
       ReadKey(*k, path, "net_graph", &s->keys.net_graph, warnings);
       ReadKey(*k, path, "swap_shoulder", &s->keys.swap_shoulder, warnings);
+      ReadKey(*k, path, "fidelity", &s->keys.fidelity, warnings);
     }
   } catch (const nlohmann::json::exception& e) {
     *error = path + ": " + e.what();
@@ -130,7 +131,8 @@ bool SaveSettings(const std::string& path, const Settings& s, std::string* error
                {"scoreboard", s.keys.scoreboard},
                {"debug_view", s.keys.debug_view},
                {"net_graph", s.keys.net_graph},
-               {"swap_shoulder", s.keys.swap_shoulder}};
+               {"swap_shoulder", s.keys.swap_shoulder},
+               {"fidelity", s.keys.fidelity}};
   std::ofstream out(path, std::ios::trunc);
   out << j.dump(2) << "\n";
   if (!out) {

@@ -18,6 +18,7 @@ struct KeyBindings {
   int scoreboard = kKeyTab;
   int debug_view = kKeyF1;
   int net_graph = kKeyF2;
+  int fidelity = kKeyF3;
   int swap_shoulder = kKeyQ;
 };
 

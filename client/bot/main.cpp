@@ -143,7 +143,7 @@ int main(int argc, char** argv) {
     const std::string name = name_prefix + "-" + std::to_string(i);
     if (i == 0 && !record_path.empty()) {
       bot->session().RecordTo(std::make_unique<howl::DemoRecorder>(
-          record_path, std::vector<std::string>{"characters/wolf.rig.json"}));
+          record_path, std::vector<std::string>{howl::DemoRigName(rig_path)}));
     }
     if (!bot->session().Connect(connect, name, options, NowSeconds(), &error)) {
       std::fprintf(stderr, "howl-bot: %s\n", error.c_str());

@@ -292,6 +292,15 @@ bool LoadDemo(const std::string& path, Demo* demo, std::string* error) {
   return true;
 }
 
+std::string DemoRigName(const std::string& path) {
+  std::error_code ec;
+  const std::filesystem::path assets = std::filesystem::weakly_canonical(HOWL_ASSET_DIR, ec);
+  const std::filesystem::path file = std::filesystem::weakly_canonical(path, ec);
+  const std::filesystem::path relative = file.lexically_relative(assets);
+  if (!ec && !relative.empty() && *relative.begin() != "..") return relative.generic_string();
+  return path;
+}
+
 std::vector<uint8_t> SerializeDemo(const Demo& demo) {
   std::vector<uint8_t> bytes;
   AppendHeader(demo.header, &bytes);

@@ -97,6 +97,10 @@ class DemoWriter {
   bool failed_ = false;
 };
 
+// How a header names the rig profile at `path`: relative to the installed assets when it lies
+// there ("characters/wolf.rig.json"), else the path as given.
+std::string DemoRigName(const std::string& path);
+
 // The bytes DemoWriter writes, in memory (for tests and the fuzz seeds).
 std::vector<uint8_t> SerializeDemo(const Demo& demo);
 
