@@ -15,6 +15,12 @@ TickAnimator::TickAnimator(const CharacterRig* rig, const CollisionWorld* world)
 
 void TickAnimator::Advance(const ClientSession& session, uint32_t up_to_tick) {
   up_to_tick = std::min(up_to_tick, session.NewestSnapshotTick());
+  // Far behind the last tick animated: the view went back (a demo seeking back). The view's
+  // tick estimate wobbles by a tick or two, which is no reason to start over.
+  if (started_ && up_to_tick + kSyncTicks < tick_) {
+    players_.clear();
+    started_ = false;
+  }
   if (started_ && up_to_tick <= tick_) return;
   const int rate = session.TickRate();
   if (!started_ || up_to_tick - tick_ > kMaxCatchUpTicks) {

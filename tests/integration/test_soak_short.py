@@ -2,11 +2,17 @@
 (default 60, with up to --bots 24 bots at once, reached at least once). Checks that the server
 never crashes, that its memory stays flat after warm-up (VmRSS at the end <= after warm-up +
 10 MB), that every "round N ended" line follows a "round N started" (round 1 included),
-that every bot process stayed connected, and that the server exits 0 on SIGTERM.
-By hand, the long version: test_soak_short.py --bin-dir B --source-dir S --bots 64 --duration 600
+that every bot process stayed connected, and that the server exits 0 on SIGTERM. Two of the
+bots (one process, there from start to end) animate every player they see (--animate): their
+memory stays flat too (the animations of players that left are dropped), and the animation's
+fidelity over every player meets the gait bars (slide <= 1 mm, roll < 0.1 degrees, no
+non-finite tick).
+By hand, the long version (64 players with the watchers):
+test_soak_short.py --bin-dir B --source-dir S --bots 62 --duration 600
 """
 
 import argparse
+import json
 import os
 import random
 import re
@@ -30,6 +36,7 @@ with open(os.path.join(args.bin_dir, "howl-server"), "rb") as _f:
 rng = random.Random(args.seed)
 WARM_UP_S = min(15.0, args.duration / 4)
 RSS_SLACK_KB = 10 * 1024
+WATCHERS = 2  # animating bots beside the --bots
 failures = []
 
 
@@ -51,15 +58,21 @@ def server_flags():
     # Many bots share 127.0.0.1; if the server limits connections per address, lift it here.
     help_text = subprocess.run([os.path.join(args.bin_dir, "howl-server"), "--help"],
                                capture_output=True, text=True).stdout
-    return ["--max-per-address", str(args.bots)] if "--max-per-address" in help_text else []
+    return (["--max-per-address", str(args.bots + WATCHERS)] if "--max-per-address" in help_text
+            else [])
 
 
 port = free_udp_port()
 server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
-                  "--max-players", str(min(64, args.bots)), *server_flags()], "server")
+                  "--max-players", str(min(64, args.bots + WATCHERS)), *server_flags()], "server")
 server.wait_for_line(r" start ", timeout=10)
 bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet",
             "--bot-skill", "1"]
+
+# Animating watchers, there the whole run: they see every bot come and go.
+watchers = Process(bot_args + ["--count", str(WATCHERS), "--duration", f"{args.duration + 2:.1f}", "--name",
+                               "watch", "--animate", "--report", "json"], "watchers")
+watch_rss_warm = None
 
 running = []  # (Process, count, name)
 finished = []  # (rc, count, name)
@@ -102,10 +115,29 @@ try:
         if rss_warm is None and elapsed >= WARM_UP_S:
             rss_warm = rss_kb(server.proc.pid)
             print(f"server VmRSS after {WARM_UP_S:.0f} s warm-up: {rss_warm} kB", flush=True)
+            watch_rss_warm = rss_kb(watchers.proc.pid)
         time.sleep(0.5)
     for proc, _, _ in running:
         proc.wait(timeout=60)
     reap()
+    watch_rss_end = rss_kb(watchers.proc.pid) if watchers.proc.poll() is None else -1
+    watch_rc = watchers.wait(timeout=60)
+    expect(watch_rc == 0, f"the animating watchers stayed connected (rc={watch_rc})")
+    if not SANITIZED:
+        expect(watch_rss_warm is not None and 0 < watch_rss_end <= watch_rss_warm + RSS_SLACK_KB,
+               f"the animating watchers' memory stays flat: {watch_rss_end} kB <= "
+               f"{watch_rss_warm} + {RSS_SLACK_KB} kB")
+    animation = json.loads(watchers.stdout())["totals"]["animation"]
+    print(f"animation over {animation['players']} players, {animation['ticks']} ticks: "
+          f"slide {animation['slide_max_mm']:.2f} mm, penetration "
+          f"{animation['penetration_max_mm']:.1f} mm, roll {animation['roll_max_deg']:.3f} deg, "
+          f"aim {animation['aim_max_deg']:.3f} deg, grip {animation['grip_max_mm']:.2f} mm",
+          flush=True)
+    expect(animation["players"] >= args.bots and animation["ticks"] > 1000,
+           f"the watchers animated every bot ({animation['players']} players)")
+    expect(animation["slide_max_mm"] <= 1.0 and animation["roll_max_deg"] < 0.1
+           and animation["non_finite_ticks"] == 0,
+           "the animation meets the gait bars live (slide <= 1 mm, roll < 0.1 deg, finite)")
     expect(server.proc.poll() is None, "the server is still running at the end")
     rss_end = rss_kb(server.proc.pid) if server.proc.poll() is None else -1
     print(f"server VmRSS at the end: {rss_end} kB (after warm-up {rss_warm} kB, "
@@ -128,6 +160,7 @@ try:
 finally:
     for proc, _, _ in running:
         proc.kill()
+    watchers.kill()
     server.kill()
 
 log = server.stdout()
