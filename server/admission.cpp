@@ -168,9 +168,7 @@ void Server::HandleHello(Client& client, const Hello& hello) {
   welcome.snapshot_rate = static_cast<uint16_t>(config_.snapshot_rate);
   welcome.server_tick = static_cast<uint32_t>(tick_);
   welcome.server_name = config_.name;
-  const size_t slash = config_.level_path.find_last_of('/');
-  welcome.level =
-      slash == std::string::npos ? config_.level_path : config_.level_path.substr(slash + 1);
+  welcome.level = LevelFileName();
   for (const Client& other : clients_) {
     if (!other.Playing()) continue;
     welcome.roster.push_back({other.id, other.name, match_->ScoreOf(other.id).total});
@@ -186,6 +184,7 @@ void Server::HandleHello(Client& client, const Hello& hello) {
       transport_->Send(other.peer, kChannelReliable, bytes);
     }
   }
+  Record(bytes, kChannelReliable);
   Log("join id=" + std::to_string(client.id) + " name=" + client.name + " addr=" + client.address +
       (client.bot ? " bot" : ""));
 }
@@ -193,8 +192,7 @@ void Server::HandleHello(Client& client, const Hello& hello) {
 ServerInfo Server::QueryInfo() const {
   ServerInfo info;
   info.name = config_.name;
-  const size_t slash = config_.level_path.find_last_of('/');
-  info.map = slash == std::string::npos ? config_.level_path : config_.level_path.substr(slash + 1);
+  info.map = LevelFileName();
   const size_t dot = info.map.find_last_of('.');
   if (dot != std::string::npos && dot > 0) info.map.resize(dot);
   info.version = std::to_string(kProtocolVersion);

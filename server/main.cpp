@@ -55,6 +55,9 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 60.0));
   app.add_option("--match-log", config.match_log_path,
                  "append each finished round to this JSON-lines file (fsynced)");
+  app.add_option("--record", config.record_dir,
+                 "write each match (first join to last leave) to a demo file in this folder")
+      ->check(CLI::ExistingDirectory);
   bool no_discovery = false;
   app.add_flag("--no-discovery", no_discovery, "do not answer LAN discovery pings");
   int discovery_port = howl::kDiscoveryPort;

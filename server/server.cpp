@@ -137,6 +137,55 @@ void Server::Broadcast(const std::vector<uint8_t>& bytes, int channel) {
   for (const Client& c : clients_) {
     if (c.Playing()) transport_->Send(c.peer, channel, bytes);
   }
+  Record(bytes, channel);
+}
+
+std::string Server::LevelFileName() const {
+  const size_t slash = config_.level_path.find_last_of('/');
+  return slash == std::string::npos ? config_.level_path : config_.level_path.substr(slash + 1);
+}
+
+void Server::Record(const std::vector<uint8_t>& bytes, int channel) {
+  recorder_.Message(Now(), channel, bytes);
+}
+
+void Server::UpdateRecording() {
+  if (config_.record_dir.empty()) return;
+  const bool anyone =
+      std::any_of(clients_.begin(), clients_.end(), [](const Client& c) { return c.Playing(); });
+  std::string error;
+  if (anyone && !recorder_.Recording()) {
+    DemoHeader header;
+    header.protocol_version = kProtocolVersion;
+    header.source = DemoSource::kServer;
+    Welcome welcome;
+    welcome.player_id = MatchRecorder::kSpectator;
+    welcome.tick_rate = static_cast<uint16_t>(config_.tick_rate);
+    welcome.snapshot_rate = static_cast<uint16_t>(config_.snapshot_rate);
+    welcome.server_tick = static_cast<uint32_t>(tick_);
+    welcome.server_name = config_.name;
+    welcome.level = LevelFileName();
+    for (const Client& c : clients_) {
+      if (c.Playing()) welcome.roster.push_back({c.id, c.name, match_->ScoreOf(c.id).total});
+    }
+    header.level = welcome.level;
+    header.level_checksum = FileChecksum(config_.level_path);
+    header.tick_rate = welcome.tick_rate;
+    header.snapshot_rate = welcome.snapshot_rate;
+    header.player_name = "server";
+    if (recorder_.Begin(config_.record_dir, header, welcome, Now(), &error)) {
+      Log("recording " + recorder_.Path());
+    } else {
+      Log("recording failed: " + error);
+    }
+  } else if (!anyone && recorder_.Recording()) {
+    const std::string path = recorder_.Path();
+    if (recorder_.End(&error)) {
+      Log("recorded " + path);
+    } else {
+      Log("recording failed: " + error);
+    }
+  }
 }
 
 void Server::Tick(double now_s) {
@@ -176,6 +225,7 @@ void Server::Tick(double now_s) {
   }
   match_->Update(Now(), &events_);
   ApplyMatchEvents();
+  UpdateRecording();
   snapshot_accumulator_ +=
       static_cast<double>(config_.snapshot_rate) / static_cast<double>(config_.tick_rate);
   if (snapshot_accumulator_ >= 1.0 - 1e-9) {
@@ -216,6 +266,11 @@ void Server::Shutdown(DisconnectReason reason, uint32_t linger_ms) {
   }
   Log("shutdown reason=\"" + std::string(ReasonText(reason)) +
       "\" clients=" + std::to_string(pending));
+  if (recorder_.Recording()) {
+    const std::string path = recorder_.Path();
+    std::string error;
+    Log(recorder_.End(&error) ? "recorded " + path : "recording failed: " + error);
+  }
   transport_->Flush(Now());
   // Gives the disconnects time to be acknowledged so clients learn why.
   if (pending > 0) transport_->Close(linger_ms);

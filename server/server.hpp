@@ -24,6 +24,7 @@
 #include "server/lag_compensation.hpp"
 #include "server/match.hpp"
 #include "server/match_log.hpp"
+#include "server/match_recorder.hpp"
 #include "server/server_stats.hpp"
 
 namespace howl {
@@ -56,6 +57,7 @@ struct ServerConfig {
   double silence_timeout_s = 1.75;
   size_t max_per_address = 8;  // connections at once from one IP address (0: no limit)
   std::string match_log_path;  // JSON lines, one per finished round; "" = none
+  std::string record_dir;      // each match as a demo file here (MatchRecorder); "" = none
 };
 
 // Checks the ranges of every field; returns false with a message naming the bad flag.
@@ -201,6 +203,13 @@ class Server {
   uint64_t fire_cooldown_ticks_ = 15;
   double snapshot_accumulator_ = 0.0;
   SnapshotFanout fanout_;
+  MatchRecorder recorder_;
+  // Starts a match's recording when the first player is in; ends it when the last has left.
+  void UpdateRecording();
+  // The level's file name without its folder, as the Welcome names it ("arena.gltf").
+  std::string LevelFileName() const;
+  // A message every player gets, into the recording.
+  void Record(const std::vector<uint8_t>& bytes, int channel);
   // The players at the last kMaxHistoryFrames snapshot ticks, newest first (snapshot history).
   std::vector<SnapshotFrame> recent_worlds_;
   std::vector<TargetSnap> rails_;          // the targets where their rails put them, this tick

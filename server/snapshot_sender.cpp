@@ -60,6 +60,7 @@ void Server::SendSnapshots() {
   // The same history for every recipient: encoded once per snapshot tick.
   msg.history.clear();
   EncodeSnapshotHistory(*world, recent_worlds_, config_.tick_rate, &msg.history);
+  recorder_.Snapshot(Now(), world, config_.tick_rate, rails_, msg.history);
   SnapshotFrame players_only;
   players_only.tick = world->tick;
   players_only.entities = world->entities;

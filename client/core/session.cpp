@@ -157,7 +157,9 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
     names_.clear();
     for (const RosterEntry& r : welcome->roster)
       names_[r.id] = r.name;
-    names_[player_id_] = name_;
+    // A demo's recording client named itself in the Hello, which it sent; a server's recording
+    // watches as nobody.
+    if (!options_.watch_only) names_[player_id_] = name_;
     state_ = ConnectionState::kConnected;
     if (recorder_ != nullptr) {
       std::string error;

@@ -1,6 +1,6 @@
-"""Demos: a real howl-server with a match log and four bots, one of them recording with
-`howl-bot --record`. `howl-demo --report json` on the recording gives every finished round's
-scores exactly as the match log has them. A demo cut short, one from another protocol version,
+"""Demos: a real howl-server with a match log, recording the match itself (--record), and four
+bots, one of them recording with `howl-bot --record`. `howl-demo --report json` on either
+recording gives every finished round's scores exactly as the match log has them. A demo cut short, one from another protocol version,
 a garbage file, a folder and a missing file each give one line on stderr and exit 2."""
 
 import json
@@ -22,8 +22,11 @@ with tempfile.TemporaryDirectory() as tmp:
     log_path = os.path.join(tmp, "matches.jsonl")
     demo_path = os.path.join(tmp, "bot.howldemo")
     port = free_udp_port()
+    record_dir = os.path.join(tmp, "server_demos")
+    os.mkdir(record_dir)
     server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
-                      "--match-log", log_path, "--intermission", "1", "--no-discovery"], "server")
+                      "--match-log", log_path, "--intermission", "1", "--no-discovery",
+                      "--record", record_dir], "server")
     try:
         server.wait_for_line(r" start ", timeout=10)
         # Skill-1 bots end a round in a few seconds: 12 s holds several rounds.
@@ -37,23 +40,30 @@ with tempfile.TemporaryDirectory() as tmp:
 
     with open(log_path) as f:
         logged = {r["round"]: r for r in map(json.loads, f.read().splitlines())}
-    result = run_demo(demo_path, "--report", "json")
-    check(result.returncode == 0, f"howl-demo plays the recording: {result.stderr}")
-    report = json.loads(result.stdout)
-    check(report["level"] == "arena.gltf" and report["recorded_by"] == "bot-0",
-          f"the header names the level and the recording bot: {report['level']}, "
-          f"{report['recorded_by']}")
-    check(len(report["players"]) == 4, f"four players in the demo ({len(report['players'])})")
-    rounds = report["rounds"]
-    check(len(rounds) >= 2, f"at least two finished rounds in the demo ({len(rounds)})")
-    for r in rounds:
-        check(r["round"] in logged, f"round {r['round']} is in the match log")
-        demo_scores = sorted((p["name"], p["round_score"]) for p in r["players"])
-        log_scores = sorted((p["name"], p["round_score"]) for p in logged[r["round"]]["players"])
-        check(demo_scores == log_scores,
-              f"round {r['round']}: demo {demo_scores} equals the match log {log_scores}")
-    check(sum(p["round_score"] for r in rounds for p in r["players"]) > 0,
-          "the bots scored in the rounds compared")
+    server_demos = sorted(os.listdir(record_dir))
+    check(len(server_demos) == 1, f"the server recorded one match ({server_demos})")
+    for path, source, by in ((demo_path, "client", "bot-0"),
+                             (os.path.join(record_dir, server_demos[0]), "server", "server")):
+        result = run_demo(path, "--report", "json")
+        check(result.returncode == 0, f"howl-demo plays the {source}'s recording: {result.stderr}")
+        report = json.loads(result.stdout)
+        check(report["level"] == "arena.gltf" and report["recorded_by"] == by
+              and report["source"] == source,
+              f"{source}: the header names the level and the recorder: {report['level']}, "
+              f"{report['recorded_by']}, {report['source']}")
+        check(len(report["players"]) == 4,
+              f"{source}: four players in the demo ({len(report['players'])})")
+        rounds = report["rounds"]
+        check(len(rounds) >= 2, f"{source}: at least two finished rounds ({len(rounds)})")
+        for r in rounds:
+            check(r["round"] in logged, f"{source}: round {r['round']} is in the match log")
+            demo_scores = sorted((p["name"], p["round_score"]) for p in r["players"])
+            log_scores = sorted((p["name"], p["round_score"])
+                                for p in logged[r["round"]]["players"])
+            check(demo_scores == log_scores,
+                  f"{source}: round {r['round']}: demo {demo_scores} equals the match log")
+        check(sum(p["round_score"] for r in rounds for p in r["players"]) > 0,
+              f"{source}: the bots scored in the rounds compared")
 
     with open(demo_path, "rb") as f:
         data = f.read()

@@ -3,7 +3,8 @@ idle bots that animate every player they see (howl-bot --animate) through howl-n
 round trip and 5% loss each way. Both record the footfalls of every other player; for the
 players both saw, the footfalls are the same set of (player, leg, tick) within one tick, at
 positions within 1 mm. One watcher also records its connection, and howl-demo replaying it puts
-every footfall where that watcher saw it live, within 1 mm.
+every footfall where that watcher saw it live, within 1 mm; so does howl-demo replaying the
+server's own recording of the match (howl-server --record), which lost nothing.
 
 Why this holds under loss: the animation advances per server tick from the snapshots' players at
 that tick, and each snapshot repeats the previous few snapshot ticks' players, so a lost one is
@@ -57,8 +58,10 @@ def compare(a, b, what):
 
 with tempfile.TemporaryDirectory() as tmp:
     port = free_udp_port()
-    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), "--no-discovery"],
-                     "server")
+    record_dir = os.path.join(tmp, "server_demos")
+    os.mkdir(record_dir)
+    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), "--no-discovery",
+                      "--record", record_dir], "server")
     netsim = None
     watchers = []
     try:
@@ -104,4 +107,13 @@ with tempfile.TemporaryDirectory() as tmp:
                             capture_output=True, text=True, timeout=120)
     check(result.returncode == 0, f"howl-demo replays watchA's recording: {result.stderr}")
     compare(a, load(replayed), "watchA live and its demo replayed")
+
+    demos = sorted(os.listdir(record_dir))
+    check(len(demos) == 1, f"the server recorded the match in one demo ({demos})")
+    from_server = os.path.join(tmp, "from_server.jsonl")
+    result = subprocess.run([os.path.join(bin_dir, "howl-demo"), os.path.join(record_dir, demos[0]),
+                             "--footfalls", from_server], capture_output=True, text=True,
+                            timeout=120)
+    check(result.returncode == 0, f"howl-demo replays the server's recording: {result.stderr}")
+    compare(a, load(from_server), "watchA live and the server's recording replayed")
     print("footfalls: ok")
