@@ -162,18 +162,7 @@ void Server::HandleHello(Client& client, const Hello& hello) {
                      YawForward(spawn.yaw) * 10.0f;
   match_->AddPlayer(client.id);
 
-  Welcome welcome;
-  welcome.player_id = client.id;
-  welcome.tick_rate = static_cast<uint16_t>(config_.tick_rate);
-  welcome.snapshot_rate = static_cast<uint16_t>(config_.snapshot_rate);
-  welcome.server_tick = static_cast<uint32_t>(tick_);
-  welcome.server_name = config_.name;
-  welcome.level = LevelFileName();
-  for (const Client& other : clients_) {
-    if (!other.Playing()) continue;
-    welcome.roster.push_back({other.id, other.name, match_->ScoreOf(other.id).total});
-  }
-  SendTo(client, welcome);
+  SendTo(client, MakeWelcome(client.id));
 
   PlayerJoined joined;
   joined.id = client.id;

@@ -140,6 +140,20 @@ void Server::Broadcast(const std::vector<uint8_t>& bytes, int channel) {
   Record(bytes, channel);
 }
 
+Welcome Server::MakeWelcome(uint8_t player_id) const {
+  Welcome welcome;
+  welcome.player_id = player_id;
+  welcome.tick_rate = static_cast<uint16_t>(config_.tick_rate);
+  welcome.snapshot_rate = static_cast<uint16_t>(config_.snapshot_rate);
+  welcome.server_tick = static_cast<uint32_t>(tick_);
+  welcome.server_name = config_.name;
+  welcome.level = LevelFileName();
+  for (const Client& c : clients_) {
+    if (c.Playing()) welcome.roster.push_back({c.id, c.name, match_->ScoreOf(c.id).total});
+  }
+  return welcome;
+}
+
 std::string Server::LevelFileName() const {
   const size_t slash = config_.level_path.find_last_of('/');
   return slash == std::string::npos ? config_.level_path : config_.level_path.substr(slash + 1);
@@ -158,16 +172,7 @@ void Server::UpdateRecording() {
     DemoHeader header;
     header.protocol_version = kProtocolVersion;
     header.source = DemoSource::kServer;
-    Welcome welcome;
-    welcome.player_id = MatchRecorder::kSpectator;
-    welcome.tick_rate = static_cast<uint16_t>(config_.tick_rate);
-    welcome.snapshot_rate = static_cast<uint16_t>(config_.snapshot_rate);
-    welcome.server_tick = static_cast<uint32_t>(tick_);
-    welcome.server_name = config_.name;
-    welcome.level = LevelFileName();
-    for (const Client& c : clients_) {
-      if (c.Playing()) welcome.roster.push_back({c.id, c.name, match_->ScoreOf(c.id).total});
-    }
+    const Welcome welcome = MakeWelcome(MatchRecorder::kSpectator);
     header.level = welcome.level;
     header.level_checksum = FileChecksum(config_.level_path);
     header.tick_rate = welcome.tick_rate;

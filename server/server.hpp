@@ -208,6 +208,8 @@ class Server {
   void UpdateRecording();
   // The level's file name without its folder, as the Welcome names it ("arena.gltf").
   std::string LevelFileName() const;
+  // What a joining player (or the recording's spectator) is told: rates, level, the roster.
+  Welcome MakeWelcome(uint8_t player_id) const;
   // A message every player gets, into the recording.
   void Record(const std::vector<uint8_t>& bytes, int channel);
   // The players at the last kMaxHistoryFrames snapshot ticks, newest first (snapshot history).

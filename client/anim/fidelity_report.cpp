@@ -55,6 +55,18 @@ nlohmann::json FidelityReport(std::span<const PlayerFidelity> players) {
   return out;
 }
 
+std::string FidelitySummary(const nlohmann::json& w) {
+  char line[256];
+  std::snprintf(line, sizeof(line),
+                "%d players, %d ticks: slide %.2f mm, penetration %.1f mm, roll %.3f deg, aim "
+                "%.3f deg, grip %.2f mm, %d non-finite ticks",
+                w["players"].get<int>(), w["ticks"].get<int>(), w["slide_max_mm"].get<double>(),
+                w["penetration_max_mm"].get<double>(), w["roll_max_deg"].get<double>(),
+                w["aim_max_deg"].get<double>(), w["grip_max_mm"].get<double>(),
+                w["non_finite_ticks"].get<int>());
+  return line;
+}
+
 void WriteFootfallLines(std::FILE* out, std::span<const Footfall> footfalls) {
   if (out == nullptr) return;
   for (const Footfall& f : footfalls) {

@@ -17,6 +17,9 @@ nlohmann::json FidelityJson(const PlayerFidelity& player);
 // Every player's, and "worst": the worst of each figure over all of them.
 nlohmann::json FidelityReport(std::span<const PlayerFidelity> players);
 
+// One line of the worst figures of a FidelityReport: "N players, T ticks: slide ... mm, ...".
+std::string FidelitySummary(const nlohmann::json& worst);
+
 // Appends each footfall to `out` as one JSON line: player, leg, tick, x, y, z (world metres).
 // Does nothing when `out` is null.
 void WriteFootfallLines(std::FILE* out, std::span<const Footfall> footfalls);

@@ -49,14 +49,7 @@ float MsSince(Clock::time_point t0) {
 // reports it).
 void PrintFidelity(const std::vector<PlayerFidelity>& players) {
   const nlohmann::json report = FidelityReport(players);
-  const nlohmann::json& w = report["worst"];
-  std::printf(
-      "howl: animation fidelity over %d players, %d ticks: slide %.2f mm, penetration %.1f mm, "
-      "roll %.3f deg, aim %.3f deg, grip %.2f mm, %d non-finite ticks\n",
-      w["players"].get<int>(), w["ticks"].get<int>(), w["slide_max_mm"].get<double>(),
-      w["penetration_max_mm"].get<double>(), w["roll_max_deg"].get<double>(),
-      w["aim_max_deg"].get<double>(), w["grip_max_mm"].get<double>(),
-      w["non_finite_ticks"].get<int>());
+  std::printf("howl: animation fidelity over %s\n", FidelitySummary(report["worst"]).c_str());
   for (const nlohmann::json& p : report["players"]) {
     std::printf("howl:   %-16s %6d ticks  slide %.2f mm  penetration %.1f mm  roll %.3f deg\n",
                 p["name"].get<std::string>().c_str(), p["ticks"].get<int>(),

@@ -140,14 +140,8 @@ int main(int argc, char** argv) {
   std::printf("%s demo by %s on %s, %.1f s, %zu players\n", SourceText(demo.header.source),
               demo.header.player_name.c_str(), demo.header.level.c_str(), demo.DurationS(),
               names.size());
-  const nlohmann::json worst = howl::FidelityReport(fidelity)["worst"];
-  std::printf(
-      "animation: %d players, %d ticks: slide %.2f mm, penetration %.1f mm, roll %.3f deg, aim "
-      "%.3f deg, grip %.2f mm, %d non-finite ticks\n",
-      worst["players"].get<int>(), worst["ticks"].get<int>(), worst["slide_max_mm"].get<double>(),
-      worst["penetration_max_mm"].get<double>(), worst["roll_max_deg"].get<double>(),
-      worst["aim_max_deg"].get<double>(), worst["grip_max_mm"].get<double>(),
-      worst["non_finite_ticks"].get<int>());
+  std::printf("animation: %s\n",
+              howl::FidelitySummary(howl::FidelityReport(fidelity)["worst"]).c_str());
   for (const Round& r : rounds) {
     std::string line = "round " + std::to_string(r.number) + ":";
     for (const howl::RosterEntry& e : r.scores)
