@@ -164,10 +164,14 @@ class CharacterAnimator {
  private:
   const glm::mat4& Global(int joint);
   // `floor`, when given: a plane (character space: unit normal xyz, w = -dot(normal, point))
-  // the chain's inner joints stay at least `floor_clearance` metres above.
+  // the chain's inner joints stay at least `floor_clearance` metres above. `world`, when given:
+  // the level, which the chain's bones do not pass into on the way from its root (a knee or hock
+  // beside a wall, a box's edge), held as far out of it as `end_fixed` (the end must reach its
+  // target: a planted foot) allows.
   void SolveChain(const ChainRuntime& chain, const glm::vec3& target, int end_mode,
                   const glm::mat3* end_rotation, uint32_t debug_index,
-                  const glm::vec4* floor = nullptr, float floor_clearance = 0.0f);
+                  const glm::vec4* floor = nullptr, float floor_clearance = 0.0f,
+                  const CollisionWorld* world = nullptr, bool end_fixed = false);
   // Turns `chain` toward `aim` (character space) by its weights on top of `base_share`;
   // returns the chain's total weight.
   float PoseTurn(const LookProfile& chain, const glm::vec3& aim, float base_share);

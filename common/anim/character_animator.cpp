@@ -15,23 +15,35 @@
 #include "common/anim/fabrik.hpp"
 #include "common/core/finite.hpp"
 #include "common/sim/gun_pose.hpp"
+#include "common/world/collision.hpp"
 
 namespace howl {
 namespace {
 
 enum EndMode { kEndInherit = 0, kEndRest = 1, kEndExplicit = 2 };
 
-// FABRIK passes that keep the inner joints of p[0..m) at least `clearance` above `floor` (unit
-// normal xyz, offset w), each pushed out along the normal as it is placed: a knee or hock the
-// plain solve folded into the ground comes back out while the end still reaches `target`.
-// Positions, target and plane in one space (the animator's character space), metres. Returns the
-// passes run.
-int SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::vec3& target,
-                    const glm::vec4& floor, float clearance, float tolerance, int iterations) {
-  const glm::vec3 n(floor);
+// Planes the inner joints of a leg stay in front of: the ground it stands on and up to two
+// faces of the level its bones would pass into.
+constexpr int kMaxLegPlanes = 3;
+// Joints of the longest chain held off the level (a leg with a toe: hip, knee, hock, foot, toe
+// and one more), and how far (metres) its end may then fall short of its target.
+constexpr size_t kMaxHeldChain = 6;
+constexpr float kMaxHeldMiss = 0.0005f;
+
+// FABRIK passes that keep the inner joints of p[0..m) at least `clearance` in front of each of
+// planes[0..count) (unit normal xyz, offset w), each pushed out along the normals as it is
+// placed: a knee or hock the plain solve folded into the ground or a wall comes back out while
+// the end still reaches `target`. Positions, target and planes in one space (the animator's
+// character space), metres. Returns the passes run.
+int SolveAbovePlanes(glm::vec3* p, size_t m, const float* lengths, const glm::vec3& target,
+                     const glm::vec4* planes, int count, float clearance, float tolerance,
+                     int iterations) {
   auto push = [&](glm::vec3& q) {
-    const float under = clearance - (glm::dot(n, q) + floor.w);
-    if (under > 0.0f) q += n * under;
+    for (int k = 0; k < count; ++k) {
+      const glm::vec3 n(planes[k]);
+      const float under = clearance - (glm::dot(n, q) + planes[k].w);
+      if (under > 0.0f) q += n * under;
+    }
   };
   auto toward = [](const glm::vec3& from, const glm::vec3& to, float len) {
     const glm::vec3 d = to - from;
@@ -53,6 +65,71 @@ int SolveAboveFloor(glm::vec3* p, size_t m, const float* lengths, const glm::vec
     if (glm::length(p[m - 1] - target) <= tolerance) break;
   }
   return it;
+}
+
+// The first face of the level that the chain p[0..m) (character space, metres) passes through,
+// walking its bones from the root (`from_root`) or from the end back to the root: the face's
+// plane (character space, as SolveAbovePlanes takes) facing the side the walk came from.
+bool FirstCrossing(const CollisionWorld& world, const glm::mat4& character_to_world,
+                   const glm::vec3* p, size_t m, bool from_root, glm::vec4* plane) {
+  for (size_t k = 0; k + 1 < m; ++k) {
+    const size_t i = from_root ? k : m - 1 - k;
+    const size_t j = from_root ? k + 1 : m - 2 - k;
+    const glm::vec3 a(character_to_world * glm::vec4(p[i], 1.0f));
+    const glm::vec3 b(character_to_world * glm::vec4(p[j], 1.0f));
+    const glm::vec3 d = b - a;
+    const float len = glm::length(d);
+    RayHit hit;
+    if (len < 1e-6f || !world.Raycast(a, d / len, len, &hit)) continue;
+    // The character space is the world turned about +Y and moved: normals turn back by the
+    // transpose of the rotation.
+    const glm::vec3 n = glm::transpose(glm::mat3(character_to_world)) * hit.normal;
+    const glm::vec3 q = p[i] + (p[j] - p[i]) * (hit.distance / len);
+    *plane = glm::vec4(n, -glm::dot(n, q));
+    return true;
+  }
+  return false;
+}
+
+float PlaneDistance(const glm::vec4& plane, const glm::vec3& q) {
+  return glm::dot(glm::vec3(plane), q) + plane.w;
+}
+
+// A plane (character space) that the chain p[0..m) must keep its inner joints in front of so
+// its bones stay out of the level, with its root p[0] and `target` in front of it: the first
+// face crossed from the root, else the first crossed from the end, else (the chain wraps round
+// a solid's edge, root and end on different faces) the plane through that edge that leans
+// toward neither. False when the chain is clear or no such plane exists (the end itself is
+// inside, or past a thin solid).
+bool CrossingPlane(const CollisionWorld& world, const glm::mat4& character_to_world,
+                   const glm::vec3* p, size_t m, const glm::vec3& target, glm::vec4* plane) {
+  glm::vec4 a, b;
+  if (!FirstCrossing(world, character_to_world, p, m, true, &a)) return false;
+  if (PlaneDistance(a, target) >= 0.0f) {
+    *plane = a;
+    return true;
+  }
+  if (!FirstCrossing(world, character_to_world, p, m, false, &b)) return false;
+  if (PlaneDistance(b, p[0]) >= 0.0f) {
+    *plane = b;
+    return true;
+  }
+  const glm::vec3 na(a), nb(b);
+  const glm::vec3 edge = glm::cross(na, nb);
+  const float s2 = glm::dot(edge, edge);
+  if (s2 < 1e-6f) return false;
+  // A point on both planes (n . x = -w for each).
+  const float c = glm::dot(na, nb);
+  const glm::vec3 e = (na * (-a.w + b.w * c) + nb * (-b.w + a.w * c)) / (1.0f - c * c);
+  glm::vec3 n = glm::cross(edge, target - p[0]);
+  const float len = glm::length(n);
+  if (len < 1e-6f) return false;
+  n /= len;
+  if (glm::dot(n, na + nb) < 0.0f) n = -n;
+  // Only a plane between the two faces' touches the solid along the edge alone.
+  if (glm::dot(n, na) < 0.0f || glm::dot(n, nb) < 0.0f) return false;
+  *plane = glm::vec4(n, -glm::dot(n, e));
+  return PlaneDistance(*plane, p[0]) >= 0.0f && PlaneDistance(*plane, target) >= 0.0f;
 }
 
 }  // namespace
@@ -113,7 +190,8 @@ const glm::mat4& CharacterAnimator::Global(int joint) {
 
 void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& target, int end_mode,
                                    const glm::mat3* end_rotation, uint32_t debug_index,
-                                   const glm::vec4* floor, float floor_clearance) {
+                                   const glm::vec4* floor, float floor_clearance,
+                                   const CollisionWorld* world, bool end_fixed) {
   const size_t m = c.joints.size();
   const int parent = rig_->skeleton().parents[c.joints[0]];
   const std::span<const glm::mat3> rest_inv = rig_->rest_linear_inverse();
@@ -140,14 +218,44 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
   job.max_iterations = c.max_iterations;
   job.Run();
   debug_.ik_iterations += job.iterations;
+  glm::vec4 planes[kMaxLegPlanes];
+  int plane_count = 0;
   if (floor) {
+    planes[plane_count++] = *floor;
     const glm::vec3 n(*floor);
     for (size_t i = 1; i + 1 < m; ++i) {
       if (glm::dot(n, p[i]) + floor->w < floor_clearance - 1e-4f) {
-        debug_.ik_iterations += SolveAboveFloor(p, m, c.lengths.data(), target, *floor,
-                                                floor_clearance, c.tolerance, c.max_iterations);
+        debug_.ik_iterations +=
+            SolveAbovePlanes(p, m, c.lengths.data(), target, planes, plane_count, floor_clearance,
+                             c.tolerance, c.max_iterations);
         break;
       }
+    }
+  }
+  // The ground plane is only the ground under the foot: a wall beside the leg, or a box's edge
+  // it swings past, is found along the bones and held off as another plane, then the next.
+  const int ground_planes = plane_count;
+  if (world && m > 2 && plane_count < kMaxLegPlanes &&
+      CrossingPlane(*world, character_to_world_, p, m, target, &planes[plane_count])) {
+    glm::vec3 free[kMaxHeldChain];
+    const bool keep = m <= kMaxHeldChain;
+    if (keep) std::copy(p, p + m, free);
+    do {
+      ++plane_count;
+      debug_.ik_iterations += SolveAbovePlanes(p, m, c.lengths.data(), target, planes, plane_count,
+                                               floor_clearance, c.tolerance, c.max_iterations);
+    } while (plane_count < kMaxLegPlanes &&
+             CrossingPlane(*world, character_to_world_, p, m, target, &planes[plane_count]));
+    // Held off by the clearance a fixed end (a planted foot) falls short (a leg wedged against
+    // a wall or round a corner): touching the level instead, and where even that misses, as
+    // solved without the level, so the foot does not slide.
+    if (end_fixed && keep && glm::length(p[m - 1] - target) > kMaxHeldMiss) {
+      for (int k = ground_planes; k < plane_count; ++k)
+        planes[k].w += floor_clearance;
+      std::copy(free, free + m, p);
+      debug_.ik_iterations += SolveAbovePlanes(p, m, c.lengths.data(), target, planes, plane_count,
+                                               floor_clearance, c.tolerance, c.max_iterations);
+      if (glm::length(p[m - 1] - target) > kMaxHeldMiss) std::copy(free, free + m, p);
     }
   }
 
@@ -323,7 +431,7 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
     const glm::vec3 ground_char = to_character(ground);
     const glm::vec4 floor(n_char, -glm::dot(n_char, ground_char));
     SolveChain(rig.legs()[i], to_character(f.position), kEndExplicit, &tilt, chain_index++, &floor,
-               prof.gait.swing_clearance);
+               prof.gait.swing_clearance, in.world, f.phase == FootPhase::kPlanted);
   }
 
   chain_index = static_cast<uint32_t>(rig.legs().size());

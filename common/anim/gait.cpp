@@ -188,13 +188,50 @@ bool GaitJob::Run() {
   };
   // Where a swing starting now should end: where home will be at landing, half a stance ahead.
   auto toe_world = [&](size_t i) { return RotateYaw(yaw, legs[i].toe); };
+  auto hip_world = [&](size_t i) {
+    return root + glm::vec3(0.0f, *body_offset, 0.0f) + RotateYaw(yaw, legs[i].hip);
+  };
+  // A spot the leg can reach: no part of the level on the line from the hip to the foot joint
+  // there, so the foot neither lands beyond a wall the body runs against nor on a top beside
+  // it that the leg would cut through (a ray from inside a solid finds its underside: a spot
+  // inside one fails here too).
+  auto can_stand = [&](size_t i, float x, float z, float ground) {
+    if (!world) return true;
+    const glm::vec3 hip = hip_world(i);
+    const glm::vec3 d = glm::vec3(x, ground + legs[i].home.y, z) - hip;
+    const float dist = glm::length(d);
+    RayHit hit;
+    return dist < 1e-4f || !world->Raycast(hip, d / dist, dist, &hit);
+  };
   // Also sets the foot's swing end normal. The spot keeps tread_margin from a step's edge
   // along the step, so neither the toe nor the shin meets a riser or a nose.
   auto predict = [&](size_t i) {
-    glm::vec3 p = home_world(i) + flat_velocity * (swing_time * 1.5f);
+    const glm::vec3 home = home_world(i);
+    const glm::vec3 stride = flat_velocity * (swing_time * 1.5f);
+    glm::vec3 p = home + stride;
     float here = root.y;
     glm::vec3 n_here(0.0f, 1.0f, 0.0f);
     bool found = GroundAt(*this, p.x, p.z, &here, &n_here);
+    if (world && !(found && can_stand(i, p.x, p.z, here))) {
+      // A shorter stride, down to none, then a spot drawn in from home toward the hip (a leg
+      // spread wider than the body, beside a wall): the first that the leg can stand on. Where
+      // none can, the full stride stays (the body is leaving its ground: off a ledge, or
+      // pushed).
+      const glm::vec3 hip = hip_world(i);
+      const glm::vec3 inward(hip.x - home.x, 0.0f, hip.z - home.z);
+      for (const float s : {0.75f, 0.5f, 0.25f, 0.0f, -0.5f}) {
+        const glm::vec3 q = s >= 0.0f ? home + stride * s : home - inward * s;
+        float h;
+        glm::vec3 nq;
+        if (GroundAt(*this, q.x, q.z, &h, &nq) && can_stand(i, q.x, q.z, h)) {
+          p = q;
+          here = h;
+          n_here = nq;
+          found = true;
+          break;
+        }
+      }
+    }
     if (world && g.tread_margin > 0.0f && found) {
       glm::vec3 dir(p.x - feet[i].position.x, 0.0f, p.z - feet[i].position.z);
       const float run = glm::length(dir);
@@ -414,7 +451,16 @@ bool GaitJob::Run() {
     const glm::vec3 d = f.position - hip;
     const float reach = g.reach * legs[i].length;
     const float dist = glm::length(d);
-    if (dist <= reach * 1.001f) continue;
+    if (dist <= reach * 1.001f) {
+      // A planted foot the body has moved past a wall's edge or a box's corner from (its leg
+      // would bend round the level to keep it, and fall short): it steps to where it can stand.
+      RayHit hit;
+      if (world && f.phase == FootPhase::kPlanted && dist > 1e-4f &&
+          world->Raycast(hip, d / dist, dist, &hit)) {
+        start_swing(i);
+      }
+      continue;
+    }
     const glm::vec3 held = hip + d * (reach / dist);
     float ground;
     const bool buried =

@@ -1,11 +1,13 @@
-// Procedural gait as a job: per leg, the foot target follows the original path. Stance: the
-// planted foot stays fixed in the world while the body moves over it. Swing: two slerps through
-// the air (lift, then descend), only the descent reacting to the ground via raycasts; the apex is
-// raised until the path (and the toe) clears the ground sampled under it, so a foot lifts clear
-// of a higher tread before it moves over it. Landing spots keep off a step's edge. Phase groups
-// take turns; the body height eases toward the planted feet and sinks when a foot would be out of
-// reach, but never folds another leg below min_leg_height. Each foot carries the ground normal it
-// turns to. World space is +Y up, metres.
+// Procedural gait as a job: per leg, the foot target follows the original path. Stance: the planted
+// foot stays fixed in the world while the body moves over it. Swing: two slerps through the air
+// (lift, then descend), only the descent reacting to the ground via raycasts; the apex is raised
+// until the path (and the toe) clears the ground sampled under it, so a foot lifts clear of a
+// higher tread before it moves over it. Landing spots keep off a step's edge, and are ones the leg
+// reaches from the hip without passing through the level (beside or against a wall the stride
+// shortens, or the spot draws in toward the hip); a planted foot the body has moved round a wall's
+// edge from steps again. Phase groups take turns; the body height eases toward the planted feet and
+// sinks when a foot would be out of reach, but never folds another leg below min_leg_height. Each
+// foot carries the ground normal it turns to. World space is +Y up, metres.
 #pragma once
 
 #include <cstdint>
