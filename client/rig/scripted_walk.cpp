@@ -92,6 +92,25 @@ ScriptedWalk ArenaWalkScript() {
       {1.0f, 0.5f, -0.5f, east, false},  // diagonal forward-left
       {2.0f, 0.7f, 0.0f, east, false},   // walk home
       {1.0f, 0.0f, 0.0f, 0.0f, false},   // turn back to face +Z
+      // As a bot moves against cover.02 (x = 13.85 m, z in [-5, -1]): backs off at full speed,
+      // strafes into the wall, slides along it both ways with a dead stop between, turns to face
+      // it and walks into it, turns back and returns. Each move starts from rest and is undone
+      // by its mirror, and the wall stops the strafe, so the walk comes home to its start.
+      {0.8f, -1.0f, 0.0f, 0.0f, false},   // backwards at full speed
+      {0.15f, 0.0f, 0.0f, 0.0f, false},   // stop
+      {0.6f, 0.0f, -1.0f, 0.0f, false},   // strafe left (+X) into the wall
+      {0.15f, 0.0f, 0.0f, 0.0f, false},   // stop against it
+      {0.4f, -0.6f, -0.6f, 0.0f, false},  // slide along it, backwards
+      {0.1f, 0.0f, 0.0f, 0.0f, false},    // dead stop
+      {0.4f, 0.6f, -0.6f, 0.0f, false},   // slide along it, forwards
+      {0.15f, 0.0f, 0.0f, 0.0f, false},   // stop
+      {0.3f, 0.0f, 0.0f, east, false},    // turn to face the wall
+      {0.3f, 0.4f, 0.0f, east, false},    // walk into it
+      {0.3f, 0.0f, 0.0f, 0.0f, false},    // turn back
+      {0.6f, 0.0f, 0.5f, 0.0f, false},    // strafe right, away from it
+      {0.15f, 0.0f, 0.0f, 0.0f, false},   // stop
+      {0.8f, 1.0f, 0.0f, 0.0f, false},    // forwards at full speed, home
+      {0.3f, 0.0f, 0.0f, 0.0f, false},    // stop
   };
   return w;
 }
