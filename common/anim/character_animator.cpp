@@ -25,8 +25,8 @@ enum EndMode { kEndInherit = 0, kEndRest = 1, kEndExplicit = 2 };
 // Planes the inner joints of a leg stay in front of: the ground it stands on and up to two
 // faces of the level its bones would pass into.
 constexpr int kMaxLegPlanes = 3;
-// Joints of the longest chain held off the level (a leg with a toe: hip, knee, hock, foot, toe
-// and one more), and how far (metres) its end may then fall short of its target.
+// Most joints of a chain whose solve without the level is kept to fall back on, and how far
+// (metres) a planted foot held off the level may fall short of its target.
 constexpr size_t kMaxHeldChain = 6;
 constexpr float kMaxHeldMiss = 0.0005f;
 
@@ -126,7 +126,7 @@ bool CrossingPlane(const CollisionWorld& world, const glm::mat4& character_to_wo
   if (len < 1e-6f) return false;
   n /= len;
   if (glm::dot(n, na + nb) < 0.0f) n = -n;
-  // Only a plane between the two faces' touches the solid along the edge alone.
+  // Only a plane leaning between the two faces touches the solid along the edge alone.
   if (glm::dot(n, na) < 0.0f || glm::dot(n, nb) < 0.0f) return false;
   *plane = glm::vec4(n, -glm::dot(n, e));
   return PlaneDistance(*plane, p[0]) >= 0.0f && PlaneDistance(*plane, target) >= 0.0f;
@@ -237,9 +237,9 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
   const int ground_planes = plane_count;
   if (world && m > 2 && plane_count < kMaxLegPlanes &&
       CrossingPlane(*world, character_to_world_, p, m, target, &planes[plane_count])) {
-    glm::vec3 free[kMaxHeldChain];
+    glm::vec3 unheld[kMaxHeldChain];
     const bool keep = m <= kMaxHeldChain;
-    if (keep) std::copy(p, p + m, free);
+    if (keep) std::copy(p, p + m, unheld);
     do {
       ++plane_count;
       debug_.ik_iterations += SolveAbovePlanes(p, m, c.lengths.data(), target, planes, plane_count,
@@ -252,10 +252,10 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
     if (end_fixed && keep && glm::length(p[m - 1] - target) > kMaxHeldMiss) {
       for (int k = ground_planes; k < plane_count; ++k)
         planes[k].w += floor_clearance;
-      std::copy(free, free + m, p);
+      std::copy(unheld, unheld + m, p);
       debug_.ik_iterations += SolveAbovePlanes(p, m, c.lengths.data(), target, planes, plane_count,
                                                floor_clearance, c.tolerance, c.max_iterations);
-      if (glm::length(p[m - 1] - target) > kMaxHeldMiss) std::copy(free, free + m, p);
+      if (glm::length(p[m - 1] - target) > kMaxHeldMiss) std::copy(unheld, unheld + m, p);
     }
   }
 
