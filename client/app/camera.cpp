@@ -93,10 +93,12 @@ void OrbitCamera::Follow(const glm::vec3& focus, float focus_height, float fov_d
       if (world->Raycast(focus, back, distance + 0.25f, &hit)) continue;
       if (world->OverlapCapsule({eye, eye, kEyeRadius}, contact, 1) > 0) continue;
       if (feet_len > 1e-3f && world->Raycast(eye, to_feet / feet_len, feet_len, &hit)) continue;
-      bool low_clear = true;
-      for (const glm::vec3& v : low_views)
-        low_clear = low_clear && !world->Raycast(eye, v, std::min(kClearance, distance), &hit);
-      if (!low_clear) continue;
+      // A wall ahead blocks the centre of the lower view; one that only blocks a lower corner
+      // runs alongside (the shoulder's side) and leaves the view open.
+      bool clear[3];
+      for (int k = 0; k < 3; ++k)
+        clear[k] = !world->Raycast(eye, low_views[k], std::min(kClearance, distance), &hit);
+      if (!clear[0] || (!clear[1] && !clear[2])) continue;
       break;
     }
     distance = std::max(distance, kMinDistance * 0.25f);
@@ -120,10 +122,12 @@ void OrbitCamera::FollowPlayer(const glm::vec3& feet, const glm::vec3& middle, f
   // The shoulder point comes in toward the head where a wall is closer than the offset.
   const glm::vec3 head = feet + glm::vec3(0.0f, kFocusHeight, 0.0f);
   const glm::vec3 side = glm::vec3(-std::cos(yaw_), 0.0f, std::sin(yaw_)) * shoulder_;
+  // The pivot keeps the eye's radius plus a margin from the wall, so the eye behind it has room.
+  constexpr float kWallRoom = 0.45f;
   float offset = kShoulderOffset;
   RayHit hit;
-  if (world && world->Raycast(head, side, kShoulderOffset + 0.3f, &hit)) {
-    offset = std::max(0.0f, hit.distance - 0.3f);
+  if (world && world->Raycast(head, side, kShoulderOffset + kWallRoom, &hit)) {
+    offset = std::max(0.0f, hit.distance - kWallRoom);
   }
   Follow(head + side * offset, kFocusHeight, fov_deg, world);
 }

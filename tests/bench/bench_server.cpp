@@ -64,6 +64,9 @@ void BM_ServerTick(benchmark::State& state) {
       static_cast<double>(after.shots - before.shots) * kTickRate / ticks;
   state.counters["snapshot_bytes_per_tick"] =
       static_cast<double>(after.snapshot_bytes - before.snapshot_bytes) / ticks;
+  // Of those, the snapshot history (the previous ticks' players, for the tick animation).
+  state.counters["history_bytes_per_tick"] =
+      static_cast<double>(after.snapshot_history_bytes - before.snapshot_history_bytes) / ticks;
   state.counters["server_ms_per_tick"] = server_s * 1e3 / ticks;
 }
 BENCHMARK(BM_ServerTick)->Arg(16)->Arg(64)->UseManualTime()->Unit(benchmark::kMicrosecond);

@@ -2,6 +2,7 @@
 
 import argparse
 import json
+import math
 import os
 import re
 import signal
@@ -126,3 +127,36 @@ def stop_netsim(proc):
     rc = proc.wait(timeout=5)
     check(rc == 0, f"netsim exited 0 on SIGTERM (got {rc})")
     return json.loads(proc.stdout().strip().splitlines()[-1])
+
+
+def load_footfalls(path):
+    """The JSON lines howl-bot --footfalls and howl-demo --footfalls write."""
+    with open(path) as f:
+        return [json.loads(line) for line in f]
+
+
+def by_key(footfalls):
+    return {(f["player"], f["leg"], f["tick"]): (f["x"], f["y"], f["z"]) for f in footfalls}
+
+
+def compare_footfalls(a, b, what, min_players=4):
+    """Every footfall of a player both saw appears in both, within one tick and 1 mm."""
+    players = {f["player"] for f in a} & {f["player"] for f in b}
+    check(len(players) >= min_players,
+          f"{what}: both saw at least {min_players} players ({sorted(players)})")
+    ka = {k: v for k, v in by_key(a).items() if k[0] in players}
+    kb = {k: v for k, v in by_key(b).items() if k[0] in players}
+    worst = 0.0
+    unmatched = []
+    for key, pos in ka.items():
+        player, leg, tick = key
+        near = [kb[(player, leg, t)] for t in (tick, tick - 1, tick + 1) if (player, leg, t) in kb]
+        if not near:
+            unmatched.append(key)
+            continue
+        worst = max(worst, min(math.dist(pos, p) for p in near))
+    check(len(ka) > 200, f"{what}: enough footfalls to compare ({len(ka)} and {len(kb)})")
+    check(not unmatched and len(ka) == len(kb),
+          f"{what}: every footfall is in both within one tick ({len(ka)} and {len(kb)}; "
+          f"unmatched {unmatched[:5]})")
+    check(worst <= 0.001, f"{what}: footfalls within 1 mm (worst {worst * 1000:.3f} mm)")

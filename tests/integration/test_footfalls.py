@@ -14,46 +14,15 @@ snapshot, about 0.01 such runs per test run of ~1,300 snapshots per watcher; net
 fixes the loss pattern per packet order, so most runs see none at all."""
 
 import json
-import math
 import os
 import subprocess
 import tempfile
 
-from howl_testlib import Process, check, free_udp_port, parse_args, start_netsim, stop_netsim
+from howl_testlib import (Process, check, compare_footfalls, free_udp_port, load_footfalls,
+                          parse_args, start_netsim, stop_netsim)
 
 args = parse_args()
 bin_dir = args.bin_dir
-
-
-def load(path):
-    with open(path) as f:
-        return [json.loads(line) for line in f]
-
-
-def by_key(footfalls):
-    return {(f["player"], f["leg"], f["tick"]): (f["x"], f["y"], f["z"]) for f in footfalls}
-
-
-def compare(a, b, what):
-    """Every footfall of a player both saw appears in both, within one tick and 1 mm."""
-    players = {f["player"] for f in a} & {f["player"] for f in b}
-    check(len(players) >= 4, f"{what}: both saw at least the four playing bots ({sorted(players)})")
-    ka = {k: v for k, v in by_key(a).items() if k[0] in players}
-    kb = {k: v for k, v in by_key(b).items() if k[0] in players}
-    worst = 0.0
-    unmatched = []
-    for key, pos in ka.items():
-        player, leg, tick = key
-        near = [kb[(player, leg, t)] for t in (tick, tick - 1, tick + 1) if (player, leg, t) in kb]
-        if not near:
-            unmatched.append(key)
-            continue
-        worst = max(worst, min(math.dist(pos, p) for p in near))
-    check(len(ka) > 200, f"{what}: enough footfalls to compare ({len(ka)} and {len(kb)})")
-    check(not unmatched and len(ka) == len(kb),
-          f"{what}: every footfall is in both within one tick ({len(ka)} and {len(kb)}; "
-          f"unmatched {unmatched[:5]})")
-    check(worst <= 0.001, f"{what}: footfalls within 1 mm (worst {worst * 1000:.3f} mm)")
 
 
 with tempfile.TemporaryDirectory() as tmp:
@@ -92,9 +61,9 @@ with tempfile.TemporaryDirectory() as tmp:
                   f"netsim dropped snapshots ({stats['down']['dropped_loss']})")
         server.kill()
 
-    a = load(os.path.join(tmp, "watchA.jsonl"))
-    b = load(os.path.join(tmp, "watchB.jsonl"))
-    compare(a, b, "two watchers at 150 ms, 5% loss")
+    a = load_footfalls(os.path.join(tmp, "watchA.jsonl"))
+    b = load_footfalls(os.path.join(tmp, "watchB.jsonl"))
+    compare_footfalls(a, b, "two watchers at 150 ms, 5% loss")
     for w in watchers:
         report = json.loads(w.stdout())
         fidelity = report["totals"]["animation"]
@@ -106,7 +75,7 @@ with tempfile.TemporaryDirectory() as tmp:
                              os.path.join(tmp, "watchA.howldemo"), "--footfalls", replayed],
                             capture_output=True, text=True, timeout=120)
     check(result.returncode == 0, f"howl-demo replays watchA's recording: {result.stderr}")
-    compare(a, load(replayed), "watchA live and its demo replayed")
+    compare_footfalls(a, load_footfalls(replayed), "watchA live and its demo replayed")
 
     demos = sorted(os.listdir(record_dir))
     check(len(demos) == 1, f"the server recorded the match in one demo ({demos})")
@@ -115,5 +84,5 @@ with tempfile.TemporaryDirectory() as tmp:
                              "--footfalls", from_server], capture_output=True, text=True,
                             timeout=120)
     check(result.returncode == 0, f"howl-demo replays the server's recording: {result.stderr}")
-    compare(a, load(from_server), "watchA live and the server's recording replayed")
+    compare_footfalls(a, load_footfalls(from_server), "watchA live and the server's recording replayed")
     print("footfalls: ok")

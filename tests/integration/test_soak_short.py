@@ -5,8 +5,10 @@ never crashes, that its memory stays flat after warm-up (VmRSS at the end <= aft
 that every bot process stayed connected, and that the server exits 0 on SIGTERM. Two of the
 bots (one process, there from start to end) animate every player they see (--animate): their
 memory stays flat too (the animations of players that left are dropped), and the animation's
-fidelity over every player meets the gait bars (slide <= 1 mm, roll < 0.1 degrees, no
-non-finite tick).
+fidelity over every player meets the gait bars for slide (<= 1 mm) and roll (< 0.1 degrees),
+with no non-finite tick; the deepest leg penetration is printed (players joining and leaving at
+this churn still find cases above the 10 mm bar, which integration.demo_match holds for a
+steady match).
 By hand, the long version (64 players with the watchers):
 test_soak_short.py --bin-dir B --source-dir S --bots 62 --duration 600
 """
@@ -137,7 +139,8 @@ try:
            f"the watchers animated every bot ({animation['players']} players)")
     expect(animation["slide_max_mm"] <= 1.0 and animation["roll_max_deg"] < 0.1
            and animation["non_finite_ticks"] == 0,
-           "the animation meets the gait bars live (slide <= 1 mm, roll < 0.1 deg, finite)")
+           "the animation meets the slide and roll bars live (slide <= 1 mm, roll < 0.1 deg, "
+           "finite)")
     expect(server.proc.poll() is None, "the server is still running at the end")
     rss_end = rss_kb(server.proc.pid) if server.proc.poll() is None else -1
     print(f"server VmRSS at the end: {rss_end} kB (after warm-up {rss_warm} kB, "
