@@ -70,7 +70,8 @@ struct ScriptedWalk {
 // The arena walk: up the stairs onto platform A, stop, pause, strafe off its 1.2 m ledge,
 // back, turn on the spot, run to the gentle ramp, up onto platform B, down backwards, diagonal
 // zig-zag and home, then against cover.02 as a bot presses a wall (backing off, strafing into
-// it, sliding both ways with a dead stop, turning to it and walking in). Starts at (12, 0, 1) facing +Z (see assets/generators/arena.cpp).
+// it, sliding both ways with a dead stop, turning to it and walking in). Starts at (12, 0, 1)
+// facing +Z (see assets/generators/arena.cpp).
 ScriptedWalk ArenaWalkScript();
 
 // Runs `walk` with `rig` over `world`, one WalkFrame per frame into *frames. Returns false with
