@@ -31,18 +31,19 @@ std::string FormatViolations(const uint32_t (&counts)[static_cast<size_t>(Violat
 
 std::string FormatStats(const ServerStats& s, double wall_s, double cpu_s) {
   char line[360];
-  std::snprintf(
-      line, sizeof(line),
-      "stats ticks=%llu snapshots=%llu full_snapshots=%llu snapshot_payload_bytes=%llu "
-      "snapshot_history_bytes=%llu shots=%llu malformed=%llu refused=%llu wall_s=%.2f cpu_s=%.3f cpu_pct=%.2f",
-      static_cast<unsigned long long>(s.ticks), static_cast<unsigned long long>(s.snapshots_sent),
-      static_cast<unsigned long long>(s.full_snapshots),
-      static_cast<unsigned long long>(s.snapshot_bytes),
-      static_cast<unsigned long long>(s.snapshot_history_bytes),
-      static_cast<unsigned long long>(s.shots),
-      static_cast<unsigned long long>(s.malformed_packets),
-      static_cast<unsigned long long>(s.refused), wall_s, cpu_s,
-      wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
+  std::snprintf(line, sizeof(line),
+                "stats ticks=%llu snapshots=%llu full_snapshots=%llu snapshot_payload_bytes=%llu "
+                "snapshot_history_bytes=%llu shots=%llu malformed=%llu refused=%llu wall_s=%.2f "
+                "cpu_s=%.3f cpu_pct=%.2f",
+                static_cast<unsigned long long>(s.ticks),
+                static_cast<unsigned long long>(s.snapshots_sent),
+                static_cast<unsigned long long>(s.full_snapshots),
+                static_cast<unsigned long long>(s.snapshot_bytes),
+                static_cast<unsigned long long>(s.snapshot_history_bytes),
+                static_cast<unsigned long long>(s.shots),
+                static_cast<unsigned long long>(s.malformed_packets),
+                static_cast<unsigned long long>(s.refused), wall_s, cpu_s,
+                wall_s > 0 ? 100.0 * cpu_s / wall_s : 0.0);
   uint64_t rejected = 0;
   std::string violations;
   for (size_t i = 0; i < static_cast<size_t>(Violation::kCount); ++i) {
