@@ -121,7 +121,6 @@ ScriptedWalk ArenaWalkScript() {
 
 bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const ScriptedWalk& walk,
                      std::vector<WalkFrame>* frames, std::string* error) {
-  const size_t legs = rig.legs().size();
   MoveParams params;
   params.tick_dt = walk.dt;
   MoveState state;
@@ -135,9 +134,6 @@ bool RunScriptedWalk(const CharacterRig& rig, const CollisionWorld& world, const
   float yaw_from = walk.start_yaw;
   float yaw = walk.start_yaw;
   float time = 0.0f;
-  const RigProfile& profile = rig.profile();
-  const int pelvis = profile.pelvis;
-  const std::span<const glm::mat3> rest_inverse = rig.rest_linear_inverse();
   for (int f = 0; f < walk.frames && !walk.segments.empty(); ++f) {
     const WalkSegment& seg = walk.segments[segment];
     const float dt = seg.paused ? 0.0f : walk.dt;
