@@ -137,10 +137,10 @@ bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* 
                             glm::length(glm::vec3(a[2])));
     const glm::vec3 scale_b(glm::length(glm::vec3(b[0])), glm::length(glm::vec3(b[1])),
                             glm::length(glm::vec3(b[2])));
-    const glm::mat3 ra(glm::vec3(a[0]) / scale_a.x, glm::vec3(a[1]) / scale_a.y,
-                       glm::vec3(a[2]) / scale_a.z);
-    const glm::mat3 rb(glm::vec3(b[0]) / scale_b.x, glm::vec3(b[1]) / scale_b.y,
-                       glm::vec3(b[2]) / scale_b.z);
+    const glm::mat3 ra = glm::mat3(glm::vec3(a[0]) / scale_a.x, glm::vec3(a[1]) / scale_a.y,
+                                   glm::vec3(a[2]) / scale_a.z);
+    const glm::mat3 rb = glm::mat3(glm::vec3(b[0]) / scale_b.x, glm::vec3(b[1]) / scale_b.y,
+                                   glm::vec3(b[2]) / scale_b.z);
     const glm::mat3 r = glm::mat3_cast(glm::slerp(glm::quat_cast(ra), glm::quat_cast(rb), t));
     const glm::vec3 scale = glm::mix(scale_a, scale_b, t);
     glm::mat4 m(1.0f);
