@@ -27,9 +27,11 @@ target_link_libraries(howl_rig_check PUBLIC howl_anim howl_common)
 add_executable(howl-rig ${CMAKE_CURRENT_SOURCE_DIR}/rig/main.cpp)
 target_link_libraries(howl-rig PRIVATE howl_rig_check CLI11::CLI11)
 
-# howl_tick_anim: remote players animated on fixed server ticks from the snapshots, with their
-# footfalls and live fidelity figures. No GL: howl, howl-bot --animate and howl-demo share it.
+# howl_tick_anim: players animated on fixed server ticks from the snapshots (the local player
+# from its confirmed and predicted ticks), with their footfalls and live fidelity figures. No GL:
+# howl, howl-bot --animate and howl-demo share it.
 add_library(howl_tick_anim STATIC ${CMAKE_CURRENT_SOURCE_DIR}/anim/tick_animator.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/anim/own_animator.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/anim/fidelity_report.cpp)
 target_link_libraries(howl_tick_anim PUBLIC howl_rig_check howl_client_core)
 if(TARGET howl-demo)

@@ -231,10 +231,7 @@ void Server::Tick(double now_s) {
   match_->Update(Now(), &events_);
   ApplyMatchEvents();
   UpdateRecording();
-  snapshot_accumulator_ +=
-      static_cast<double>(config_.snapshot_rate) / static_cast<double>(config_.tick_rate);
-  if (snapshot_accumulator_ >= 1.0 - 1e-9) {
-    snapshot_accumulator_ -= 1.0;
+  if (IsSnapshotTick(tick_, config_.tick_rate, config_.snapshot_rate)) {
     // The history holds the world at snapshot ticks only: clients interpolate between
     // snapshots, so rewinding between the same two states reproduces what the shooter saw.
     std::vector<std::pair<uint8_t, glm::vec3>> feet;

@@ -201,7 +201,6 @@ class Server {
   bool started_clock_ = false;
   double clock_start_s_ = 0.0;
   uint64_t fire_cooldown_ticks_ = 15;
-  double snapshot_accumulator_ = 0.0;
   SnapshotFanout fanout_;
   MatchRecorder recorder_;
   // Starts a match's recording when the first player is in; ends it when the last has left.

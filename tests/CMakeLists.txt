@@ -13,7 +13,7 @@ set(HOWL_UNIT_LIBS_client howl_client_core)
 # core.
 set(HOWL_UNIT_EXTRA_SOURCES_client ${CMAKE_SOURCE_DIR}/client/app/match_feedback.cpp)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
-set(HOWL_UNIT_LIBS_netcode howl_local_match)
+set(HOWL_UNIT_LIBS_netcode howl_local_match howl_tick_anim)
 # Sound (client/audio): the WAV reader, the events-to-sounds choice and OpenAL on a loopback
 # device; built with the graphical client, as OpenAL is.
 set(HOWL_UNIT_LIBS_audio howl_audio)

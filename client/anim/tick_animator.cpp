@@ -1,6 +1,7 @@
 #include "client/anim/tick_animator.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include <glm/geometric.hpp>
 #include <glm/gtc/quaternion.hpp>
@@ -10,8 +11,70 @@
 
 namespace howl {
 
-TickAnimator::TickAnimator(const CharacterRig* rig, const CollisionWorld* world)
-    : rig_(rig), world_(world) {}
+bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const PlayerView& v,
+                 uint32_t tick, int tick_rate, bool measure, AnimatedPlayer* player,
+                 std::vector<Footfall>* landed) {
+  const float dt = 1.0f / static_cast<float>(std::max(tick_rate, 1));
+  AnimatedPlayer& p = *player;
+  CharacterAnimator& anim = p.animator;
+  const bool fresh = p.current_world.empty();
+  const bool teleported =
+      !fresh &&
+      glm::length(v.position - glm::vec3(anim.CharacterToWorld()[3])) > TickAnimator::kTeleport_m;
+  const bool boundary = tick % TickAnimator::kSyncTicks == 0;
+  const bool resync = tick % TickAnimator::ResyncTicks(tick_rate) == 0;
+  if (teleported || (!p.synced && boundary) || resync || fresh) {
+    // Starting over plants the feet under the body: the same on every client that starts here.
+    anim.Reset();
+    p.meter.Break();
+    if (!p.synced && boundary) p.synced = true;
+  }
+  AnimateInput in;
+  in.root_position = v.position;
+  in.yaw = v.yaw;
+  in.velocity = v.velocity;
+  in.aim_point = v.aim_point;
+  in.dt = dt;
+  in.world = &world;
+  if (!anim.Update(in)) return false;
+  p.tick = tick;
+  p.previous_world = fresh ? std::vector<glm::mat4>(anim.JointWorldMatrices().begin(),
+                                                    anim.JointWorldMatrices().end())
+                           : std::move(p.current_world);
+  p.current_world.assign(anim.JointWorldMatrices().begin(), anim.JointWorldMatrices().end());
+  const std::span<const glm::mat4> skin = anim.SkinningMatrices();
+  if (fresh)
+    p.previous_skin.assign(skin.begin(), skin.end());
+  else
+    p.previous_skin.swap(p.current_skin);
+  p.current_skin.assign(skin.begin(), skin.end());
+
+  const std::span<const FootState> legs = anim.Feet();
+  if (p.landings.size() != legs.size()) p.landings.assign(legs.size(), 0);
+  for (size_t i = 0; i < legs.size(); ++i) {
+    // A reset zeroes the count; only a count that went up is a landing.
+    if (legs[i].landings > p.landings[i] && p.synced && landed != nullptr) {
+      landed->push_back({p.id, static_cast<uint8_t>(i), tick, legs[i].position});
+    }
+    p.landings[i] = legs[i].landings;
+  }
+  if (!p.synced || !measure) return true;
+  WalkFrame frame;
+  frame.frame = static_cast<int>(tick);
+  frame.dt = dt;
+  CaptureWalkFrame(rig, anim, in, world, &frame);
+  p.meter.Add(frame);
+  ++p.ticks;
+  return true;
+}
+
+uint32_t TickAnimator::ResyncTicks(int tick_rate) {
+  const double boundaries = std::round(kResync_s * std::max(tick_rate, 1) / kSyncTicks);
+  return kSyncTicks * static_cast<uint32_t>(std::max(boundaries, 1.0));
+}
+
+TickAnimator::TickAnimator(const CharacterRig* rig, const CollisionWorld* world, TickPlayers which)
+    : rig_(rig), world_(world), which_(which) {}
 
 void TickAnimator::Advance(const ClientSession& session, uint32_t up_to_tick) {
   up_to_tick = std::min(up_to_tick, session.NewestSnapshotTick());
@@ -32,7 +95,7 @@ void TickAnimator::Advance(const ClientSession& session, uint32_t up_to_tick) {
   }
   WorldView view;
   for (uint32_t t = tick_ + 1; t <= up_to_tick; ++t) {
-    if (!session.SampleTick(t, &view)) continue;
+    if (!session.SampleTick(t, &view, which_)) continue;
     Step(view, rate);
   }
   tick_ = up_to_tick;
@@ -40,7 +103,6 @@ void TickAnimator::Advance(const ClientSession& session, uint32_t up_to_tick) {
 
 void TickAnimator::Step(const WorldView& view, int tick_rate) {
   const uint32_t tick = static_cast<uint32_t>(view.render_tick);
-  const float dt = 1.0f / static_cast<float>(std::max(tick_rate, 1));
   for (const PlayerView& v : view.players) {
     auto it = players_.find(v.id);
     if (it == players_.end()) {
@@ -52,7 +114,8 @@ void TickAnimator::Step(const WorldView& view, int tick_rate) {
     // The interpolator's placeholder once the name is gone (the player's last snapshots come
     // after the server said it left).
     if (p.name.empty() || v.name != "?") p.name = v.name;
-    Animate(p, v.position, v.yaw, v.velocity, v.aim_point, tick, dt);
+    AnimateTick(*rig_, *world_, v, tick, tick_rate, true, &p,
+                record_footfalls_ ? &footfalls_ : nullptr);
   }
   // Those no longer in the snapshots have left.
   for (auto it = players_.begin(); it != players_.end();) {
@@ -68,58 +131,6 @@ void TickAnimator::Step(const WorldView& view, int tick_rate) {
   }
   tick_ = std::max(tick_, tick);
   started_ = true;
-}
-
-void TickAnimator::Animate(AnimatedPlayer& p, const glm::vec3& feet, float yaw,
-                           const glm::vec3& velocity, const glm::vec3& aim_point, uint32_t tick,
-                           float dt) {
-  CharacterAnimator& anim = p.animator;
-  const bool fresh = p.current_world.empty();
-  const bool teleported =
-      !fresh && glm::length(feet - glm::vec3(anim.CharacterToWorld()[3])) > kTeleport_m;
-  const bool boundary = tick % kSyncTicks == 0;
-  if (teleported || (!p.synced && boundary) || fresh) {
-    // Starting over plants the feet under the body: the same on every client that starts here.
-    anim.Reset();
-    p.meter.Break();
-    if (!p.synced && boundary) p.synced = true;
-  }
-  AnimateInput in;
-  in.root_position = feet;
-  in.yaw = yaw;
-  in.velocity = velocity;
-  in.aim_point = aim_point;
-  in.dt = dt;
-  in.world = world_;
-  if (!anim.Update(in)) return;
-  p.tick = tick;
-  p.previous_world = fresh ? std::vector<glm::mat4>(anim.JointWorldMatrices().begin(),
-                                                    anim.JointWorldMatrices().end())
-                           : std::move(p.current_world);
-  p.current_world.assign(anim.JointWorldMatrices().begin(), anim.JointWorldMatrices().end());
-  const std::span<const glm::mat4> skin = anim.SkinningMatrices();
-  if (fresh)
-    p.previous_skin.assign(skin.begin(), skin.end());
-  else
-    p.previous_skin.swap(p.current_skin);
-  p.current_skin.assign(skin.begin(), skin.end());
-
-  const std::span<const FootState> legs = anim.Feet();
-  if (p.landings.size() != legs.size()) p.landings.assign(legs.size(), 0);
-  for (size_t i = 0; i < legs.size(); ++i) {
-    // A reset zeroes the count; only a count that went up is a landing.
-    if (legs[i].landings > p.landings[i] && p.synced && record_footfalls_) {
-      footfalls_.push_back({p.id, static_cast<uint8_t>(i), tick, legs[i].position});
-    }
-    p.landings[i] = legs[i].landings;
-  }
-  if (!p.synced) return;
-  WalkFrame frame;
-  frame.frame = static_cast<int>(tick);
-  frame.dt = dt;
-  CaptureWalkFrame(*rig_, anim, in, *world_, &frame);
-  p.meter.Add(frame);
-  ++p.ticks;
 }
 
 bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* skin) const {

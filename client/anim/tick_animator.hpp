@@ -4,9 +4,10 @@
 // computes the same poses and places the same footfalls on the same ticks, whatever its frame
 // rate; rendering blends the poses of the two ticks around the view time.
 //
-// A player's animation starts (or starts over, after a teleport such as a respawn) on the first
-// tick that is a multiple of kSyncTicks, so clients that first saw a player on different ticks
-// still agree from there on. Each player also carries the live fidelity figures (RigMeter).
+// A player's animation starts on the first tick that is a multiple of kSyncTicks, and starts
+// over after a teleport (a respawn) and on every resync boundary (ResyncTicks), so clients that
+// first saw a player on different ticks agree from the next resync on. Each player also carries
+// the live fidelity figures (RigMeter).
 #pragma once
 
 #include <cstdint>
@@ -18,14 +19,13 @@
 #include <glm/mat4x4.hpp>
 #include <glm/vec3.hpp>
 
+#include "client/core/session.hpp"
 #include "client/rig/rig_metrics.hpp"
 #include "common/anim/character.hpp"
 
 namespace howl {
 
-class ClientSession;
 class CollisionWorld;
-struct WorldView;
 
 struct Footfall {
   uint8_t player = 0;
@@ -59,16 +59,32 @@ struct PlayerFidelity {
   RigMetrics metrics;
 };
 
+// Advances `p` by the one tick `tick` (of `tick_rate` Hz) to the state `v` gives, starting it
+// over on a teleport, at its first sync boundary and at every resync boundary. Appends the legs
+// that landed to *landed when it is not null and the player is synced; measures the tick into
+// `p.meter` when `measure` is set. False when the animator rejected the input (nothing changed).
+bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const PlayerView& v,
+                 uint32_t tick, int tick_rate, bool measure, AnimatedPlayer* p,
+                 std::vector<Footfall>* landed);
+
 class TickAnimator {
  public:
   // A sync boundary every half second at 60 Hz; any multiple works, all clients use the same.
   static constexpr uint32_t kSyncTicks = 32;
+  // The gait remembers where each foot was planted, so two clients that started a player on
+  // different boundaries would disagree for as long as they watch. Every client starts every
+  // player over on the resync boundaries too: about every kResync_s seconds, a multiple of
+  // kSyncTicks. A client that came late agrees from the next one on.
+  static constexpr double kResync_s = 10.0;
+  static uint32_t ResyncTicks(int tick_rate);
   // Farther than this between two ticks is a teleport (a respawn), metres.
   static constexpr float kTeleport_m = 3.0f;
   static constexpr uint32_t kMaxCatchUpTicks = 256;
 
-  // `rig` and `world` must outlive the animator.
-  TickAnimator(const CharacterRig* rig, const CollisionWorld* world);
+  // `rig` and `world` must outlive the animator. `which`: the remote players, or the client's
+  // own player as the snapshots replicate it (OwnAnimator's confirmed ticks).
+  TickAnimator(const CharacterRig* rig, const CollisionWorld* world,
+               TickPlayers which = TickPlayers::kOthers);
 
   // Animates every tick after the last one animated, up to `up_to_tick` and no further than
   // the newest snapshot, from `session`'s snapshots. Players gone from the snapshots are
@@ -97,11 +113,9 @@ class TickAnimator {
   std::vector<PlayerFidelity> Fidelity() const;
 
  private:
-  void Animate(AnimatedPlayer& p, const glm::vec3& feet, float yaw, const glm::vec3& velocity,
-               const glm::vec3& aim_point, uint32_t tick, float dt);
-
   const CharacterRig* rig_;
   const CollisionWorld* world_;
+  TickPlayers which_;
   std::map<uint8_t, std::unique_ptr<AnimatedPlayer>> players_;
   std::vector<Footfall> footfalls_;
   std::vector<PlayerFidelity> departed_;

@@ -6,6 +6,7 @@
 #include <glm/geometric.hpp>
 #include <glm/gtc/matrix_transform.hpp>
 
+#include "client/anim/own_animator.hpp"
 #include "client/app/character_set.hpp"
 #include "common/anim/character.hpp"
 #include "common/net/snapshot_codec.hpp"
@@ -17,7 +18,7 @@ namespace {
 class AnimWolf : public CharacterSet {
  public:
   AnimWolf(std::unique_ptr<CharacterRig> rig, const CollisionWorld* world)
-      : rig_(std::move(rig)), world_(world), ticks_(rig_.get(), world) {
+      : rig_(std::move(rig)), world_(world), ticks_(rig_.get(), world), own_(rig_.get(), world) {
     const SkinnedMesh& m = rig_->model().mesh;
     mesh_.positions = m.positions;
     mesh_.normals = m.normals;
@@ -44,9 +45,16 @@ class AnimWolf : public CharacterSet {
     render_tick_ = render_tick;
     // The tick after the view too, so the view falls between two animated ticks.
     if (render_tick > 0.0) ticks_.Advance(session, static_cast<uint32_t>(std::ceil(render_tick)));
+    own_.Advance(session);
+    own_ticked_ = true;
   }
 
-  std::vector<PlayerFidelity> Fidelity() const override { return ticks_.Fidelity(); }
+  std::vector<PlayerFidelity> Fidelity() const override {
+    std::vector<PlayerFidelity> out = ticks_.Fidelity();
+    for (PlayerFidelity& f : own_.Confirmed().Fidelity())
+      out.push_back(std::move(f));
+    return out;
+  }
 
   void Animate(const GamePlayer& p, float dt_s, CharacterPose* pose) override {
     if (!p.is_local && p.id <= kMaxEntityId) {
@@ -55,6 +63,12 @@ class AnimWolf : public CharacterSet {
         Describe(ticked->animator, pose);
         return;
       }
+    }
+    // The local player at its newest predicted tick, where the prediction put its body.
+    if (const AnimatedPlayer* shown = own_.Shown(); p.is_local && own_ticked_ && shown != nullptr) {
+      pose->joints = shown->current_skin;
+      Describe(shown->animator, pose);
+      return;
     }
     auto it = animators_.find(p.id);
     if (it == animators_.end()) {
@@ -111,6 +125,8 @@ class AnimWolf : public CharacterSet {
   SkinnedMeshData mesh_;
   std::map<uint32_t, std::unique_ptr<CharacterAnimator>> animators_;
   TickAnimator ticks_;
+  OwnAnimator own_;
+  bool own_ticked_ = false;  // a session drives the local player (not the local match's view)
   double render_tick_ = 0.0;
 };
 

@@ -44,10 +44,10 @@ class CharacterSet {
   virtual const SkinnedMeshData& mesh() const = 0;
   // Animates the other players on every server tick up to the view's `render_tick` from
   // `session`'s snapshots (TickAnimator): Animate then draws them between their last two ticks.
+  // The local player is animated on its confirmed and predicted ticks (OwnAnimator).
   virtual void AdvanceTicks(const ClientSession& session, double render_tick) = 0;
-  // Writes player `id`'s pose: another player's from the ticks AdvanceTicks animated; the local
-  // player's (and anyone not animated on ticks yet) advanced by `dt_s` here. Creates state for
-  // new ids.
+  // Writes player `id`'s pose: from the ticks AdvanceTicks animated; anyone not animated on
+  // ticks yet advanced by `dt_s` here. Creates state for new ids.
   virtual void Animate(const GamePlayer& player, float dt_s, CharacterPose* pose) = 0;
   // The live fidelity figures of the players animated on ticks.
   virtual std::vector<PlayerFidelity> Fidelity() const = 0;

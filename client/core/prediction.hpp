@@ -44,12 +44,15 @@ class Prediction {
   const InputCmd* Newest() const { return pending_.empty() ? nullptr : &pending_.back().cmd; }
   const PredictionStats& Stats() const { return stats_; }
 
- private:
   struct Pending {
     InputCmd cmd;
     MoveState after;         // predicted state after simulating cmd
     bool predicted = false;  // false if sent before the first snapshot gave a starting state
   };
+  // The inputs the server has not acknowledged yet, ascending sequence.
+  const std::deque<Pending>& Unacknowledged() const { return pending_; }
+
+ private:
   const CollisionWorld* world_;
   MoveParams params_;
   std::deque<Pending> pending_;  // unacknowledged inputs, ascending sequence

@@ -427,7 +427,7 @@ void ClientSession::KeepTickState(uint32_t tick, std::vector<EntityState> entiti
     tick_states_.pop_front();
 }
 
-bool ClientSession::SampleTick(uint32_t tick, WorldView* view) const {
+bool ClientSession::SampleTick(uint32_t tick, WorldView* view, TickPlayers which) const {
   view->players.clear();
   view->targets.clear();
   if (tick_states_.empty() || tick > tick_states_.back().tick || tick < tick_states_.front().tick)
@@ -437,15 +437,98 @@ bool ClientSession::SampleTick(uint32_t tick, WorldView* view) const {
   in.render_tick = tick;
   in.tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
   in.snapshot_rate = welcome_.snapshot_rate;
-  in.own_id = options_.watch_only ? kNoPlayer : player_id_;
+  const bool own = which == TickPlayers::kOwn;
+  if (own && options_.watch_only) return false;
+  in.own_id = options_.watch_only || own ? kNoPlayer : player_id_;
   in.max_extrapolation_s = 0.0;
   in.level = level_;
   in.names = &names_;
   in.active_targets = latest_.active_targets;
   Interpolator interpolator;
   interpolator.Sample(in, view);
+  if (own) {
+    std::erase_if(view->players, [&](const PlayerView& p) { return p.id != player_id_; });
+    for (PlayerView& p : view->players)
+      p.is_local = true;
+  }
   view->render_tick = tick;
   return true;
+}
+
+void ClientSession::PredictedTicks(std::vector<PlayerView>* out) const {
+  out->clear();
+  if (options_.watch_only || tick_states_.empty()) return;
+  // The own player as the snapshots will carry it: exact on the ticks the server sends a
+  // snapshot, interpolated between them as SampleTick does, from the newest snapshot's state on.
+  std::deque<SnapshotFrame> grid;
+  SnapshotFrame start;
+  start.tick = tick_states_.back().tick;
+  for (const EntityState& e : tick_states_.back().entities) {
+    if (e.id == player_id_) start.entities.push_back(e);
+  }
+  if (start.entities.empty()) return;
+  grid.push_back(std::move(start));
+  std::vector<EntityState> states;
+  for (const Prediction::Pending& p : prediction_.Unacknowledged()) {
+    // Inputs the newest snapshot covers wait for the next Reconcile; those sent before the
+    // first snapshot were never simulated.
+    if (p.cmd.sequence <= latest_.last_input || !p.predicted) continue;
+    EntityState e;
+    e.id = player_id_;
+    const glm::vec3 aim = AimPoint(p.cmd);
+    for (int i = 0; i < 3; ++i) {
+      e.pos[i] = QuantizeCoord(p.after.position[i]);
+      e.vel[i] = QuantizeCoord(p.after.velocity[i]);
+      e.aim[i] = QuantizeAim(aim[i]);
+    }
+    e.yaw = QuantizeYaw(DequantizeYaw(p.cmd.yaw));
+    e.flags = p.after.grounded ? kSnapGrounded : 0;
+    // The server simulates one input a tick: the k-th after the snapshot's lands on the k-th
+    // tick after it.
+    const uint32_t tick = grid.front().tick + static_cast<uint32_t>(states.size()) + 1;
+    states.push_back(e);
+    if (IsSnapshotTick(tick, welcome_.tick_rate, welcome_.snapshot_rate)) {
+      SnapshotFrame f;
+      f.tick = tick;
+      f.entities.push_back(e);
+      grid.push_back(std::move(f));
+    }
+  }
+  InterpolationInput in;
+  in.frames = &grid;
+  in.tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
+  in.snapshot_rate = welcome_.snapshot_rate;
+  in.own_id = kNoPlayer;
+  in.max_extrapolation_s = 0.0;
+  in.names = &names_;
+  Interpolator interpolator;
+  WorldView view;
+  for (size_t k = 0; k < states.size(); ++k) {
+    const uint32_t tick = grid.front().tick + static_cast<uint32_t>(k) + 1;
+    PlayerView v;
+    if (tick <= grid.back().tick) {
+      in.render_tick = tick;
+      view.players.clear();
+      interpolator.Sample(in, &view);
+      v = view.players.front();
+    } else {
+      // Past the last predicted snapshot tick the next one is not known yet: the tick's own
+      // state, which others will see interpolated (a tick or two of small differences, until
+      // the next snapshot replays them).
+      const EntityState& e = states[k];
+      v.id = e.id;
+      for (int i = 0; i < 3; ++i) {
+        v.position[i] = DequantizeCoord(e.pos[i]);
+        v.velocity[i] = DequantizeCoord(e.vel[i]);
+        v.aim_point[i] = DequantizeAim(e.aim[i]);
+      }
+      v.yaw = DequantizeYaw(e.yaw);
+      v.grounded = (e.flags & kSnapGrounded) != 0;
+    }
+    v.name = name_;
+    v.is_local = true;
+    out->push_back(std::move(v));
+  }
 }
 
 bool ClientSession::FiredGun(GunPose* gun) const {

@@ -44,6 +44,9 @@ enum class ConnectionState {
 };
 const char* StateText(ConnectionState state);
 
+// Whose states ClientSession::SampleTick gives.
+enum class TickPlayers { kOthers, kOwn };
+
 struct ConnectOptions {
   uint32_t connect_data = ConnectData();  // overridable to test version refusal
   uint16_t hello_version = kProtocolVersion;
@@ -148,11 +151,16 @@ class ClientSession {
   std::vector<RoundEvent> TakeRounds();
   // Latest snapshot received, decoded (for target activity and scores).
   const SnapshotFrame& LatestFrame() const { return latest_; }
-  // Every remote player as the snapshots have it at server tick `tick` exactly: interpolated
-  // between the kept snapshots around it, never extrapolated, so every client holding those
-  // snapshots gets the same values. False when no snapshot at or after `tick` has arrived yet,
-  // or the snapshots before it are no longer kept.
-  bool SampleTick(uint32_t tick, WorldView* view) const;
+  // Every remote player (kOthers), or this client's own player alone (kOwn), as the snapshots
+  // have it at server tick `tick` exactly: interpolated between the kept snapshots around it,
+  // never extrapolated, so every client holding those snapshots gets the same values. False
+  // when no snapshot at or after `tick` has arrived yet, or the snapshots before it are no
+  // longer kept.
+  bool SampleTick(uint32_t tick, WorldView* view, TickPlayers which = TickPlayers::kOthers) const;
+  // The own player after each input the newest snapshot has not simulated yet, oldest first,
+  // quantized as the server will replicate it: what SampleTick(kOwn) will give for the ticks
+  // after NewestSnapshotTick() once the prediction proves right. Empty while watching.
+  void PredictedTicks(std::vector<PlayerView>* out) const;
   // Tick of the newest snapshot received; 0 before the first.
   uint32_t NewestSnapshotTick() const {
     return tick_states_.empty() ? 0 : tick_states_.back().tick;

@@ -27,6 +27,14 @@ constexpr uint32_t ConnectData() {
 }
 
 constexpr uint16_t kDefaultPort = 7777;
+// Whether the server sends a snapshot at the end of server tick `tick`: `snapshot_rate` ticks of
+// every `tick_rate`, as evenly spread as whole ticks allow (the first at tick
+// tick_rate / snapshot_rate - 1). Clients use it to know which ticks others will see exactly
+// and which they will see interpolated.
+constexpr bool IsSnapshotTick(uint64_t tick, uint64_t tick_rate, uint64_t snapshot_rate) {
+  if (tick_rate == 0) return false;
+  return (tick + 1) * snapshot_rate / tick_rate > tick * snapshot_rate / tick_rate;
+}
 constexpr int kChannelUnreliable = 0;  // inputs up, snapshots down (unreliable, sequenced)
 constexpr int kChannelReliable = 1;    // hello/welcome, events, round changes
 constexpr int kChannelCount = 2;
