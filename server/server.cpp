@@ -125,7 +125,14 @@ size_t Server::PlayerCount() const {
 
 std::string Server::StatsLine(double wall_s, double cpu_s) const {
   ServerStats s = stats_;
-  if (transport_ != nullptr) s.half_open_reset = transport_->Stats().half_open_reset;
+  if (transport_ != nullptr) {
+    const TransportStats t = transport_->Stats();
+    s.half_open_reset = t.half_open_reset;
+    s.datagrams_out = t.datagrams_out;
+    s.send_calls = t.send_calls;
+    s.datagrams_in = t.datagrams_in;
+    s.receive_calls = t.receive_calls;
+  }
   return FormatStats(s, wall_s, cpu_s);
 }
 

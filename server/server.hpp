@@ -8,9 +8,11 @@
 // (per-client baselines and snapshots), lag_compensation.hpp, match_log.hpp, server_stats.hpp.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <deque>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -212,7 +214,9 @@ class Server {
   // A message every player gets, into the recording.
   void Record(const std::vector<uint8_t>& bytes, int channel);
   // The players at the last kMaxHistoryFrames snapshot ticks, newest first (snapshot history).
-  std::vector<SnapshotFrame> recent_worlds_;
+  std::vector<SnapshotFrame> recent_worlds_;  // the last snapshot ticks' players, newest first
+  // This snapshot tick's history encoded for each number of unacknowledged earlier ticks.
+  std::array<std::optional<std::vector<uint8_t>>, kMaxHistoryFrames + 1> histories_;
   std::vector<TargetSnap> rails_;          // the targets where their rails put them, this tick
   std::vector<uint8_t> snapshot_payload_;  // reused for every client's snapshot
   ServerStats stats_;

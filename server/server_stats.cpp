@@ -54,7 +54,11 @@ std::string FormatStats(const ServerStats& s, double wall_s, double cpu_s) {
   return std::string(line) + " rejected=" + std::to_string(rejected) +
          " half_open_reset=" + std::to_string(s.half_open_reset) +
          " abuse_drops=" + std::to_string(s.abuse_drops) +
-         " rounds_logged=" + std::to_string(s.rounds_logged) + violations;
+         " rounds_logged=" + std::to_string(s.rounds_logged) +
+         " datagrams_out=" + std::to_string(s.datagrams_out) +
+         " send_calls=" + std::to_string(s.send_calls) +
+         " datagrams_in=" + std::to_string(s.datagrams_in) +
+         " receive_calls=" + std::to_string(s.receive_calls) + violations;
 }
 
 }  // namespace howl

@@ -30,6 +30,8 @@ struct ServerStats {
   uint64_t snapshot_bytes = 0;          // payload bytes of every snapshot sent, history included
   uint64_t snapshot_history_bytes = 0;  // of those, the snapshot history's
   uint64_t full_snapshots = 0;          // sent without a baseline
+  // The transport's batched datagrams and the system calls that moved them (TransportStats).
+  uint64_t datagrams_out = 0, send_calls = 0, datagrams_in = 0, receive_calls = 0;
 };
 
 // "stats ticks=... violations..." with the caller's wall and CPU seconds.

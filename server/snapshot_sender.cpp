@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <memory>
+#include <optional>
+#include <span>
 
 namespace howl {
 namespace {
@@ -57,15 +59,25 @@ void Server::SendSnapshots() {
   const bool targets_on_rails = world->targets == rails_;
   fanout_.Begin(*world, config_.tick_rate, rails_);
   Snapshot msg;
-  // The same history for every recipient: encoded once per snapshot tick.
-  msg.history.clear();
-  EncodeSnapshotHistory(*world, recent_worlds_, config_.tick_rate, &msg.history);
-  recorder_.Snapshot(Now(), world, config_.tick_rate, rails_, msg.history);
-  SnapshotFrame players_only;
-  players_only.tick = world->tick;
-  players_only.entities = world->entities;
-  recent_worlds_.insert(recent_worlds_.begin(), std::move(players_only));
-  if (recent_worlds_.size() > kMaxHistoryFrames) recent_worlds_.pop_back();
+  // The history a recipient needs holds the earlier snapshot ticks it has not acknowledged:
+  // acknowledging a tick says it holds that snapshot and, through the histories that came with
+  // the ones before, every earlier one. On a short round trip that is none or one; it is
+  // encoded once per length, for every recipient that needs that many. A recording keeps them
+  // all.
+  for (auto& h : histories_)
+    h.reset();
+  auto history_of = [&](size_t count) -> const std::vector<uint8_t>& {
+    std::optional<std::vector<uint8_t>>& h = histories_[count];
+    if (!h) {
+      h.emplace();
+      if (count > 0) {
+        EncodeSnapshotHistory(*world, std::span(recent_worlds_).first(count), config_.tick_rate,
+                              &*h);
+      }
+    }
+    return *h;
+  };
+  recorder_.Snapshot(Now(), world, config_.tick_rate, rails_, history_of(recent_worlds_.size()));
   for (Client& c : clients_) {
     if (!c.Playing()) continue;
     RecipientState self;
@@ -95,6 +107,11 @@ void Server::SendSnapshots() {
     }
     fanout_.Encode(c.id, self, baseline != nullptr ? baseline->world.get() : nullptr,
                    baseline != nullptr ? baseline->self : RecipientState{}, &snapshot_payload_);
+    size_t unacknowledged = 0;
+    while (unacknowledged < recent_worlds_.size() &&
+           recent_worlds_[unacknowledged].tick > c.acked_tick)
+      ++unacknowledged;
+    msg.history = history_of(unacknowledged);
     msg.server_tick = world->tick;
     msg.baseline_tick = baseline != nullptr ? baseline->world->tick : 0;
     msg.payload.assign(snapshot_payload_.begin(), snapshot_payload_.end());
@@ -107,6 +124,11 @@ void Server::SendSnapshots() {
     while (c.sent.size() > kSnapshotHistory)
       c.sent.pop_front();
   }
+  SnapshotFrame players_only;
+  players_only.tick = world->tick;
+  players_only.entities = world->entities;
+  recent_worlds_.insert(recent_worlds_.begin(), std::move(players_only));
+  if (recent_worlds_.size() > kMaxHistoryFrames) recent_worlds_.pop_back();
 }
 
 }  // namespace howl

@@ -51,7 +51,7 @@ endforeach()
 file(GLOB bench_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench/*.cpp)
 if(bench_sources)
   add_executable(howl-bench ${bench_sources})
-  target_link_libraries(howl-bench PRIVATE howl_anim howl_local_match howl_common
+  target_link_libraries(howl-bench PRIVATE howl_anim howl_local_match howl_tick_anim howl_common
     benchmark::benchmark_main)
   target_compile_definitions(howl-bench PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   # A bounded smoke run so the suite keeps building and running; figures come from a full run.

@@ -19,8 +19,10 @@ nlohmann::json FidelityJson(const PlayerFidelity& player) {
   j["slide_max_mm"] = m.overall.max_slide_m * 1000.0;
   j["penetration_max_mm"] = m.overall.max_penetration_m * 1000.0;
   if (m.overall.max_penetration_frame >= 0) {
+    const glm::vec3& root = m.overall.max_penetration_root;
     j["penetration_max_at"] = {{"tick", m.overall.max_penetration_frame},
-                               {"where", m.overall.max_penetration_where}};
+                               {"where", m.overall.max_penetration_where},
+                               {"feet", {root.x, root.y, root.z}}};
   }
   j["roll_max_deg"] = m.max_roll_rad * kDegPerRad;
   j["aim_max_deg"] = m.max_aim_rad * kDegPerRad;

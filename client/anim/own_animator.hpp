@@ -29,6 +29,7 @@ class OwnAnimator {
   // only while RecordFootfalls is on. The confirmed ticks' are Confirmed()'s, via TakeFootfalls.
   std::vector<Footfall> TakeShownFootfalls();
   void RecordFootfalls(bool on);
+  void MeasureFidelity(bool on) { confirmed_.MeasureFidelity(on); }
   std::vector<Footfall> TakeConfirmedFootfalls() { return confirmed_.TakeFootfalls(); }
 
  private:

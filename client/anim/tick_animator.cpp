@@ -58,7 +58,12 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
     }
     p.landings[i] = legs[i].landings;
   }
-  if (!p.synced || !measure) return true;
+  if (!p.synced) return true;
+  if (!measure) {
+    // A stance that spans unmeasured ticks is not measured as one.
+    p.meter.Break();
+    return true;
+  }
   WalkFrame frame;
   frame.frame = static_cast<int>(tick);
   frame.dt = dt;
@@ -114,7 +119,7 @@ void TickAnimator::Step(const WorldView& view, int tick_rate) {
     // The interpolator's placeholder once the name is gone (the player's last snapshots come
     // after the server said it left).
     if (p.name.empty() || v.name != "?") p.name = v.name;
-    AnimateTick(*rig_, *world_, v, tick, tick_rate, true, &p,
+    AnimateTick(*rig_, *world_, v, tick, tick_rate, measure_, &p,
                 record_footfalls_ ? &footfalls_ : nullptr);
   }
   // Those no longer in the snapshots have left.

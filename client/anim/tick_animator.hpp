@@ -108,6 +108,10 @@ class TickAnimator {
   // RecordFootfalls is on.
   std::vector<Footfall> TakeFootfalls();
   void RecordFootfalls(bool on) { record_footfalls_ = on; }
+  // Whether each tick is measured for the fidelity figures (on by default). Measuring costs
+  // about as much again as animating (BM_TickAnimator), so the graphical client measures only
+  // while the figures are shown or asked for.
+  void MeasureFidelity(bool on) { measure_ = on; }
   // The fidelity figures of every player animated since the start, synced ticks only: those
   // that left first (in the order they left), then those still here.
   std::vector<PlayerFidelity> Fidelity() const;
@@ -122,6 +126,7 @@ class TickAnimator {
   uint32_t tick_ = 0;
   bool started_ = false;
   bool record_footfalls_ = false;
+  bool measure_ = true;
 };
 
 }  // namespace howl

@@ -250,6 +250,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     t0 = Clock::now();
     const GameView& view = game->view();
     characters->Retain(view.players);
+    characters->MeasureFidelity(opt.stats || hud.FidelityShown());
     if (const ClientSession* session = game->Session(); session != nullptr && session->InMatch())
       characters->AdvanceTicks(*session, view.render_tick);
     poses.resize(view.players.size());
@@ -310,7 +311,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     }
     hud_in.show_scoreboard = playing && input.KeyDown(settings.keys.scoreboard);
     hud_in.debug_view = debug_view;
-    // Measured every tick whether shown or not; the overlay copies it at most twice a second.
+    // Measured while shown (or for --stats); the overlay copies it at most twice a second.
     if (fidelity_refresh_s <= 0.0) {
       fidelity = characters->Fidelity();
       fidelity_refresh_s = 0.5;

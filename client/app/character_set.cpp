@@ -56,6 +56,11 @@ class AnimWolf : public CharacterSet {
     return out;
   }
 
+  void MeasureFidelity(bool on) override {
+    ticks_.MeasureFidelity(on);
+    own_.MeasureFidelity(on);
+  }
+
   void Animate(const GamePlayer& p, float dt_s, CharacterPose* pose) override {
     if (!p.is_local && p.id <= kMaxEntityId) {
       const AnimatedPlayer* ticked = ticks_.Find(static_cast<uint8_t>(p.id));

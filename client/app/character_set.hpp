@@ -49,8 +49,10 @@ class CharacterSet {
   // Writes player `id`'s pose: from the ticks AdvanceTicks animated; anyone not animated on
   // ticks yet advanced by `dt_s` here. Creates state for new ids.
   virtual void Animate(const GamePlayer& player, float dt_s, CharacterPose* pose) = 0;
-  // The live fidelity figures of the players animated on ticks.
+  // The live fidelity figures of the players animated on ticks, over the ticks measured while
+  // MeasureFidelity was on (it is on at the start).
   virtual std::vector<PlayerFidelity> Fidelity() const = 0;
+  virtual void MeasureFidelity(bool on) = 0;
   // Drops state of players no longer in the game.
   virtual void Retain(const std::vector<GamePlayer>& players) = 0;
 };

@@ -76,6 +76,7 @@ class Hud {
   void SetMenuOpen(bool open) { menu_open_ = open; }
   void ToggleNetGraph() { net_graph_ = !net_graph_; }
   void ToggleFidelity() { fidelity_ = !fidelity_; }
+  bool FidelityShown() const { return fidelity_; }
   // True while ImGui wants the mouse (a menu window under the cursor).
   bool WantsMouse() const;
   // True while a settings key binding waits for a key; the game should not act on keys.

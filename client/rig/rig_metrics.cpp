@@ -140,6 +140,7 @@ void RigMeter::Add(const WalkFrame& f, std::vector<LegFrameMeasure>* per_leg) {
       lm.max_penetration_m = fm.depth_m;
       lm.max_penetration_frame = f.frame;
       lm.max_penetration_where = WhereName(shape_.legs[i], fm.depth_point);
+      lm.max_penetration_root = f.root;
     }
 
     if (leg.planted) {
@@ -201,6 +202,7 @@ RigMetrics RigMeter::Result() const {
       all.max_penetration_m = lm.max_penetration_m;
       all.max_penetration_frame = lm.max_penetration_frame;
       all.max_penetration_where = lm.max_penetration_where;
+      all.max_penetration_root = lm.max_penetration_root;
       m.max_penetration_leg = static_cast<int>(i);
     }
     if (lm.max_ramp_foot_angle_rad > all.max_ramp_foot_angle_rad) {

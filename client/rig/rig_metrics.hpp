@@ -58,6 +58,7 @@ struct LegMetrics {
   float max_penetration_m = 0.0f;
   int max_penetration_frame = -1;
   std::string max_penetration_where;     // joint name, or "bone A-B" for a sample between joints
+  glm::vec3 max_penetration_root{0.0f};  // the character's feet then, world metres
   int ramp_planted_frames = 0;           // frames planted on a ramp
   float max_ramp_foot_angle_rad = 0.0f;  // worst foot-to-ground angle over those frames
   int max_ramp_foot_angle_frame = -1;

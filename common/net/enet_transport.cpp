@@ -1,5 +1,7 @@
 #include "common/net/enet_transport.hpp"
 
+#include "common/net/datagram_batch.hpp"
+
 #include <charconv>
 #include <chrono>
 #include <mutex>
@@ -120,6 +122,8 @@ class EnetServer final : public ServerTransport {
   bool Receive(double now_s, NetEvent* event) override {
     if (events_.empty()) {
       ExpireHalfOpen(now_s);
+      // What arrived is read in batches, and ENet's acknowledgements leave in one.
+      ScopedDatagramBatch batch(batch_, host_->socket);
       Pump(host_, 0, &events_);
     }
     while (!events_.empty()) {
@@ -143,7 +147,11 @@ class EnetServer final : public ServerTransport {
   void DisconnectNow(PeerId peer, uint32_t reason) override {
     enet_peer_disconnect_now(&host_->peers[peer], reason);
   }
-  void Flush(double) override { enet_host_flush(host_); }
+  void Flush(double) override {
+    // Every peer's datagrams of this flush in one system call.
+    ScopedDatagramBatch batch(batch_, host_->socket);
+    enet_host_flush(host_);
+  }
   void Close(uint32_t timeout_ms) override {
     size_t pending = 0;
     for (size_t i = 0; i < host_->peerCount; ++i) {
@@ -178,6 +186,11 @@ class EnetServer final : public ServerTransport {
   TransportStats Stats() const override {
     TransportStats s = HostStats(host_);
     s.half_open_reset = half_open_reset_;
+    const DatagramBatchStats& b = batch_.Stats();
+    s.datagrams_out = b.datagrams_sent;
+    s.send_calls = b.send_calls;
+    s.datagrams_in = b.datagrams_received;
+    s.receive_calls = b.receive_calls;
     return s;
   }
 
@@ -208,6 +221,7 @@ class EnetServer final : public ServerTransport {
 
   ENetHost* host_;
   EnetServerOptions options_;
+  DatagramBatch batch_;
   std::deque<NetEvent> events_;
   std::vector<double> half_open_since_;  // per slot: when its handshake was first seen, or -1
   uint64_t half_open_reset_ = 0;

@@ -28,6 +28,12 @@ struct TransportStats {
   uint64_t bytes_in = 0;         // everything received, transport headers included
   uint64_t bytes_out = 0;        // everything sent
   uint64_t half_open_reset = 0;  // handshakes abandoned by the peer, reset by the server side
+  // Datagrams and the system calls that moved them, where the transport batches them
+  // (DatagramBatch): how many datagrams each call carried on average.
+  uint64_t datagrams_out = 0;
+  uint64_t send_calls = 0;
+  uint64_t datagrams_in = 0;
+  uint64_t receive_calls = 0;
 };
 
 class ServerTransport {

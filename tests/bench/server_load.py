@@ -9,6 +9,7 @@ quiet server before and after do not count.
 import argparse
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
@@ -65,7 +66,25 @@ try:
     print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
           f"server CPU {cpu1 - cpu0:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
           f"{(cpu1 - cpu0) * 1000 / ticks:.3f} ms a tick; {still} players at the end")
-finally:
     for b in bots:
         b.wait(timeout=60)
+    # The stats line the server logs on SIGTERM: how many datagrams each system call moved.
+    server.proc.send_signal(signal.SIGTERM)
+    server.wait(timeout=10)
+    stats = re.search(r"datagrams_out=(\d+) send_calls=(\d+) datagrams_in=(\d+) "
+                      r"receive_calls=(\d+)", server.stdout())
+    sizes = re.search(r"snapshots=(\d+) full_snapshots=\d+ snapshot_payload_bytes=(\d+) "
+                      r"snapshot_history_bytes=(\d+)", server.stdout())
+    if sizes:
+        count, payload, history = (int(v) for v in sizes.groups())
+        print(f"snapshots {count}: {payload / max(count, 1):.0f} bytes each, of which "
+              f"{history / max(count, 1):.0f} the history")
+    if stats:
+        out, sends, into, receives = (int(v) for v in stats.groups())
+        print(f"datagrams out {out} in {sends} sendmmsg calls ({out / max(sends, 1):.1f} a call), "
+              f"in {into} in {receives} recvmmsg calls ({into / max(receives, 1):.1f} a call)")
+finally:
+    for b in bots:
+        if b.poll() is None:
+            b.kill()
     server.kill()

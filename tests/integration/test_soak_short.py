@@ -6,9 +6,11 @@ that every bot process stayed connected, and that the server exits 0 on SIGTERM.
 bots (one process, there from start to end) animate every player they see (--animate): their
 memory stays flat too (the animations of players that left are dropped), and the animation's
 fidelity over every player meets the gait bars for slide (<= 1 mm) and roll (< 0.1 degrees),
-with no non-finite tick; the deepest leg penetration is printed (players joining and leaving at
-this churn still find cases above the 10 mm bar, which integration.demo_match holds for a
-steady match).
+with no non-finite tick; the deepest leg penetration is printed with where it happened. It is
+not held to the 10 mm bar here: over 600 s with 64 players, 2 of about 830,000 player ticks went
+deeper (a leg reaching past a ledge's side for one tick as the body dropped off it or walked beside
+a box), which integration.demo_match holds for a steady match. --record DIR keeps the match, so
+howl-demo can replay what the watchers measured and find such a tick (penetration_max_at).
 By hand, the long version (64 players with the watchers):
 test_soak_short.py --bin-dir B --source-dir S --bots 62 --duration 600
 """
@@ -31,6 +33,9 @@ parser.add_argument("--source-dir", required=True)
 parser.add_argument("--duration", type=float, default=60.0)
 parser.add_argument("--bots", type=int, default=24, help="most bots connected at once")
 parser.add_argument("--seed", type=int, default=1)
+parser.add_argument("--record", metavar="DIR",
+                    help="the server records the match into DIR (howl-server --record), to replay "
+                         "what the watchers measured with howl-demo")
 args = parser.parse_args()
 # A server built with AddressSanitizer carries its runtime's messages in the binary.
 with open(os.path.join(args.bin_dir, "howl-server"), "rb") as _f:
@@ -66,7 +71,8 @@ def server_flags():
 
 port = free_udp_port()
 server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
-                  "--max-players", str(min(64, args.bots + WATCHERS)), *server_flags()], "server")
+                  "--max-players", str(min(64, args.bots + WATCHERS)), *server_flags(),
+                  *(["--record", args.record] if args.record else [])], "server")
 server.wait_for_line(r" start ", timeout=10)
 bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet",
             "--bot-skill", "1"]
@@ -129,7 +135,13 @@ try:
         expect(watch_rss_warm is not None and 0 < watch_rss_end <= watch_rss_warm + RSS_SLACK_KB,
                f"the animating watchers' memory stays flat: {watch_rss_end} kB <= "
                f"{watch_rss_warm} + {RSS_SLACK_KB} kB")
-    animation = json.loads(watchers.stdout())["totals"]["animation"]
+    watch_report = json.loads(watchers.stdout())
+    animation = watch_report["totals"]["animation"]
+    deepest = max((p for b in watch_report["bots"] for p in b["animation"]["players"]),
+                  key=lambda p: p["penetration_max_mm"], default=None)
+    if deepest and deepest.get("penetration_max_at"):
+        print(f"deepest penetration: {deepest['name']} at {deepest['penetration_max_at']}",
+              flush=True)
     print(f"animation over {animation['players']} players, {animation['ticks']} ticks: "
           f"slide {animation['slide_max_mm']:.2f} mm, penetration "
           f"{animation['penetration_max_mm']:.1f} mm, roll {animation['roll_max_deg']:.3f} deg, "
