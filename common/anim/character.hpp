@@ -172,6 +172,11 @@ class CharacterAnimator {
                   const glm::mat3* end_rotation, uint32_t debug_index,
                   const glm::vec4* floor = nullptr, float floor_clearance = 0.0f,
                   const CollisionWorld* world = nullptr, bool end_fixed = false);
+  // For a chain solved with a free end (debug chain `debug_index`): where its end should stop
+  // instead when one of its bones passes into `world`, `clearance` metres short of the face.
+  // World metres.
+  bool FreeEndStop(const CollisionWorld& world, uint32_t debug_index, float clearance,
+                   glm::vec3* stop) const;
   // Joint rotations of `chain` from its joint positions p[0..joints) (character space): each
   // bone turns from its rest direction with the least twist from its parent.
   void PoseChain(const ChainRuntime& chain, const glm::vec3* p, int end_mode,

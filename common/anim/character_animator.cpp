@@ -266,6 +266,24 @@ void CharacterAnimator::SolveChain(const ChainRuntime& c, const glm::vec3& targe
   }
 }
 
+bool CharacterAnimator::FreeEndStop(const CollisionWorld& world, uint32_t debug_index,
+                                    float clearance, glm::vec3* stop) const {
+  const ChainDebug& d = debug_.chains[debug_index];
+  // The first bone from the root that enters the level (not one from a root inside it: that is
+  // the body's doing): the end goes to where it entered, the clearance back along it.
+  for (uint32_t k = 0; k + 1 < d.point_count; ++k) {
+    const glm::vec3 a = debug_.points[d.first_point + k];
+    const glm::vec3 b = debug_.points[d.first_point + k + 1];
+    const float len = glm::length(b - a);
+    RayHit hit;
+    if (len < 1e-6f || !world.Raycast(a, (b - a) / len, len, &hit)) continue;
+    if (k == 0 && world.PointDepth(a, clearance) > 0.0f) return false;
+    *stop = a + (b - a) * (std::max(0.0f, hit.distance - clearance) / len);
+    return true;
+  }
+  return false;
+}
+
 void CharacterAnimator::PoseChain(const ChainRuntime& c, const glm::vec3* p, int end_mode,
                                   const glm::mat3* end_rotation) {
   const size_t m = c.joints.size();
@@ -435,8 +453,17 @@ bool CharacterAnimator::Update(const AnimateInput& in) {
     const glm::vec3 n_char = glm::mat3(world_to_character) * normal;
     const glm::vec3 ground_char = to_character(ground);
     const glm::vec4 floor(n_char, -glm::dot(n_char, ground_char));
-    SolveChain(rig.legs()[i], to_character(f.position), kEndExplicit, &tilt, chain_index++, &floor,
-               prof.gait.swing_clearance, in.world, f.phase == FootPhase::kPlanted);
+    const bool planted = f.phase == FootPhase::kPlanted;
+    SolveChain(rig.legs()[i], to_character(f.position), kEndExplicit, &tilt, chain_index, &floor,
+               prof.gait.swing_clearance, in.world, planted);
+    glm::vec3 stop;
+    if (!planted && in.world && FreeEndStop(*in.world, chain_index, leg.home.y, &stop)) {
+      // A foot in the air whose leg still passes into the level (its end beyond a step's
+      // corner, which the inner joints were held off): it stops short of the face.
+      SolveChain(rig.legs()[i], to_character(stop), kEndExplicit, &tilt, chain_index, &floor,
+                 prof.gait.swing_clearance, in.world, false);
+    }
+    ++chain_index;
   }
 
   chain_index = static_cast<uint32_t>(rig.legs().size());

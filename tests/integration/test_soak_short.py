@@ -5,12 +5,11 @@ never crashes, that its memory stays flat after warm-up (VmRSS at the end <= aft
 that every bot process stayed connected, and that the server exits 0 on SIGTERM. Two of the
 bots (one process, there from start to end) animate every player they see (--animate): their
 memory stays flat too (the animations of players that left are dropped), and the animation's
-fidelity over every player meets the gait bars for slide (<= 1 mm) and roll (< 0.1 degrees),
-with no non-finite tick; the deepest leg penetration is printed with where it happened. It is
-not held to the 10 mm bar here: over 600 s with 64 players, 2 of about 830,000 player ticks went
-deeper (a leg reaching past a ledge's side for one tick as the body dropped off it or walked beside
-a box), which integration.demo_match holds for a steady match. --record DIR keeps the match, so
-howl-demo can replay what the watchers measured and find such a tick (penetration_max_at).
+fidelity over every player meets the gait bars for slide (<= 1 mm), penetration (<= 10 mm) and
+roll (< 0.1 degrees), with no non-finite tick; the deepest leg penetration is printed with where
+it happened. --record DIR keeps the match, so howl-demo can replay what the watchers measured and
+find such a tick (penetration_max_at): tests/unit/anim/test_legs_in_the_match.cpp holds two that a
+600 s run with 64 players found.
 By hand, the long version (64 players with the watchers):
 test_soak_short.py --bin-dir B --source-dir S --bots 62 --duration 600
 """
@@ -149,10 +148,10 @@ try:
           flush=True)
     expect(animation["players"] >= args.bots and animation["ticks"] > 1000,
            f"the watchers animated every bot ({animation['players']} players)")
-    expect(animation["slide_max_mm"] <= 1.0 and animation["roll_max_deg"] < 0.1
-           and animation["non_finite_ticks"] == 0,
-           "the animation meets the slide and roll bars live (slide <= 1 mm, roll < 0.1 deg, "
-           "finite)")
+    expect(animation["slide_max_mm"] <= 1.0 and animation["penetration_max_mm"] <= 10.0
+           and animation["roll_max_deg"] < 0.1 and animation["non_finite_ticks"] == 0,
+           "the animation meets the gait bars live (slide <= 1 mm, penetration <= 10 mm, "
+           "roll < 0.1 deg, finite)")
     expect(server.proc.poll() is None, "the server is still running at the end")
     rss_end = rss_kb(server.proc.pid) if server.proc.poll() is None else -1
     print(f"server VmRSS at the end: {rss_end} kB (after warm-up {rss_warm} kB, "
