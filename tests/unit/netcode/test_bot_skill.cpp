@@ -15,6 +15,7 @@
 #include "client/local/local_match.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/unit/netcode/arena_match_test.hpp"
 
 namespace howl {
 namespace {
@@ -34,15 +35,8 @@ struct Rounds {
   }
 };
 
-class BotSkillMatch : public ::testing::Test {
+class BotSkillMatch : public ArenaMatchTest {
  protected:
-  static void SetUpTestSuite() {
-    std::string error;
-    level_path_ = std::string(HOWL_SOURCE_DIR) + "/assets/levels/arena.gltf";
-    ASSERT_TRUE(LoadLevel(level_path_, &level_, &error)) << error;
-    world_.Build(level_.positions, level_.indices);
-  }
-
   static LocalMatchConfig Config(const std::vector<BotOptions>& bots, uint32_t seed) {
     LocalMatchConfig config;
     config.server.level_path = level_path_;
@@ -106,10 +100,6 @@ class BotSkillMatch : public ::testing::Test {
     std::printf(" ); hits %llu of %llu shots\n", static_cast<unsigned long long>(r.hits),
                 static_cast<unsigned long long>(r.shots));
   }
-
-  static inline std::string level_path_;
-  static inline Level level_;
-  static inline CollisionWorld world_;
 };
 
 // Three bots at the default skill and an idle player (a human who only watches): a round lasts

@@ -10,6 +10,7 @@
 #include "client/local/local_match.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/unit/netcode/arena_match_test.hpp"
 
 namespace howl {
 namespace {
@@ -37,15 +38,8 @@ struct Figures {
   bool operator==(const Figures&) const = default;
 };
 
-class NetcodeSim : public ::testing::Test {
+class NetcodeSim : public ArenaMatchTest {
  protected:
-  static void SetUpTestSuite() {
-    std::string error;
-    level_path_ = std::string(HOWL_SOURCE_DIR) + "/assets/levels/arena.gltf";
-    ASSERT_TRUE(LoadLevel(level_path_, &level_, &error)) << error;
-    world_.Build(level_.positions, level_.indices);
-  }
-
   // One match of `seconds` simulated seconds.
   static Figures Play(uint32_t seed, double seconds, int bots, double latency_ms, double jitter_ms,
                       double loss_pct, int tick_rate = 60, int snapshot_rate = 30) {
@@ -136,10 +130,6 @@ class NetcodeSim : public ::testing::Test {
         static_cast<unsigned long long>(f.beams_checked),
         static_cast<unsigned long long>(f.beams_off), 1000.0 * f.beam_error_max_m);
   }
-
-  static inline std::string level_path_;
-  static inline Level level_;
-  static inline CollisionWorld world_;
 };
 
 TEST_F(NetcodeSim, SixteenPlayersAtOneFiftyMillisecondsAndFivePercentLoss) {

@@ -17,6 +17,7 @@
 #include "common/anim/character.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/unit/netcode/arena_match_test.hpp"
 
 namespace howl {
 namespace {
@@ -62,13 +63,11 @@ struct Result {
   double prediction_error_max_m = 0.0;
 };
 
-class OwnAnimation : public ::testing::Test {
+class OwnAnimation : public ArenaMatchTest {
  protected:
   static void SetUpTestSuite() {
+    ArenaMatchTest::SetUpTestSuite();
     std::string error;
-    level_path_ = std::string(HOWL_SOURCE_DIR) + "/assets/levels/arena.gltf";
-    ASSERT_TRUE(LoadLevel(level_path_, &level_, &error)) << error;
-    world_.Build(level_.positions, level_.indices);
     ASSERT_TRUE(CharacterRig::Load(
         std::string(HOWL_SOURCE_DIR) + "/assets/characters/wolf.rig.json", &rig_, &error))
         << error;
@@ -132,9 +131,6 @@ class OwnAnimation : public ::testing::Test {
     return r;
   }
 
-  static inline std::string level_path_;
-  static inline Level level_;
-  static inline CollisionWorld world_;
   static inline CharacterRig rig_;
 };
 
