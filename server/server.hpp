@@ -219,13 +219,14 @@ class Server {
   std::array<std::optional<std::vector<uint8_t>>, kMaxHistoryFrames + 1> histories_;
   std::vector<TargetSnap> rails_;          // the targets where their rails put them, this tick
   std::vector<uint8_t> snapshot_payload_;  // reused for every client's snapshot
+  std::vector<uint8_t> send_bytes_;        // reused for every message SendTo encodes
   ServerStats stats_;
 };
 
 template <class M>
 void Server::SendTo(const Client& client, const M& message) {
-  const std::vector<uint8_t> bytes = Encode(message);
-  transport_->Send(client.peer, ChannelOf(M::kType), bytes);
+  EncodeInto(message, &send_bytes_);
+  transport_->Send(client.peer, ChannelOf(M::kType), send_bytes_);
 }
 
 }  // namespace howl

@@ -77,7 +77,9 @@ void Server::SendSnapshots() {
     }
     return *h;
   };
-  recorder_.Snapshot(Now(), world, config_.tick_rate, rails_, history_of(recent_worlds_.size()));
+  if (recorder_.Recording()) {
+    recorder_.Snapshot(Now(), world, config_.tick_rate, rails_, history_of(recent_worlds_.size()));
+  }
   for (Client& c : clients_) {
     if (!c.Playing()) continue;
     RecipientState self;
@@ -114,11 +116,12 @@ void Server::SendSnapshots() {
     msg.history = history_of(unacknowledged);
     msg.server_tick = world->tick;
     msg.baseline_tick = baseline != nullptr ? baseline->world->tick : 0;
-    msg.payload.assign(snapshot_payload_.begin(), snapshot_payload_.end());
+    msg.payload.swap(snapshot_payload_);
     if (baseline == nullptr) ++stats_.full_snapshots;
     stats_.snapshot_bytes += msg.payload.size() + msg.history.size();
     stats_.snapshot_history_bytes += msg.history.size();
     SendTo(c, msg);
+    msg.payload.swap(snapshot_payload_);  // the buffer's capacity serves the next client
     ++stats_.snapshots_sent;
     c.sent.push_back({world, self});
     while (c.sent.size() > kSnapshotHistory)

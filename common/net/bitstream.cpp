@@ -21,29 +21,49 @@ int DeltaCodeBits(int32_t delta) {
 void BitWriter::Write(uint32_t value, int bits) {
   if (bits <= 0) return;
   // Up to 32 bits at any bit offset span at most five bytes; the buffer always holds every
-  // started byte, so the payload is complete after any call.
-  const uint64_t masked = bits >= 32 ? value : value & ((1u << bits) - 1u);
-  const size_t first = bit_count_ >> 3;
-  const uint64_t shifted = masked << (bit_count_ & 7u);
+  // started byte, so the payload is complete after any call. The started last byte takes the
+  // low bits; whole new bytes are appended (no zero fill, no resize).
+  uint64_t shifted = static_cast<uint64_t>(bits >= 32 ? value : value & ((1u << bits) - 1u))
+                     << (bit_count_ & 7u);
+  std::vector<uint8_t>& out = *out_;
+  if ((bit_count_ & 7u) != 0) {
+    out.back() |= static_cast<uint8_t>(shifted);
+    shifted >>= 8;
+  }
   bit_count_ += static_cast<size_t>(bits);
   const size_t end = (bit_count_ + 7) >> 3;
-  out_->resize(end);
-  uint8_t* bytes = out_->data() + first;
-  for (size_t i = 0; first + i < end; ++i)
-    bytes[i] |= static_cast<uint8_t>(shifted >> (8 * i));
+  while (out.size() < end) {
+    out.push_back(static_cast<uint8_t>(shifted));
+    shifted >>= 8;
+  }
 }
 
 void BitWriter::AppendBits(std::span<const uint8_t> bits, size_t begin_bit, size_t end_bit) {
-  size_t pos = begin_bit;
-  while (pos < end_bit) {
-    const int n = static_cast<int>(std::min<size_t>(32, end_bit - pos));
+  if (end_bit <= begin_bit) return;
+  // Sized once; then 56 bits at a time are read from any source offset and OR-ed in at the
+  // destination's offset, which together span at most eight bytes on each side.
+  std::vector<uint8_t>& out = *out_;
+  size_t dst = bit_count_;
+  bit_count_ += end_bit - begin_bit;
+  out.resize((bit_count_ + 7) >> 3);
+  uint8_t* const dst_bytes = out.data();
+  const size_t dst_size = out.size();
+  for (size_t pos = begin_bit; pos < end_bit;) {
+    const size_t n = std::min<size_t>(56, end_bit - pos);
     const size_t first = pos >> 3;
-    const size_t last = std::min(bits.size(), (pos + static_cast<size_t>(n) + 7) >> 3);
+    const size_t last = std::min(bits.size(), (pos + n + 7) >> 3);
     uint64_t window = 0;
     for (size_t i = 0; first + i < last; ++i)
       window |= static_cast<uint64_t>(bits[first + i]) << (8 * i);
-    Write(static_cast<uint32_t>(window >> (pos & 7u)), n);
-    pos += static_cast<size_t>(n);
+    window >>= pos & 7u;
+    window &= (uint64_t{1} << n) - 1u;
+    const size_t at = dst >> 3;
+    const uint64_t placed = window << (dst & 7u);  // at most 7 + 56 bits
+    const size_t span = ((dst & 7u) + n + 7) >> 3;
+    for (size_t i = 0; i < span && at + i < dst_size; ++i)
+      dst_bytes[at + i] |= static_cast<uint8_t>(placed >> (8 * i));
+    pos += n;
+    dst += n;
   }
 }
 

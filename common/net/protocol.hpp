@@ -325,6 +325,9 @@ using Message = std::variant<Hello, Welcome, InputPacket, Snapshot, PlayerJoined
 // Encodes one message: a type byte followed by its Cereal binary archive.
 template <class M>
 std::vector<uint8_t> Encode(const M& message);
+// The same into `bytes` (cleared first), so a sender can reuse one buffer.
+template <class M>
+void EncodeInto(const M& message, std::vector<uint8_t>* bytes);
 
 // Decodes one whole packet. Returns false (and leaves `error` saying why) on an unknown type,
 // a length over its limit, truncated data, trailing bytes or a packet over kMaxPacketBytes.

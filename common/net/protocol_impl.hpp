@@ -83,6 +83,7 @@ namespace detail {
 class VectorWriteBuf : public std::streambuf {
  public:
   explicit VectorWriteBuf(std::vector<uint8_t>* out) : out_(out) {}
+  void Target(std::vector<uint8_t>* out) { out_ = out; }
 
  protected:
   std::streamsize xsputn(const char* s, std::streamsize n) override {
@@ -98,19 +99,38 @@ class VectorWriteBuf : public std::streambuf {
  private:
   std::vector<uint8_t>* out_;
 };
+
+// One output stream per thread, pointed at each message's bytes in turn: constructing a
+// std::ostream (and its locale) for every message costs more than encoding a snapshot's header.
+struct EncodeStream {
+  VectorWriteBuf buf{nullptr};
+  std::ostream stream{&buf};
+};
+inline EncodeStream& ThreadEncodeStream() {
+  thread_local EncodeStream s;
+  return s;
+}
 }  // namespace detail
+
+template <class M>
+void EncodeInto(const M& message, std::vector<uint8_t>* bytes) {
+  bytes->clear();
+  bytes->push_back(static_cast<uint8_t>(M::kType));
+  detail::EncodeStream& s = detail::ThreadEncodeStream();
+  s.buf.Target(bytes);
+  s.stream.clear();
+  {
+    cereal::BinaryOutputArchive ar(s.stream);
+    ar(const_cast<M&>(message));
+  }
+  s.buf.Target(nullptr);
+}
 
 template <class M>
 std::vector<uint8_t> Encode(const M& message) {
   std::vector<uint8_t> bytes;
   bytes.reserve(64);
-  bytes.push_back(static_cast<uint8_t>(M::kType));
-  detail::VectorWriteBuf buf(&bytes);
-  std::ostream stream(&buf);
-  {
-    cereal::BinaryOutputArchive ar(stream);
-    ar(const_cast<M&>(message));
-  }
+  EncodeInto(message, &bytes);
   return bytes;
 }
 

@@ -300,6 +300,25 @@ glm::vec3 ContactNormal(const geometry::SegmentTriangleResult& r, const glm::vec
   return glm::dot(seg_mid - tri_v0, face_normal) < 0.0f ? -face_normal : face_normal;
 }
 
+// Rounding allowance, metres, for the plane test below: far above float error in the dot
+// products at arena coordinates (~1e-5 m), far below anything a player could notice.
+constexpr float kPlaneSlack = 1e-4f;
+
+// True when the segment [a, b], moved by anything from zero to `delta`, stays farther than
+// `clearance` from the triangle's plane on one side; then it stays that far from the triangle.
+// The signed distance is affine in the segment parameter and the move fraction, so its extremes
+// are at the four corners. Most triangles a query box reaches (walls beside a player, the floor
+// below a jump) are rejected here, before the closest-point search.
+bool PlaneSeparates(const glm::vec3& v0, const glm::vec3& normal, const glm::vec3& a,
+                    const glm::vec3& b, const glm::vec3& delta, float clearance) {
+  const float da = glm::dot(a - v0, normal), db = glm::dot(b - v0, normal);
+  const float dd = glm::dot(delta, normal);
+  const float lo = std::min(std::min(da, db), std::min(da, db) + dd);
+  const float hi = std::max(std::max(da, db), std::max(da, db) + dd);
+  const float c = clearance + kPlaneSlack;
+  return lo > c || hi < -c;
+}
+
 }  // namespace
 
 bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta,
@@ -321,6 +340,10 @@ bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta
   const glm::vec3 mid = (capsule.a + capsule.b) * 0.5f;
 
   ForEachInBox(bmin, bmax, [&](const Tri& tri) {
+    if (PlaneSeparates(tri.v0, tri.normal, capsule.a, capsule.b, delta,
+                       capsule.radius + kSweepTolerance)) {
+      return true;
+    }
     // Conservative advancement with Newton steps. The distance between a translating convex
     // segment and a convex triangle is a convex function of t, so its tangent never overshoots
     // the first time of contact, and a non-negative slope means the two never get closer.
@@ -375,6 +398,9 @@ int CollisionWorld::OverlapCapsule(const Capsule& capsule, Contact* out, int max
   const glm::vec3 mid = (capsule.a + capsule.b) * 0.5f;
   int written = 0;
   ForEachInBox(bmin, bmax, [&](const Tri& tri) {
+    if (PlaneSeparates(tri.v0, tri.normal, capsule.a, capsule.b, glm::vec3(0.0f), capsule.radius)) {
+      return true;
+    }
     const geometry::SegmentTriangleResult r =
         geometry::ClosestSegmentTriangle(capsule.a, capsule.b, tri.v0, tri.v1, tri.v2);
     if (r.distance >= capsule.radius) return true;

@@ -195,6 +195,9 @@ TEST(BitStream, AppendBitsAtAnyOffset) {
         ASSERT_TRUE(r.Read(1, &bit));
         e.Write(bit, 1);
       }
+      // Writing goes on at the bit after the appended ones.
+      a.Write(0x5A5, 11);
+      e.Write(0x5A5, 11);
       EXPECT_EQ(appended, expected) << shift << " " << begin;
       EXPECT_EQ(a.BitCount(), e.BitCount());
     }
