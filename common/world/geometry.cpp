@@ -94,18 +94,37 @@ SegmentTriangleResult ClosestSegmentTriangle(const glm::vec3& p, const glm::vec3
   // Segment crossing the triangle's interior: distance 0.
   const glm::vec3 n = glm::cross(b - a, c - a);
   const float dp = glm::dot(p - a, n), dq = glm::dot(q - a, n);
+  // Inside test, for a point in the plane, by edge orientation against n.
+  auto inside = [&](const glm::vec3& x) {
+    return glm::dot(glm::cross(b - a, x - a), n) >= 0.0f &&
+           glm::dot(glm::cross(c - b, x - b), n) >= 0.0f &&
+           glm::dot(glm::cross(a - c, x - c), n) >= 0.0f;
+  };
   if ((dp <= 0.0f && dq >= 0.0f) || (dp >= 0.0f && dq <= 0.0f)) {
     if (dp != dq) {
       const glm::vec3 x = p + (q - p) * (dp / (dp - dq));
-      // Inside test by edge orientation against n.
-      if (glm::dot(glm::cross(b - a, x - a), n) >= 0.0f &&
-          glm::dot(glm::cross(c - b, x - b), n) >= 0.0f &&
-          glm::dot(glm::cross(a - c, x - c), n) >= 0.0f) {
+      if (inside(x)) {
         best.distance = 0.0f;
         best.on_segment = x;
         best.on_triangle = x;
         return best;
       }
+    }
+  } else if (std::abs(dp) != std::abs(dq)) {
+    // Wholly on one side and not parallel: no point of the segment is nearer the plane than
+    // the nearer endpoint, so when that endpoint projects inside the triangle, the projection
+    // is the closest pair. This is a capsule standing on a floor or beside a wall, the common
+    // case in movement queries.
+    const bool p_nearer = std::abs(dp) < std::abs(dq);
+    const glm::vec3& e = p_nearer ? p : q;
+    const float de = p_nearer ? dp : dq;
+    const float n2 = glm::dot(n, n);
+    const glm::vec3 x = e - n * (de / n2);
+    if (inside(x)) {
+      best.distance = std::abs(de) / std::sqrt(n2);
+      best.on_segment = e;
+      best.on_triangle = x;
+      return best;
     }
   }
   // Otherwise the closest pair involves a segment endpoint or a triangle edge.

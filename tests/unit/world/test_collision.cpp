@@ -1,4 +1,6 @@
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include <gtest/gtest.h>
@@ -138,6 +140,34 @@ TEST(Geometry, SegmentTriangleDistanceCases) {
   r = geometry::ClosestSegmentTriangle({-1, 0, -1}, {-1, 3, -1}, a, b, c);
   EXPECT_NEAR(r.distance, std::sqrt(2.0f), 1e-5f);
   EXPECT_NEAR(glm::length(r.on_triangle - a), 0.0f, 1e-6f);
+}
+
+// Against a reference that samples the segment densely and takes the exact point-triangle
+// distance at each sample: the distance along the segment is 1-Lipschitz, so the sampled minimum
+// is at most length / (2 * samples) above the true one. Random segments and triangles (fixed
+// seed, so the test is deterministic) reach every branch: crossing, either endpoint nearest,
+// parallel, and edge or vertex nearest.
+TEST(Geometry, SegmentTriangleDistanceMatchesDenseSampling) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-2.0f, 2.0f);
+  auto point = [&] { return glm::vec3(u(rng), u(rng), u(rng)); };
+  constexpr int kSamples = 2000;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const glm::vec3 a = point(), b = point(), c = point();
+    glm::vec3 p = point(), q = point();
+    if (trial % 4 == 0) q = p + glm::vec3(0.0f, u(rng), 0.0f);  // upright, as a capsule stands
+    const geometry::SegmentTriangleResult r = geometry::ClosestSegmentTriangle(p, q, a, b, c);
+    float reference = std::numeric_limits<float>::infinity();
+    for (int i = 0; i <= kSamples; ++i) {
+      const glm::vec3 s = p + (q - p) * (static_cast<float>(i) / kSamples);
+      reference = std::min(reference, glm::length(s - geometry::ClosestPointTriangle(s, a, b, c)));
+    }
+    const float sampling = glm::length(q - p) / (2.0f * kSamples);
+    EXPECT_LE(r.distance, reference + 1e-4f) << trial;
+    EXPECT_GE(r.distance, reference - sampling - 1e-4f) << trial;
+    // The reported pair is at the reported distance.
+    EXPECT_NEAR(glm::length(r.on_segment - r.on_triangle), r.distance, 1e-4f) << trial;
+  }
 }
 
 TEST(CollisionSweep, CapsuleHitsWallAtTheRightFraction) {
