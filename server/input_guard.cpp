@@ -23,7 +23,7 @@ constexpr double kAbuseScore = 60.0;
 }  // namespace
 
 void Server::HandleInput(Client& client, const InputPacket& packet) {
-  std::vector<InputCmd> inputs;
+  std::vector<InputCmd>& inputs = decoded_inputs_;
   const char* error = nullptr;
   if (!DecodeInputs(packet.payload, &inputs, &error)) {
     ++stats_.malformed_packets;

@@ -151,6 +151,7 @@ int main(int argc, char** argv) {
     }
   }
   loop.between_ticks = [&queries] { queries.Poll(); };
+  loop.wake_socket = queries.DiscoveryHandle();
   // Only once the port is bound: Ready tells Agones that players may be sent here.
   std::optional<howl::AgonesLifecycle> lifecycle;
   if (agones_options) {

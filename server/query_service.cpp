@@ -38,15 +38,14 @@ bool QueryService::OpenDiscovery(uint16_t port, std::string* error) {
 
 void QueryService::Poll() {
   if (!discovery_socket_.IsOpen()) return;
-  std::vector<uint8_t> datagram, reply;
   ENetAddress from{};
   for (int i = 0; i < kMaxPingsPerPoll; ++i) {
-    const UdpSocket::Received got = discovery_socket_.Receive(&datagram, &from);
+    const UdpSocket::Received got = discovery_socket_.Receive(&datagram_, &from);
     if (got == UdpSocket::Received::kNothing) break;
     if (got == UdpSocket::Received::kError) continue;
     discovery_.Handle(
-        datagram, from.host, Now(), [this] { return server_.QueryInfo(); }, &reply);
-    if (!reply.empty()) discovery_socket_.SendTo(from, reply);
+        datagram_, from.host, Now(), [this] { return server_.QueryInfo(); }, &reply_);
+    if (!reply_.empty()) discovery_socket_.SendTo(from, reply_);
   }
 }
 

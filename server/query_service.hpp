@@ -29,6 +29,10 @@ class QueryService {
   // Answers the discovery pings that have arrived, at most kMaxPingsPerPoll of them; the tick
   // loop calls it between ticks.
   void Poll();
+  // The discovery socket's descriptor, for the tick loop to wait on; -1 when discovery is off.
+  int DiscoveryHandle() const {
+    return discovery_socket_.IsOpen() ? static_cast<int>(discovery_socket_.Handle()) : -1;
+  }
   // "query answered=... challenged=... ignored=... limited=... discovery_answered=...
   // discovery_dropped=...", logged at exit.
   std::string StatsLine() const;
@@ -42,6 +46,7 @@ class QueryService {
   QueryResponder responder_;
   DiscoveryResponder discovery_;
   UdpSocket discovery_socket_;
+  std::vector<uint8_t> datagram_, reply_;  // reused by every poll
   std::chrono::steady_clock::time_point start_;
 };
 

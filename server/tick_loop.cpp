@@ -1,5 +1,6 @@
 #include "server/tick_loop.hpp"
 
+#include <poll.h>
 #include <sys/resource.h>
 
 #include <algorithm>
@@ -26,7 +27,15 @@ double CpuSeconds() {
 constexpr auto kMaxBacklog = std::chrono::milliseconds(250);
 constexpr uint32_t kShutdownLinger_ms = 300;
 constexpr auto kMaxSleep = std::chrono::milliseconds(20);
-constexpr auto kPollSleep = std::chrono::milliseconds(5);
+
+// Waits up to `timeout` for `fd` to become readable; true when it is, or when it reports an
+// error (the read that follows takes the error, so the wait does not spin on it).
+bool WaitReadable(int fd, std::chrono::nanoseconds timeout) {
+  const long long ns = std::max<long long>(0, timeout.count());
+  const timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+  pollfd p{fd, POLLIN, 0};
+  return ppoll(&p, 1, &ts, nullptr) > 0;
+}
 
 // Checked after each tick, so the loop ends before the tick that would start the next round.
 bool RoundsDone(const Server& server, uint32_t rounds) {
@@ -68,14 +77,16 @@ TickLoopEnd RunTickLoop(Server& server, const std::atomic<bool>& stop,
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
       continue;
     }
-    if (options.between_ticks) options.between_ticks();
     if (now < next_tick) {
       // The game socket is left alone until the tick: the tick drains everything that arrived,
-      // so traffic costs one receive per datagram and no wake-up per datagram. Sleeps are
-      // bounded so the stop flag stays responsive at low tick rates, and shorter still when
-      // something polls between ticks.
-      std::this_thread::sleep_until(
-          std::min(next_tick, now + (options.between_ticks ? kPollSleep : kMaxSleep)));
+      // so traffic costs one receive per datagram and no wake-up per datagram. Waits are
+      // bounded so the stop flag stays responsive at low tick rates.
+      const auto until = std::min(next_tick, now + kMaxSleep);
+      if (options.wake_socket >= 0 && options.between_ticks) {
+        if (WaitReadable(options.wake_socket, until - now)) options.between_ticks();
+      } else {
+        std::this_thread::sleep_until(until);
+      }
       continue;
     }
     server.Tick(now_s);

@@ -21,9 +21,11 @@ struct TickLoopOptions {
   // Test only: after this many seconds the loop stops ticking and only sleeps (it still obeys
   // `stop`), standing in for a hung server (< 0: never). Set from HOWL_TEST_STALL_AFTER_S.
   double test_stall_after_s = -1.0;
-  // Called between ticks, at least every 5 ms while the loop sleeps (the LAN discovery
-  // socket's poll).
+  // Called between ticks whenever `wake_socket` has something to read (the LAN discovery
+  // socket's poll). The loop waits on that socket instead of sleeping, so a quiet socket costs
+  // nothing: one wait per tick, no reads.
   std::function<void()> between_ticks;
+  int wake_socket = -1;  // a descriptor to wait on, or -1 for none
 };
 
 enum class TickLoopEnd : uint8_t {

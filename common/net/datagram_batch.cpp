@@ -69,8 +69,11 @@ int DatagramBatch::Queue(const sockaddr_in& to, const iovec* pieces, size_t coun
 
 void DatagramBatch::SendQueued() {
   const size_t n = send_ends_.size();
-  std::vector<mmsghdr> messages(std::min(n, kSendsPerCall));
-  std::vector<iovec> pieces(messages.size());
+  if (n == 0) return;
+  std::vector<mmsghdr>& messages = send_messages_;
+  std::vector<iovec>& pieces = send_pieces_;
+  messages.resize(std::min(n, kSendsPerCall));
+  pieces.resize(messages.size());
   for (size_t first = 0; first < n;) {
     const size_t count = std::min(n - first, kSendsPerCall);
     for (size_t k = 0; k < count; ++k) {
@@ -104,8 +107,10 @@ void DatagramBatch::SendQueued() {
 
 int DatagramBatch::Take(sockaddr_in* from, uint8_t* out, size_t capacity) {
   if (recv_next_ == recv_count_) {
-    std::vector<mmsghdr> messages(kReadAhead);
-    std::vector<iovec> slots(kReadAhead);
+    std::vector<mmsghdr>& messages = recv_messages_;
+    std::vector<iovec>& slots = recv_slots_;
+    messages.assign(kReadAhead, mmsghdr{});
+    slots.resize(kReadAhead);
     for (size_t k = 0; k < kReadAhead; ++k) {
       slots[k].iov_base = recv_bytes_.data() + k * kSlotBytes;
       slots[k].iov_len = kSlotBytes;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include <netinet/in.h>
+#include <sys/socket.h>
 #include <sys/uio.h>
 
 namespace howl {
@@ -58,6 +59,9 @@ class DatagramBatch {
   std::vector<uint8_t> send_bytes_;
   std::vector<size_t> send_ends_;
   std::vector<sockaddr_in> send_to_;
+  // The system calls' headers, kept so that no call allocates.
+  std::vector<mmsghdr> send_messages_, recv_messages_;
+  std::vector<iovec> send_pieces_, recv_slots_;
   // Read-ahead datagrams [recv_next_, recv_count_) in fixed slots.
   std::vector<uint8_t> recv_bytes_;
   std::vector<size_t> recv_lengths_;

@@ -20,15 +20,30 @@ class SpanReadBuf : public std::streambuf {
   size_t Remaining() const { return static_cast<size_t>(egptr() - gptr()); }
 };
 
+// One input stream per thread, pointed at each packet in turn (see EncodeStream): constructing
+// a std::istream per packet costs more than decoding an input packet.
+class DecodeStream {
+ public:
+  explicit DecodeStream(SpanReadBuf* buf) : stream_(Stream()) { stream_.rdbuf(buf); }
+  ~DecodeStream() { stream_.rdbuf(nullptr); }
+  std::istream& get() { return stream_; }
+
+ private:
+  static std::istream& Stream() {
+    thread_local std::istream s(nullptr);
+    return s;
+  }
+  std::istream& stream_;
+};
+
+// Decodes into `out`'s alternative M, reusing what it holds (an input packet's buffer).
 template <class M>
 bool DecodeAs(SpanReadBuf& buf, Message* out) {
-  std::istream stream(&buf);
-  M message;
-  {
-    cereal::BinaryInputArchive ar(stream);
-    ar(message);
-  }
-  *out = std::move(message);
+  M* message = std::get_if<M>(out);
+  if (message == nullptr) message = &out->emplace<M>();
+  DecodeStream stream(&buf);
+  cereal::BinaryInputArchive ar(stream.get());
+  ar(*message);
   return true;
 }
 

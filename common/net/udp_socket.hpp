@@ -23,6 +23,8 @@ class UdpSocket {
   // `broadcast` allows sending to broadcast addresses. False with *error on failure.
   bool Open(uint16_t port, bool share_port, bool broadcast, std::string* error);
   bool IsOpen() const { return socket_ != ENET_SOCKET_NULL; }
+  // The system's descriptor, for waiting on it (ENET_SOCKET_NULL when closed).
+  ENetSocket Handle() const { return socket_; }
   uint16_t Port() const { return port_; }
 
   // Queues one datagram; false if the system refused it (no route, buffer full).
