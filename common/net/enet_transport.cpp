@@ -1,6 +1,7 @@
 #include "common/net/enet_transport.hpp"
 
 #include "common/net/datagram_batch.hpp"
+#include "common/net/enet_memory.hpp"
 
 #include <charconv>
 #include <chrono>
@@ -72,6 +73,13 @@ std::mutex g_handlers_mutex;
 std::unordered_map<const ENetHost*, const DatagramHandler*> g_handlers;
 
 int ENET_CALLBACK Intercept(ENetHost* host, ENetEvent*) {
+  // Only connectionless datagrams (four 0xFF bytes first, as Source queries begin) are offered
+  // to the handler: ENet's own traffic passes without the lookup below.
+  const uint8_t* d = host->receivedData;
+  if (host->receivedDataLength < 4 || d[0] != 0xFF || d[1] != 0xFF || d[2] != 0xFF ||
+      d[3] != 0xFF) {
+    return 0;
+  }
   const DatagramHandler* handler = nullptr;
   {
     std::lock_guard<std::mutex> lock(g_handlers_mutex);
@@ -279,7 +287,10 @@ bool InitNetwork() {
   static std::once_flag once;
   static bool ok = false;
   std::call_once(once, [] {
-    ok = enet_initialize() == 0;
+    ENetCallbacks callbacks{};
+    callbacks.malloc = EnetMalloc;
+    callbacks.free = EnetFree;
+    ok = enet_initialize_with_callbacks(ENET_VERSION, &callbacks) == 0;
     if (ok) std::atexit(enet_deinitialize);
   });
   return ok;

@@ -23,7 +23,8 @@ bool InitNetwork();
 bool ParseAddress(const std::string& text, ENetAddress* out, std::string* error);
 std::string AddressToString(const ENetAddress& address);
 
-// Sees a datagram that reached the server's socket before ENet does. Returns true to consume it
+// Sees a connectionless datagram (one that begins with four 0xFF bytes, as Source engine queries
+// do) that reached the server's socket, before ENet does. Returns true to consume it
 // (ENet never reads it); a non-empty *reply is sent back to the sender from the same socket.
 // `host` is the sender's IPv4 address as ENetAddress holds it (network byte order), `port` its
 // port.
