@@ -1,6 +1,8 @@
 #include "common/net/bitstream.hpp"
 
 #include <algorithm>
+#include <bit>
+#include <cstring>
 
 namespace howl {
 namespace {
@@ -53,12 +55,28 @@ void BitWriter::AppendBits(std::span<const uint8_t> bits, size_t begin_bit, size
     const size_t first = pos >> 3;
     const size_t last = std::min(bits.size(), (pos + n + 7) >> 3);
     uint64_t window = 0;
-    for (size_t i = 0; first + i < last; ++i)
-      window |= static_cast<uint64_t>(bits[first + i]) << (8 * i);
+    if (std::endian::native == std::endian::little && first + 8 <= bits.size()) {
+      std::memcpy(&window, bits.data() + first, 8);
+    } else {
+      for (size_t i = 0; first + i < last; ++i)
+        window |= static_cast<uint64_t>(bits[first + i]) << (8 * i);
+    }
     window >>= pos & 7u;
     window &= (uint64_t{1} << n) - 1u;
     const size_t at = dst >> 3;
     const uint64_t placed = window << (dst & 7u);  // at most 7 + 56 bits
+    if constexpr (std::endian::native == std::endian::little) {
+      if (at + 8 <= dst_size) {
+        // One unaligned word read, OR and write; the bytes past the chunk are still zero.
+        uint64_t word = 0;
+        std::memcpy(&word, dst_bytes + at, 8);
+        word |= placed;
+        std::memcpy(dst_bytes + at, &word, 8);
+        pos += n;
+        dst += n;
+        continue;
+      }
+    }
     const size_t span = ((dst & 7u) + n + 7) >> 3;
     for (size_t i = 0; i < span && at + i < dst_size; ++i)
       dst_bytes[at + i] |= static_cast<uint8_t>(placed >> (8 * i));

@@ -4,14 +4,22 @@ from /proc) is read when every bot has joined and again when they leave, so star
 quiet server before and after do not count.
 
   python3 tests/bench/server_load.py --bin-dir build/bin --source-dir . [--seconds 30]
+      [--profile]
+
+--profile also records the server with perf (Debian package linux-perf) over the measured
+window and prints its CPU by stage of the tick: each sample goes to the first stage, in the
+order below, that one of its frames belongs to. perf's own overhead raises the CPU figure of
+that run by roughly a tenth.
 """
 
 import argparse
 import os
 import re
+import collections
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
@@ -24,7 +32,41 @@ parser.add_argument("--seconds", type=float, default=30.0)
 parser.add_argument("--players", type=int, default=64)
 parser.add_argument("--tick-rate", type=int, default=128)
 parser.add_argument("--snapshot-rate", type=int, default=64)
+parser.add_argument("--profile", action="store_true")
 args = parser.parse_args()
+
+# (stage, a substring of a frame that puts a sample there), checked in order.
+STAGES = [
+    ("movement (RunInputs)", "howl::Server::RunInputs"),
+    ("snapshots (SendSnapshots)", "howl::Server::SendSnapshots"),
+    ("sending: sendmmsg, loopback delivery included", "DatagramBatch::SendQueued"),
+    ("decoding input (HandleReceive)", "howl::Server::HandleReceive"),
+    ("receiving: recvmmsg and ENet", "EnetServer::Receive"),
+    ("rest of the tick", "howl::Server::Tick"),
+    ("waiting between ticks", "howl::RunTickLoop"),
+]
+
+
+def print_profile(data):
+    script = subprocess.run(["perf", "script", "-i", data], check=True, capture_output=True,
+                            text=True).stdout
+    stages, leaves = collections.Counter(), collections.Counter()
+    total = 0
+    for sample in script.split("\n\n"):
+        frames = [line.strip().split(" ", 1)[1].rsplit(" (", 1)[0].split("+0x")[0]
+                  for line in sample.splitlines()[1:] if " " in line.strip()]
+        if not frames:
+            continue
+        total += 1
+        leaves[frames[0]] += 1
+        stage = next((name for name, key in STAGES if any(key in f for f in frames)), "other")
+        stages[stage] += 1
+    print(f"profile: {total} samples")
+    for name, n in stages.most_common():
+        print(f"  {100 * n / total:5.1f}% {name}")
+    print("  functions by self time:")
+    for name, n in leaves.most_common(15):
+        print(f"  {100 * n / total:5.1f}% {name[:100]}")
 
 CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
@@ -58,6 +100,13 @@ try:
         if time.monotonic() > deadline:
             sys.exit(f"only {joined(server)} of {args.players} bots joined")
         time.sleep(0.1)
+    profile_dir = tempfile.TemporaryDirectory() if args.profile else None
+    perf = None
+    if profile_dir:
+        perf = subprocess.Popen(
+            ["perf", "record", "-q", "-F", "2000", "--call-graph", "dwarf,16384", "-p",
+             str(server.proc.pid), "-o", os.path.join(profile_dir.name, "perf.data"), "--",
+             "sleep", str(args.seconds)], stdout=subprocess.DEVNULL)
     cpu0, t0 = cpu_seconds(server.proc.pid), time.monotonic()
     time.sleep(args.seconds)
     cpu1, t1 = cpu_seconds(server.proc.pid), time.monotonic()
@@ -66,8 +115,12 @@ try:
     print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
           f"server CPU {cpu1 - cpu0:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
           f"{(cpu1 - cpu0) * 1000 / ticks:.3f} ms a tick; {still} players at the end")
+    if perf:
+        perf.wait(timeout=60)
     for b in bots:
         b.wait(timeout=60)
+    if profile_dir:
+        print_profile(os.path.join(profile_dir.name, "perf.data"))
     # The stats line the server logs on SIGTERM: how many datagrams each system call moved.
     server.proc.send_signal(signal.SIGTERM)
     server.wait(timeout=10)
