@@ -1,5 +1,6 @@
 #include "server/match.hpp"
 
+#include <algorithm>
 #include <bit>
 
 namespace howl {
@@ -8,17 +9,34 @@ Match::Match(size_t target_count, double intermission_s)
     : target_count_(target_count < kMaxTargets ? target_count : kMaxTargets),
       intermission_s_(intermission_s) {}
 
+namespace {
+bool IdBelow(const std::pair<uint8_t, PlayerScore>& entry, uint8_t id) {
+  return entry.first < id;
+}
+}  // namespace
+
 void Match::AddPlayer(uint8_t id) {
-  scores_[id] = PlayerScore{};
+  if (auto* found = Find(id)) {
+    found->second = PlayerScore{};
+    return;
+  }
+  scores_.insert(std::lower_bound(scores_.begin(), scores_.end(), id, IdBelow),
+                 {id, PlayerScore{}});
 }
 
 void Match::RemovePlayer(uint8_t id) {
-  scores_.erase(id);
+  const auto it = std::lower_bound(scores_.begin(), scores_.end(), id, IdBelow);
+  if (it != scores_.end() && it->first == id) scores_.erase(it);
+}
+
+std::pair<uint8_t, PlayerScore>* Match::Find(uint8_t id) {
+  const auto it = std::lower_bound(scores_.begin(), scores_.end(), id, IdBelow);
+  return it != scores_.end() && it->first == id ? &*it : nullptr;
 }
 
 PlayerScore Match::ScoreOf(uint8_t id) const {
-  const auto it = scores_.find(id);
-  return it == scores_.end() ? PlayerScore{} : it->second;
+  const auto it = std::lower_bound(scores_.begin(), scores_.end(), id, IdBelow);
+  return it != scores_.end() && it->first == id ? it->second : PlayerScore{};
 }
 
 size_t Match::TargetsLeft() const {
@@ -34,8 +52,8 @@ double Match::PhaseTimeLeft(double now_s) const {
 void Match::OnTargetHit(uint8_t shooter, size_t target, double now_s,
                         std::vector<MatchEvent>* events) {
   if (phase_ != RoundPhase::kPlaying || target >= target_count_ || TargetActive(target)) return;
-  auto it = scores_.find(shooter);
-  if (it == scores_.end()) return;
+  auto* it = Find(shooter);
+  if (it == nullptr) return;
   active_mask_ |= 1u << target;
   ++it->second.total;
   ++it->second.round;

@@ -3,7 +3,8 @@
 #pragma once
 
 #include <cstdint>
-#include <map>
+#include <span>
+#include <utility>
 #include <vector>
 
 #include "common/net/protocol.hpp"
@@ -51,7 +52,8 @@ class Match {
   // Seconds left in the intermission (0 while playing).
   double PhaseTimeLeft(double now_s) const;
   double IntermissionLength() const { return intermission_s_; }
-  const std::map<uint8_t, PlayerScore>& Scores() const { return scores_; }
+  // By player id, ascending.
+  std::span<const std::pair<uint8_t, PlayerScore>> Scores() const { return scores_; }
   PlayerScore ScoreOf(uint8_t id) const;
 
  private:
@@ -61,7 +63,10 @@ class Match {
   uint16_t round_ = 1;
   RoundPhase phase_ = RoundPhase::kPlaying;
   double intermission_ends_s_ = 0.0;
-  std::map<uint8_t, PlayerScore> scores_;
+  // Sorted by id; flat, since every snapshot reads every player's score and a tree's nodes are
+  // a cache miss each when the tick starts cold.
+  std::vector<std::pair<uint8_t, PlayerScore>> scores_;
+  std::pair<uint8_t, PlayerScore>* Find(uint8_t id);
 };
 
 }  // namespace howl

@@ -17,15 +17,18 @@ constexpr uint32_t kLarge = UINT32_MAX;  // from malloc, back to free
 constexpr std::array<size_t, 6> kClassBytes = {64, 128, 256, 512, 1024, 2048};
 constexpr size_t kKeptBytesPerClass = 256 * 1024;
 
-struct FreeBlock {
-  FreeBlock* next;
-};
+constexpr size_t KeptBlocks(size_t c) {
+  return kKeptBytesPerClass / kClassBytes[c];
+}
 
+// Free blocks are kept as stacks of pointers rather than lists threaded through the blocks: a
+// server's caches are cold at the start of each tick, and popping a list reads the block itself
+// (one miss per allocation), where a stack's next entry shares a cache line with seven others.
 // Constant-initialized and never destroyed, so frees that come during exit still find it; what
-// the lists hold at exit stays reachable from here.
+// the stacks hold at exit stays reachable from here.
 struct Pool {
   std::mutex mutex;
-  std::array<FreeBlock*, kClassBytes.size()> heads{};
+  void* blocks[kClassBytes.size()][KeptBlocks(0)] = {};
   std::array<size_t, kClassBytes.size()> counts{};
 };
 constinit Pool g_pool;
@@ -43,11 +46,7 @@ void* EnetMalloc(size_t size) {
   void* raw = nullptr;
   if (c != kLarge) {
     std::lock_guard<std::mutex> lock(g_pool.mutex);
-    if (FreeBlock* b = g_pool.heads[c]) {
-      g_pool.heads[c] = b->next;
-      --g_pool.counts[c];
-      raw = b;
-    }
+    if (g_pool.counts[c] > 0) raw = g_pool.blocks[c][--g_pool.counts[c]];
   }
   if (raw == nullptr) {
     raw = std::malloc(sizeof(Header) + (c == kLarge ? size : kClassBytes[c]));
@@ -63,11 +62,8 @@ void EnetFree(void* memory) {
   const uint32_t c = header->size_class;
   if (c != kLarge) {
     std::lock_guard<std::mutex> lock(g_pool.mutex);
-    if (g_pool.counts[c] * kClassBytes[c] < kKeptBytesPerClass) {
-      auto* b = reinterpret_cast<FreeBlock*>(header);
-      b->next = g_pool.heads[c];
-      g_pool.heads[c] = b;
-      ++g_pool.counts[c];
+    if (g_pool.counts[c] < KeptBlocks(c)) {
+      g_pool.blocks[c][g_pool.counts[c]++] = header;
       return;
     }
   }

@@ -33,9 +33,33 @@ void SendOn(ENetPeer* peer, int channel, std::span<const uint8_t> bytes) {
   }
 }
 
+// Events waiting to be taken, in arrival order. Taking one swaps it with the caller's, so the
+// byte buffers circulate between the two and a steady stream of packets allocates nothing.
+class EventQueue {
+ public:
+  bool empty() const { return next_ == size_; }
+  NetEvent& Append() {
+    if (size_ == events_.size()) events_.emplace_back();
+    return events_[size_++];
+  }
+  bool Take(NetEvent* out) {
+    if (empty()) return false;
+    std::swap(*out, events_[next_++]);
+    if (empty()) next_ = size_ = 0;
+    return true;
+  }
+
+ private:
+  std::vector<NetEvent> events_;
+  size_t next_ = 0, size_ = 0;
+};
+
 // Converts one ENet event into a NetEvent (and frees its packet).
-NetEvent Convert(ENetHost* host, const ENetEvent& e) {
-  NetEvent out;
+void Convert(ENetHost* host, const ENetEvent& e, NetEvent* event) {
+  NetEvent& out = *event;
+  out.kind = NetEvent::Kind::kNone;
+  out.channel = 0;
+  out.bytes.clear();
   out.peer = static_cast<PeerId>(e.peer - host->peers);
   out.data = e.data;
   switch (e.type) {
@@ -54,15 +78,14 @@ NetEvent Convert(ENetHost* host, const ENetEvent& e) {
     case ENET_EVENT_TYPE_NONE:
       break;
   }
-  return out;
 }
 
 // Waits for and collects ENet's events; shared by both ends.
-void Pump(ENetHost* host, uint32_t timeout_ms, std::deque<NetEvent>* out) {
+void Pump(ENetHost* host, uint32_t timeout_ms, EventQueue* out) {
   ENetEvent event;
   int result = enet_host_service(host, &event, timeout_ms);
   while (result > 0) {
-    out->push_back(Convert(host, event));
+    Convert(host, event, &out->Append());
     result = enet_host_check_events(host, &event);
   }
 }
@@ -134,9 +157,7 @@ class EnetServer final : public ServerTransport {
       ScopedDatagramBatch batch(batch_, host_->socket);
       Pump(host_, 0, &events_);
     }
-    while (!events_.empty()) {
-      *event = std::move(events_.front());
-      events_.pop_front();
+    while (events_.Take(event)) {
       if (event->kind == NetEvent::Kind::kConnect) {
         enet_peer_timeout(&host_->peers[event->peer], 0,
                           static_cast<enet_uint32>(options_.peer_timeout_s * 1000.0),
@@ -230,7 +251,7 @@ class EnetServer final : public ServerTransport {
   ENetHost* host_;
   EnetServerOptions options_;
   DatagramBatch batch_;
-  std::deque<NetEvent> events_;
+  EventQueue events_;
   std::vector<double> half_open_since_;  // per slot: when its handshake was first seen, or -1
   uint64_t half_open_reset_ = 0;
 };
@@ -242,9 +263,7 @@ class EnetClient final : public ClientTransport {
 
   bool Receive(double, NetEvent* event) override {
     if (events_.empty()) Pump(host_, 0, &events_);
-    if (events_.empty()) return false;
-    *event = std::move(events_.front());
-    events_.pop_front();
+    if (!events_.Take(event)) return false;
     if (event->kind == NetEvent::Kind::kDisconnect) peer_ = nullptr;
     return true;
   }
@@ -278,7 +297,7 @@ class EnetClient final : public ClientTransport {
  private:
   ENetHost* host_;
   ENetPeer* peer_;
-  std::deque<NetEvent> events_;
+  EventQueue events_;
 };
 
 }  // namespace
