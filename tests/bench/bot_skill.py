@@ -1,7 +1,6 @@
-""
-    "Bot skill, measured in real matches: for each --bot-skill level, a real howl-server and one
-    real howl -
-    bot process of-- bots bots at that skill over loopback play until-- rounds rounds have ended; then one bot at --strong against one at --weak (two howl-bot processes) for --h2h-rounds
+"""Bot skill, measured in real matches: for each --bot-skill level, a real howl-server and one
+real howl-bot process of --bots bots at that skill over loopback play until --rounds rounds have
+ended; then one bot at --strong against one at --weak (two howl-bot processes) for --h2h-rounds
 rounds. Prints round length (mean, min, max seconds, from the server's log: a round's start, or
 the last bot's join for the first, to its end) and hit rate (the bots' report: hits / shots the
 server answered), and who scored more in each head-to-head round.
@@ -98,7 +97,7 @@ class Match:
             if m.group(2) == "started":
                 start = t
             elif start is not None:
-#The first round started with the server, before the bots were in.
+                # The first round started with the server, before the bots were in.
                 begin = max(start, joins[expected - 1]) if len(joins) >= expected else start
                 scores = {}
                 for item in filter(None, (m.group(3) or "").split(",")):
@@ -114,7 +113,7 @@ h2h = Match("head-to-head", [("strong", args.strong, 1), ("weak", args.weak, 1)]
 everything = matches + [h2h]
 deadline = time.time() + args.timeout
 try:
-  while not all(m.done for m in everything):
+    while not all(m.done for m in everything):
         if time.time() > deadline:
             print("FAIL: the matches did not reach their rounds in time")
             sys.exit(1)

@@ -24,7 +24,7 @@ def run(bots, seconds, bot_flags=(), server_flags=(), netsim=None):
     proxy = None
     target = port
     try:
-  if netsim:
+        if netsim:
             proxy, target = start_netsim(args.bin_dir, port, *netsim)
         rc, report, _ = run_bots(args.bin_dir, target, bots, seconds, "--quiet", "--bot-skill", "1",
                                  *bot_flags)

@@ -35,7 +35,7 @@ parser.add_argument("--snapshot-rate", type=int, default=64)
 parser.add_argument("--profile", action="store_true")
 args = parser.parse_args()
 
-#(stage, a substring of a frame that puts a sample there), checked in order.
+# (stage, a substring of a frame that puts a sample there), checked in order.
 STAGES = [
     ("movement (RunInputs)", "howl::Server::RunInputs"),
     ("snapshots (SendSnapshots)", "howl::Server::SendSnapshots"),
@@ -121,7 +121,7 @@ try:
         b.wait(timeout=60)
     if profile_dir:
         print_profile(os.path.join(profile_dir.name, "perf.data"))
-#The stats line the server logs on SIGTERM : how many datagrams each system call moved.
+    # The stats line the server logs on SIGTERM: how many datagrams each system call moved.
     server.proc.send_signal(signal.SIGTERM)
     server.wait(timeout=10)
     stats = re.search(r"datagrams_out=(\d+) send_calls=(\d+) datagrams_in=(\d+) "
