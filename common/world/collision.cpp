@@ -300,23 +300,35 @@ glm::vec3 ContactNormal(const geometry::SegmentTriangleResult& r, const glm::vec
   return glm::dot(seg_mid - tri_v0, face_normal) < 0.0f ? -face_normal : face_normal;
 }
 
-// Rounding allowance, metres, for the plane test below: far above float error in the dot
+// Rounding allowance, metres, for the separation test below: far above float error in the dot
 // products at arena coordinates (~1e-5 m), far below anything a player could notice.
 constexpr float kPlaneSlack = 1e-4f;
 
-// True when the segment [a, b], moved by anything from zero to `delta`, stays farther than
-// `clearance` from the triangle's plane on one side; then it stays that far from the triangle.
-// The signed distance is affine in the segment parameter and the move fraction, so its extremes
-// are at the four corners. Most triangles a query box reaches (walls beside a player, the floor
-// below a jump) are rejected here, before the closest-point search.
-bool PlaneSeparates(const glm::vec3& v0, const glm::vec3& normal, const glm::vec3& a,
-                    const glm::vec3& b, const glm::vec3& delta, float clearance) {
-  const float da = glm::dot(a - v0, normal), db = glm::dot(b - v0, normal);
-  const float dd = glm::dot(delta, normal);
-  const float lo = std::min(std::min(da, db), std::min(da, db) + dd);
-  const float hi = std::max(std::max(da, db), std::max(da, db) + dd);
+// Whether the segment [a, b], moved by anything from zero to `delta`, stays farther than
+// `clearance` from the triangle: true when one plane through the triangle (its own, or the
+// plane through an edge perpendicular to it) has the whole swept segment beyond it by more.
+// Signed distances to a plane are affine in the segment parameter and the move fraction, so
+// their extremes are at the four corners. Most triangles a query box reaches are rejected here
+// before the closest-point search: walls beside a player, the floor below a jump, and the
+// other half of a floor quad, whose box covers the whole floor.
+bool Separated(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
+               const glm::vec3& normal, const glm::vec3& a, const glm::vec3& b,
+               const glm::vec3& delta, float clearance) {
   const float c = clearance + kPlaneSlack;
-  return lo > c || hi < -c;
+  auto beyond = [&](const glm::vec3& origin, const glm::vec3& axis, float scale) {
+    // Signed distances times `scale` (the axis length), compared against c times it.
+    const float da = glm::dot(a - origin, axis), db = glm::dot(b - origin, axis);
+    const float dd = glm::dot(delta, axis);
+    const float lo = std::min(std::min(da, db), std::min(da, db) + dd);
+    return lo > c * scale;
+  };
+  if (beyond(v0, normal, 1.0f) || beyond(v0, -normal, 1.0f)) return true;
+  // Outward edge axes: edge x normal points away from the triangle for a CCW front face; its
+  // length is the edge's, the normal being unit and perpendicular to the edge.
+  const glm::vec3 e0 = v1 - v0, e1 = v2 - v1, e2 = v0 - v2;
+  return beyond(v0, glm::cross(e0, normal), glm::length(e0)) ||
+         beyond(v1, glm::cross(e1, normal), glm::length(e1)) ||
+         beyond(v2, glm::cross(e2, normal), glm::length(e2));
 }
 
 }  // namespace
@@ -340,8 +352,8 @@ bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta
   const glm::vec3 mid = (capsule.a + capsule.b) * 0.5f;
 
   ForEachInBox(bmin, bmax, [&](const Tri& tri) {
-    if (PlaneSeparates(tri.v0, tri.normal, capsule.a, capsule.b, delta,
-                       capsule.radius + kSweepTolerance)) {
+    if (Separated(tri.v0, tri.v1, tri.v2, tri.normal, capsule.a, capsule.b, delta,
+                  capsule.radius + kSweepTolerance)) {
       return true;
     }
     // Conservative advancement with Newton steps. The distance between a translating convex
@@ -398,7 +410,8 @@ int CollisionWorld::OverlapCapsule(const Capsule& capsule, Contact* out, int max
   const glm::vec3 mid = (capsule.a + capsule.b) * 0.5f;
   int written = 0;
   ForEachInBox(bmin, bmax, [&](const Tri& tri) {
-    if (PlaneSeparates(tri.v0, tri.normal, capsule.a, capsule.b, glm::vec3(0.0f), capsule.radius)) {
+    if (Separated(tri.v0, tri.v1, tri.v2, tri.normal, capsule.a, capsule.b, glm::vec3(0.0f),
+                  capsule.radius)) {
       return true;
     }
     const geometry::SegmentTriangleResult r =

@@ -170,6 +170,73 @@ TEST(Geometry, SegmentTriangleDistanceMatchesDenseSampling) {
   }
 }
 
+// The culling in the capsule queries (bounding boxes, then planes the capsule stays clear of)
+// drops no triangle the capsule touches: random upright capsules in a room of boxes, a ramp and
+// a two-triangle floor, against every triangle by brute force. Fixed seed: deterministic.
+TEST(CollisionCulling, OverlapAndSweepMissNoTriangleTheCapsuleTouches) {
+  TriangleSoup s;
+  s.Quad({-6, 0, -6}, {6, 0, -6}, {6, 0, 6}, {-6, 0, 6});
+  s.Box({-2, 0, -2}, {-1, 1, -1});
+  s.Box({1, 0, 0.5f}, {3, 0.3f, 2});
+  s.Box({-5, 0, 3}, {-4.5f, 3, 5});
+  s.Ramp(2.0f, 5.0f, -4.0f, 2.0f, 1.0f);
+  const CollisionWorld w = s.Build();
+  const size_t tris = s.indices.size() / 3;
+  auto distance = [&](const glm::vec3& a, const glm::vec3& b, size_t t) {
+    const glm::vec3& v0 = s.positions[s.indices[t * 3]];
+    const glm::vec3& v1 = s.positions[s.indices[t * 3 + 1]];
+    const glm::vec3& v2 = s.positions[s.indices[t * 3 + 2]];
+    return geometry::ClosestSegmentTriangle(a, b, v0, v1, v2).distance;
+  };
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<float> across(-5.5f, 5.5f), up(-0.1f, 2.0f), step(-0.6f, 0.6f);
+  constexpr float kRadius = 0.3f, kHeight = 1.0f;
+  constexpr int kMaxContacts = 64;
+  int touching = 0, hits = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const glm::vec3 feet(across(rng), up(rng), across(rng));
+    const Capsule c{feet + glm::vec3(0, kRadius, 0), feet + glm::vec3(0, kHeight - kRadius, 0),
+                    kRadius};
+    // Overlap: exactly the triangles nearer than the radius (away from the boundary, where
+    // rounding may go either way).
+    Contact contacts[kMaxContacts];
+    const int n = w.OverlapCapsule(c, contacts, kMaxContacts);
+    for (size_t t = 0; t < tris; ++t) {
+      const float d = distance(c.a, c.b, t);
+      if (std::abs(d - kRadius) < 1e-3f) continue;
+      bool reported = false;
+      for (int i = 0; i < n; ++i)
+        reported = reported || contacts[i].triangle == t;
+      EXPECT_EQ(reported, d < kRadius) << trial << " triangle " << t << " at " << d;
+      touching += d < kRadius ? 1 : 0;
+    }
+    // Sweep: a move that comes clearly within the radius of some triangle (sampled densely
+    // along the move) is reported, no later than there; one that stays clearly clear is not.
+    const glm::vec3 delta(step(rng), step(rng) * 0.5f, step(rng));
+    float first_touch = 2.0f, nearest = std::numeric_limits<float>::infinity();
+    for (int k = 0; k <= 200; ++k) {
+      const float f = static_cast<float>(k) / 200.0f;
+      for (size_t t = 0; t < tris; ++t) {
+        const float d = distance(c.a + delta * f, c.b + delta * f, t);
+        nearest = std::min(nearest, d);
+        if (d < kRadius - 1e-3f) first_touch = std::min(first_touch, f);
+      }
+    }
+    SweepHit hit;
+    const bool swept = w.SweepCapsule(c, delta, &hit);
+    if (first_touch <= 1.0f) {
+      EXPECT_TRUE(swept) << trial;
+      if (swept) EXPECT_LE(hit.fraction, first_touch + 1e-3f) << trial;
+      ++hits;
+    } else if (nearest > kRadius + 1e-3f) {
+      EXPECT_FALSE(swept) << trial;
+    }
+  }
+  // The sample reaches both outcomes often.
+  EXPECT_GT(touching, 300);
+  EXPECT_GT(hits, 250);
+}
+
 TEST(CollisionSweep, CapsuleHitsWallAtTheRightFraction) {
   TriangleSoup s;
   s.Box({-5, 0, 2}, {5, 3, 2.5f});  // wall face at z = 2
