@@ -151,8 +151,15 @@ class EnetServer final : public ServerTransport {
   }
 
   bool Receive(double now_s, NetEvent* event) override {
-    if (events_.empty()) {
+    // One poll per tick (per `now_s`), unless the last one read as many datagrams as ENet reads
+    // in one service call, so more may be waiting: a poll that finds nothing still costs a
+    // system call and ENet's walk over every peer.
+    const bool more_waiting =
+        batch_.Stats().datagrams_received - received_before_pump_ >= kEnetDatagramsPerService;
+    if (events_.empty() && (now_s != last_pump_s_ || more_waiting)) {
+      last_pump_s_ = now_s;
       ExpireHalfOpen(now_s);
+      received_before_pump_ = batch_.Stats().datagrams_received;
       // What arrived is read in batches, and ENet's acknowledgements leave in one.
       ScopedDatagramBatch batch(batch_, host_->socket);
       Pump(host_, 0, &events_);
@@ -248,8 +255,12 @@ class EnetServer final : public ServerTransport {
     }
   }
 
+  // enet_protocol_receive_incoming_commands reads at most this many datagrams per service.
+  static constexpr uint64_t kEnetDatagramsPerService = 256;
   ENetHost* host_;
   EnetServerOptions options_;
+  double last_pump_s_ = -1.0;
+  uint64_t received_before_pump_ = 0;
   DatagramBatch batch_;
   EventQueue events_;
   std::vector<double> half_open_since_;  // per slot: when its handshake was first seen, or -1

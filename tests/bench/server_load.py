@@ -39,7 +39,10 @@ args = parser.parse_args()
 STAGES = [
     ("movement (RunInputs)", "howl::Server::RunInputs"),
     ("snapshots (SendSnapshots)", "howl::Server::SendSnapshots"),
-    ("sending: sendmmsg, loopback delivery included", "DatagramBatch::SendQueued"),
+    # On loopback the sender's system call also runs the receive path into the bots' sockets,
+    # work a real network leaves to the clients' machines.
+    ("loopback delivery into the bots' sockets", "process_backlog"),
+    ("sending: sendmmsg", "DatagramBatch::SendQueued"),
     ("decoding input (HandleReceive)", "howl::Server::HandleReceive"),
     ("receiving: recvmmsg and ENet", "EnetServer::Receive"),
     ("rest of the tick", "howl::Server::Tick"),
