@@ -112,7 +112,7 @@ void Server::HandleReceive(PeerId peer, std::span<const uint8_t> bytes) {
   Client& client = clients_[peer];
   if (!client.Admitted()) return;
   client.last_packet_s = tick_now_s_;
-  Message& message = received_;
+  Message message;
   const char* error = nullptr;
   if (!Decode(bytes, &message, &error)) {
     ++stats_.malformed_packets;

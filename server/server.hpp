@@ -220,7 +220,6 @@ class Server {
   std::vector<TargetSnap> rails_;          // the targets where their rails put them, this tick
   std::vector<uint8_t> snapshot_payload_;  // reused for every client's snapshot
   std::vector<uint8_t> send_bytes_;        // reused for every message SendTo encodes
-  Message received_;                       // reused for every message a client sends
   std::vector<InputCmd> decoded_inputs_;   // reused for every input packet
   ServerStats stats_;
 };

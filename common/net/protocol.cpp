@@ -36,14 +36,16 @@ class DecodeStream {
   std::istream& stream_;
 };
 
-// Decodes into `out`'s alternative M, reusing what it holds (an input packet's buffer).
+// Decodes into a fresh M, so a field a message leaves out of its archive keeps its default.
 template <class M>
 bool DecodeAs(SpanReadBuf& buf, Message* out) {
-  M* message = std::get_if<M>(out);
-  if (message == nullptr) message = &out->emplace<M>();
-  DecodeStream stream(&buf);
-  cereal::BinaryInputArchive ar(stream.get());
-  ar(*message);
+  M message;
+  {
+    DecodeStream stream(&buf);
+    cereal::BinaryInputArchive ar(stream.get());
+    ar(message);
+  }
+  *out = std::move(message);
   return true;
 }
 
