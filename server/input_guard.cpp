@@ -12,7 +12,6 @@ namespace {
 // Inputs a client may bank while its packets are late; bounds catch-up bursts so no client
 // simulates faster than the tick rate over any window longer than this.
 constexpr int kMaxInputCredit = 4;
-constexpr size_t kMaxQueuedInputs = 32;
 // How far a client's input sequence may run ahead of the server's clock since its first input,
 // seconds: network jitter and the first input's own delay.
 constexpr double kSequenceSlack_s = 1.0;
@@ -67,9 +66,6 @@ void Server::HandleInput(Client& client, const InputPacket& packet) {
     client.queue.push_back(cmd);
     newest = cmd.sequence;
   }
-  // A client sending faster than the tick rate only fills its queue; the oldest are discarded.
-  while (client.queue.size() > kMaxQueuedInputs)
-    client.queue.pop_front();
 }
 
 void Server::RunInputs(Client& client) {

@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "common/core/ring_buffer.hpp"
 #include "common/net/a2s.hpp"
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
@@ -113,8 +114,11 @@ class Server {
     kPlaying,   // joined the match
     kLeaving,   // dropped: the disconnect is on its way, nothing more is read from it
   };
+  // Inputs a client may have queued; at one a tick that is a quarter second at 128 Hz.
+  static constexpr size_t kMaxQueuedInputs = 32;
   // A snapshot as one client received it: the shared world frame, and what was its alone.
   struct SentSnapshot {
+    uint32_t tick = 0;  // world->tick, kept here so finding a baseline reads no frame
     std::shared_ptr<const SnapshotFrame> world;
     RecipientState self;
   };
@@ -129,8 +133,10 @@ class Server {
     MoveState move;
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};
-    uint32_t last_input = 0;        // last simulated input sequence
-    std::deque<InputCmd> queue;     // received, not yet simulated; ascending sequence
+    uint32_t last_input = 0;  // last simulated input sequence
+    // Received, not yet simulated; ascending sequence. A client sending faster than the tick
+    // rate only fills it, and the oldest inputs are discarded.
+    RingBuffer<InputCmd, kMaxQueuedInputs> queue;
     int input_credit = 0;           // ticks' worth of inputs it may still simulate
     uint32_t acked_tick = 0;        // newest snapshot the client says it received
     std::deque<SentSnapshot> sent;  // the last snapshots sent to it, for delta baselines

@@ -104,8 +104,8 @@ void Server::SendSnapshots() {
     }
     // The newest snapshot the client acknowledged is the baseline, if it is still kept.
     const SentSnapshot* baseline = nullptr;
-    for (const SentSnapshot& sent : c.sent) {
-      if (sent.world->tick == c.acked_tick) baseline = &sent;
+    for (auto it = c.sent.rbegin(); it != c.sent.rend() && it->tick >= c.acked_tick; ++it) {
+      if (it->tick == c.acked_tick) baseline = &*it;
     }
     fanout_.Encode(c.id, self, baseline != nullptr ? baseline->world.get() : nullptr,
                    baseline != nullptr ? baseline->self : RecipientState{}, &snapshot_payload_);
@@ -123,7 +123,7 @@ void Server::SendSnapshots() {
     SendTo(c, msg);
     msg.payload.swap(snapshot_payload_);  // the buffer's capacity serves the next client
     ++stats_.snapshots_sent;
-    c.sent.push_back({world, self});
+    c.sent.push_back({world->tick, world, self});
     while (c.sent.size() > kSnapshotHistory)
       c.sent.pop_front();
   }

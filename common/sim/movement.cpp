@@ -23,7 +23,7 @@ constexpr int kMaxContacts = 16;
 constexpr float kSubStepFraction = 0.25f;
 
 struct Ctx {
-  const CollisionWorld& world;
+  const CollisionRegion& world;
   const MoveParams& p;
   float cos_slope;  // ground is walkable when its face normal's y is at least this
 };
@@ -362,8 +362,18 @@ void SimulateMove(const CollisionWorld& world, const MoveParams& params, const M
   if (!Finite(state->ground_normal) || glm::length(state->ground_normal) < 0.5f)
     state->ground_normal = glm::vec3(0.0f, 1.0f, 0.0f);
 
-  const Ctx c{world, p, std::cos(std::clamp(p.max_slope_deg, 0.0f, 89.0f) * 0.017453292519943295f)};
   const float dt = p.tick_dt;
+  // Every query of this tick reaches at most this far from the capsule: a tick's motion (the
+  // clamped speeds below), a step up or a snap down, the ground probe and the skin gaps. A query
+  // that goes beyond it anyway (a push out of deep penetration) asks the whole world.
+  const float reach = std::max(p.step_height, p.snap_distance) + kGroundProbe + 8.0f * kSkin;
+  const glm::vec3 span(p.max_speed * dt + reach, p.max_fall_speed * dt + reach,
+                       p.max_speed * dt + reach);
+  const glm::vec3 pad(p.radius);
+  const CollisionRegion region(world, state->position - span - pad,
+                               state->position + glm::vec3(0.0f, p.height, 0.0f) + span + pad);
+  const Ctx c{region, p,
+              std::cos(std::clamp(p.max_slope_deg, 0.0f, 89.0f) * 0.017453292519943295f)};
 
   const float yaw = std::isfinite(input.yaw) ? std::remainder(input.yaw, 6.283185307179586f) : 0.0f;
   glm::vec3 wish =

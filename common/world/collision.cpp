@@ -79,6 +79,10 @@ void CollisionWorld::Build(const std::vector<glm::vec3>& positions,
     // Degenerate and non-finite triangles cannot be hit and would poison the closest-point math.
     if (!(len > 1e-12f) || !std::isfinite(len)) continue;
     tri.normal = n / len;
+    // Edge x normal points away from the triangle for a CCW front face.
+    tri.edge_out[0] = glm::normalize(glm::cross(tri.v1 - tri.v0, tri.normal));
+    tri.edge_out[1] = glm::normalize(glm::cross(tri.v2 - tri.v1, tri.normal));
+    tri.edge_out[2] = glm::normalize(glm::cross(tri.v0 - tri.v2, tri.normal));
     tri.lo = glm::min(tri.v0, glm::min(tri.v1, tri.v2));
     tri.hi = glm::max(tri.v0, glm::max(tri.v1, tri.v2));
     tri.index = static_cast<uint32_t>(t);
@@ -311,31 +315,27 @@ constexpr float kPlaneSlack = 1e-4f;
 // their extremes are at the four corners. Most triangles a query box reaches are rejected here
 // before the closest-point search: walls beside a player, the floor below a jump, and the
 // other half of a floor quad, whose box covers the whole floor.
-bool Separated(const glm::vec3& v0, const glm::vec3& v1, const glm::vec3& v2,
-               const glm::vec3& normal, const glm::vec3& a, const glm::vec3& b,
-               const glm::vec3& delta, float clearance) {
+template <typename Tri>
+bool Separated(const Tri& tri, const glm::vec3& a, const glm::vec3& b, const glm::vec3& delta,
+               float clearance) {
   const float c = clearance + kPlaneSlack;
-  auto beyond = [&](const glm::vec3& origin, const glm::vec3& axis, float scale) {
-    // Signed distances times `scale` (the axis length), compared against c times it.
+  auto beyond = [&](const glm::vec3& origin, const glm::vec3& axis) {
     const float da = glm::dot(a - origin, axis), db = glm::dot(b - origin, axis);
     const float dd = glm::dot(delta, axis);
     const float lo = std::min(std::min(da, db), std::min(da, db) + dd);
-    return lo > c * scale;
+    return lo > c;
   };
-  if (beyond(v0, normal, 1.0f) || beyond(v0, -normal, 1.0f)) return true;
-  // Outward edge axes: edge x normal points away from the triangle for a CCW front face; its
-  // length is the edge's, the normal being unit and perpendicular to the edge.
-  const glm::vec3 e0 = v1 - v0, e1 = v2 - v1, e2 = v0 - v2;
-  return beyond(v0, glm::cross(e0, normal), glm::length(e0)) ||
-         beyond(v1, glm::cross(e1, normal), glm::length(e1)) ||
-         beyond(v2, glm::cross(e2, normal), glm::length(e2));
+  if (beyond(tri.v0, tri.normal) || beyond(tri.v0, -tri.normal)) return true;
+  return beyond(tri.v0, tri.edge_out[0]) || beyond(tri.v1, tri.edge_out[1]) ||
+         beyond(tri.v2, tri.edge_out[2]);
 }
 
 }  // namespace
 
-bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta,
-                                  SweepHit* hit) const {
-  if (nodes_.empty() || !(capsule.radius >= 0.0f)) return false;
+template <typename ForEach>
+bool CollisionWorld::Sweep(ForEach&& for_each, const Capsule& capsule, const glm::vec3& delta,
+                           SweepHit* hit) {
+  if (!(capsule.radius >= 0.0f)) return false;
   const float len = glm::length(delta);
   if (!std::isfinite(len)) return false;
   float best = std::numeric_limits<float>::infinity();
@@ -351,9 +351,8 @@ bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta
   query_box(1.0f, &bmin, &bmax);
   const glm::vec3 mid = (capsule.a + capsule.b) * 0.5f;
 
-  ForEachInBox(bmin, bmax, [&](const Tri& tri) {
-    if (Separated(tri.v0, tri.v1, tri.v2, tri.normal, capsule.a, capsule.b, delta,
-                  capsule.radius + kSweepTolerance)) {
+  for_each(bmin, bmax, [&](const Tri& tri) {
+    if (Separated(tri, capsule.a, capsule.b, delta, capsule.radius + kSweepTolerance)) {
       return true;
     }
     // Conservative advancement with Newton steps. The distance between a translating convex
@@ -402,16 +401,17 @@ bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta
   return true;
 }
 
-int CollisionWorld::OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const {
-  if (out == nullptr || max_contacts <= 0 || nodes_.empty() || !(capsule.radius > 0.0f)) return 0;
+template <typename ForEach>
+int CollisionWorld::Overlap(ForEach&& for_each, const Capsule& capsule, Contact* out,
+                            int max_contacts) {
+  if (out == nullptr || max_contacts <= 0 || !(capsule.radius > 0.0f)) return 0;
   const glm::vec3 pad(capsule.radius);
   const glm::vec3 bmin = glm::min(capsule.a, capsule.b) - pad;
   const glm::vec3 bmax = glm::max(capsule.a, capsule.b) + pad;
   const glm::vec3 mid = (capsule.a + capsule.b) * 0.5f;
   int written = 0;
-  ForEachInBox(bmin, bmax, [&](const Tri& tri) {
-    if (Separated(tri.v0, tri.v1, tri.v2, tri.normal, capsule.a, capsule.b, glm::vec3(0.0f),
-                  capsule.radius)) {
+  for_each(bmin, bmax, [&](const Tri& tri) {
+    if (Separated(tri, capsule.a, capsule.b, glm::vec3(0.0f), capsule.radius)) {
       return true;
     }
     const geometry::SegmentTriangleResult r =
@@ -443,6 +443,21 @@ int CollisionWorld::OverlapCapsule(const Capsule& capsule, Contact* out, int max
   return written;
 }
 
+bool CollisionWorld::SweepCapsule(const Capsule& capsule, const glm::vec3& delta,
+                                  SweepHit* hit) const {
+  if (nodes_.empty()) return false;
+  return Sweep([this](const glm::vec3& lo, const glm::vec3& hi,
+                      auto&& visit) { ForEachInBox(lo, hi, visit); },
+               capsule, delta, hit);
+}
+
+int CollisionWorld::OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const {
+  if (nodes_.empty()) return 0;
+  return Overlap([this](const glm::vec3& lo, const glm::vec3& hi,
+                        auto&& visit) { ForEachInBox(lo, hi, visit); },
+                 capsule, out, max_contacts);
+}
+
 float CollisionWorld::PointDepth(const glm::vec3& point, float search) const {
   if (nodes_.empty() || !(search > 0.0f)) return 0.0f;
   const glm::vec3 pad(search);
@@ -467,6 +482,55 @@ float CollisionWorld::PointDepth(const glm::vec3& point, float search) const {
     return true;
   });
   return inside ? nearest : 0.0f;
+}
+
+CollisionRegion::CollisionRegion(const CollisionWorld& world, const glm::vec3& bmin,
+                                 const glm::vec3& bmax)
+    : world_(world), min_(bmin), max_(bmax) {
+  world.ForEachInBox(bmin, bmax, [&](const CollisionWorld::Tri& tri) {
+    if (count_ == kCapacity) {
+      count_ = -1;
+      return false;
+    }
+    tris_[count_++] = &tri;
+    return true;
+  });
+}
+
+bool CollisionRegion::Contains(const glm::vec3& bmin, const glm::vec3& bmax) const {
+  return count_ >= 0 && bmin.x >= min_.x && bmin.y >= min_.y && bmin.z >= min_.z &&
+         bmax.x <= max_.x && bmax.y <= max_.y && bmax.z <= max_.z;
+}
+
+// A triangle whose box overlaps the query box overlaps the gathered box too, and the list is in
+// the BVH's visiting order, so this visits exactly what the world's walk would, in its order.
+template <typename Visit>
+void CollisionRegion::ForEachInBox(const glm::vec3& bmin, const glm::vec3& bmax,
+                                   Visit&& visit) const {
+  if (!Contains(bmin, bmax)) {
+    world_.ForEachInBox(bmin, bmax, visit);
+    return;
+  }
+  for (int i = 0; i < count_; ++i) {
+    const CollisionWorld::Tri& tri = *tris_[i];
+    if (!Overlaps(tri.lo, tri.hi, bmin, bmax)) continue;
+    if (!visit(tri)) return;
+  }
+}
+
+bool CollisionRegion::SweepCapsule(const Capsule& capsule, const glm::vec3& delta,
+                                   SweepHit* hit) const {
+  if (world_.nodes_.empty()) return false;
+  return CollisionWorld::Sweep([this](const glm::vec3& lo, const glm::vec3& hi,
+                                      auto&& visit) { ForEachInBox(lo, hi, visit); },
+                               capsule, delta, hit);
+}
+
+int CollisionRegion::OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const {
+  if (world_.nodes_.empty()) return 0;
+  return CollisionWorld::Overlap([this](const glm::vec3& lo, const glm::vec3& hi,
+                                        auto&& visit) { ForEachInBox(lo, hi, visit); },
+                                 capsule, out, max_contacts);
 }
 
 }  // namespace howl

@@ -43,6 +43,8 @@ struct Contact {
 // not collide with that triangle, so movement can slide along surfaces it rests on.
 inline constexpr float kSweepTolerance = 1e-4f;
 
+class CollisionRegion;
+
 class CollisionWorld {
  public:
   // Builds the BVH. `indices` is a triangle list into `positions`.
@@ -74,16 +76,24 @@ class CollisionWorld {
   glm::vec3 TriangleNormal(uint32_t triangle) const;
 
  private:
+  friend class CollisionRegion;
   struct Tri {
     glm::vec3 v0, v1, v2;
-    glm::vec3 normal;  // unit, CCW front face
-    glm::vec3 lo, hi;  // bounding box, world metres
-    uint32_t index;    // triangle number in the input (first index / 3)
+    glm::vec3 normal;       // unit, CCW front face
+    glm::vec3 edge_out[3];  // unit, in the plane, out of edges v0v1, v1v2, v2v0
+    glm::vec3 lo, hi;       // bounding box, world metres
+    uint32_t index;         // triangle number in the input (first index / 3)
   };
   // Calls visit(const Tri&) for every triangle whose own box overlaps [bmin, bmax] until it
   // returns false.
   template <typename Visit>
   void ForEachInBox(const glm::vec3& bmin, const glm::vec3& bmax, Visit&& visit) const;
+  // The query bodies, over any triangle source with ForEachInBox's signature and order.
+  template <typename ForEach>
+  static bool Sweep(ForEach&& for_each, const Capsule& capsule, const glm::vec3& delta,
+                    SweepHit* hit);
+  template <typename ForEach>
+  static int Overlap(ForEach&& for_each, const Capsule& capsule, Contact* out, int max_contacts);
 
   struct Node {
     glm::vec3 min, max;
@@ -93,6 +103,36 @@ class CollisionWorld {
   std::vector<Tri> tris_;
   std::vector<Node> nodes_;
   std::vector<uint32_t> normal_lookup_;  // input triangle number -> index into tris_, or ~0u
+};
+
+// The triangles of a world near one place, gathered from the BVH once so that the many capsule
+// queries of one movement tick scan a short list instead of walking the tree each time. A query
+// whose box reaches outside the gathered box, or any query once more triangles lie in it than
+// the list holds, goes to the whole world. The list keeps the BVH's order, so every answer is
+// exactly the world's own: movement stays bit-identical on the server and in prediction.
+class CollisionRegion {
+ public:
+  // Gathers the triangles whose boxes overlap [bmin, bmax] (world metres).
+  CollisionRegion(const CollisionWorld& world, const glm::vec3& bmin, const glm::vec3& bmax);
+
+  bool SweepCapsule(const Capsule& capsule, const glm::vec3& delta, SweepHit* hit) const;
+  int OverlapCapsule(const Capsule& capsule, Contact* out, int max_contacts) const;
+  glm::vec3 TriangleNormal(uint32_t triangle) const { return world_.TriangleNormal(triangle); }
+
+  // False when the region held too many triangles and answers from the whole world.
+  bool Gathered() const { return count_ >= 0; }
+  int TriangleCount() const { return count_; }
+
+ private:
+  static constexpr int kCapacity = 96;
+  bool Contains(const glm::vec3& bmin, const glm::vec3& bmax) const;
+  template <typename Visit>
+  void ForEachInBox(const glm::vec3& bmin, const glm::vec3& bmax, Visit&& visit) const;
+
+  const CollisionWorld& world_;
+  glm::vec3 min_, max_;
+  int count_ = 0;  // -1 after an overflow
+  const CollisionWorld::Tri* tris_[kCapacity];
 };
 
 }  // namespace howl

@@ -237,6 +237,67 @@ TEST(CollisionCulling, OverlapAndSweepMissNoTriangleTheCapsuleTouches) {
   EXPECT_GT(hits, 250);
 }
 
+// Movement asks a CollisionRegion instead of the world; every answer must be the world's own,
+// bit for bit and in the same triangle order, whether the query stays inside the gathered box,
+// reaches out of it, or the region overflowed.
+TEST(CollisionRegion, AnswersExactlyAsTheWorldDoes) {
+  TriangleSoup s;
+  s.Quad({-6, 0, -6}, {6, 0, -6}, {6, 0, 6}, {-6, 0, 6});
+  s.Box({-2, 0, -2}, {-1, 1, -1});
+  s.Box({1, 0, 0.5f}, {3, 0.3f, 2});
+  s.Ramp(2.0f, 5.0f, -4.0f, 2.0f, 1.0f);
+  // A dense patch: a region over it holds more triangles than it keeps.
+  for (int i = 0; i < 8; ++i)
+    for (int j = 0; j < 8; ++j) {
+      const float x = -5.0f + 0.1f * i, z = 3.0f + 0.1f * j;
+      s.Quad({x, 0.01f, z}, {x + 0.1f, 0.01f, z}, {x + 0.1f, 0.01f, z + 0.1f},
+             {x, 0.01f, z + 0.1f});
+    }
+  const CollisionWorld w = s.Build();
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> across(-5.5f, 5.5f), up(-0.1f, 1.5f), step(-0.8f, 0.8f),
+      size(0.2f, 2.5f);
+  constexpr float kRadius = 0.3f, kHeight = 1.0f;
+  constexpr int kMaxContacts = 8;
+  int gathered = 0, overflowed = 0, hits = 0, contacts_seen = 0;
+  for (int trial = 0; trial < 2000; ++trial) {
+    const glm::vec3 centre(across(rng), up(rng), across(rng));
+    const glm::vec3 half(size(rng), size(rng), size(rng));
+    const CollisionRegion region(w, centre - half, centre + half);
+    (region.Gathered() ? gathered : overflowed) += 1;
+    // Feet near the region's centre: some queries fit inside it, some reach out.
+    const glm::vec3 feet = centre + glm::vec3(step(rng), step(rng) - kRadius, step(rng));
+    const Capsule c{feet + glm::vec3(0, kRadius, 0), feet + glm::vec3(0, kHeight - kRadius, 0),
+                    kRadius};
+    const glm::vec3 delta(step(rng), step(rng) * 0.5f, step(rng));
+    SweepHit a, b;
+    const bool ha = w.SweepCapsule(c, delta, &a), hb = region.SweepCapsule(c, delta, &b);
+    ASSERT_EQ(ha, hb) << trial;
+    if (ha) {
+      ++hits;
+      EXPECT_EQ(a.fraction, b.fraction) << trial;
+      EXPECT_EQ(a.point, b.point) << trial;
+      EXPECT_EQ(a.normal, b.normal) << trial;
+      EXPECT_EQ(a.triangle, b.triangle) << trial;
+    }
+    Contact ca[kMaxContacts], cb[kMaxContacts];
+    const int na = w.OverlapCapsule(c, ca, kMaxContacts);
+    ASSERT_EQ(na, region.OverlapCapsule(c, cb, kMaxContacts)) << trial;
+    contacts_seen += na;
+    for (int i = 0; i < na; ++i) {
+      EXPECT_EQ(ca[i].triangle, cb[i].triangle) << trial;
+      EXPECT_EQ(ca[i].depth, cb[i].depth) << trial;
+      EXPECT_EQ(ca[i].normal, cb[i].normal) << trial;
+      EXPECT_EQ(ca[i].point, cb[i].point) << trial;
+    }
+  }
+  // The sample covers every path: gathered and overflowed regions, hits and contacts.
+  EXPECT_GT(gathered, 1000);
+  EXPECT_GT(overflowed, 20);
+  EXPECT_GT(hits, 300);
+  EXPECT_GT(contacts_seen, 300);
+}
+
 TEST(CollisionSweep, CapsuleHitsWallAtTheRightFraction) {
   TriangleSoup s;
   s.Box({-5, 0, 2}, {5, 3, 2.5f});  // wall face at z = 2
