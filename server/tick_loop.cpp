@@ -68,6 +68,7 @@ TickLoopEnd RunTickLoop(Server& server, const std::atomic<bool>& stop,
   const double cpu_start = CpuSeconds();
   TickLoopEnd end = TickLoopEnd::kStopped;
   bool stalled = false;
+  bool waited = false;  // since the last tick
   while (!stop.load(std::memory_order_relaxed)) {
     const auto now = Clock::now();
     const double now_s = std::chrono::duration<double>(now - start).count();
@@ -84,11 +85,18 @@ TickLoopEnd RunTickLoop(Server& server, const std::atomic<bool>& stop,
       const auto until = std::min(next_tick, now + kMaxSleep);
       if (options.wake_socket >= 0 && options.between_ticks) {
         if (WaitReadable(options.wake_socket, until - now)) options.between_ticks();
+        waited = true;
       } else {
         std::this_thread::sleep_until(until);
       }
       continue;
     }
+    // A server running behind never waits between ticks; it still answers between them.
+    if (!waited && options.wake_socket >= 0 && options.between_ticks &&
+        WaitReadable(options.wake_socket, std::chrono::nanoseconds(0))) {
+      options.between_ticks();
+    }
+    waited = false;
     server.Tick(now_s);
     next_tick += tick_length;
     if (Clock::now() - next_tick > kMaxBacklog) next_tick = Clock::now();
