@@ -75,9 +75,10 @@ CLOCK_TICKS = os.sysconf("SC_CLK_TCK")
 
 
 def cpu_seconds(pid):
+    """(user, system) CPU seconds of a process so far."""
     with open(f"/proc/{pid}/stat") as f:
         fields = f.read().rsplit(")", 1)[1].split()
-    return (int(fields[11]) + int(fields[12])) / CLOCK_TICKS  # utime, stime
+    return int(fields[11]) / CLOCK_TICKS, int(fields[12]) / CLOCK_TICKS  # utime, stime
 
 
 def joined(server):
@@ -115,9 +116,13 @@ try:
     cpu1, t1 = cpu_seconds(server.proc.pid), time.monotonic()
     still = joined(server)
     ticks = (t1 - t0) * args.tick_rate
+    user, system = cpu1[0] - cpu0[0], cpu1[1] - cpu0[1]
+    # The system share is the kernel's: the datagrams' way through the network stack (loopback
+    # delivery into the bots' sockets included) and the sleep between ticks.
     print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
-          f"server CPU {cpu1 - cpu0:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
-          f"{(cpu1 - cpu0) * 1000 / ticks:.3f} ms a tick; {still} players at the end")
+          f"server CPU {user + system:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
+          f"{(user + system) * 1000 / ticks:.3f} ms a tick (user {user * 1000 / ticks:.3f}, "
+          f"system {system * 1000 / ticks:.3f}); {still} players at the end")
     if perf:
         perf.wait(timeout=60)
     for b in bots:
