@@ -116,6 +116,7 @@ class Server {
   };
   // Inputs a client may have queued; at one a tick that is a quarter second at 128 Hz.
   static constexpr size_t kMaxQueuedInputs = 32;
+  static constexpr size_t kSnapshotHistory = 32;
   // A snapshot as one client received it: the shared world frame, and what was its alone.
   struct SentSnapshot {
     uint32_t tick = 0;  // world->tick, kept here so finding a baseline reads no frame
@@ -137,9 +138,10 @@ class Server {
     // Received, not yet simulated; ascending sequence. A client sending faster than the tick
     // rate only fills it, and the oldest inputs are discarded.
     RingBuffer<InputCmd, kMaxQueuedInputs> queue;
-    int input_credit = 0;           // ticks' worth of inputs it may still simulate
-    uint32_t acked_tick = 0;        // newest snapshot the client says it received
-    std::deque<SentSnapshot> sent;  // the last snapshots sent to it, for delta baselines
+    int input_credit = 0;     // ticks' worth of inputs it may still simulate
+    uint32_t acked_tick = 0;  // newest snapshot the client says it received
+    // The last snapshots sent to it, for delta baselines (as Quake 3's PACKET_BACKUP).
+    RingBuffer<SentSnapshot, kSnapshotHistory> sent;
     // The client's sequence is its clock, one per tick; it may not run ahead of the server's
     // clock since its first input by more than a little network slack.
     bool has_first_input = false;

@@ -13,8 +13,6 @@
 namespace howl {
 namespace {
 
-// Snapshots kept per client as possible delta baselines (as Quake 3's PACKET_BACKUP).
-constexpr size_t kSnapshotHistory = 32;
 constexpr double kQuietSnapshotInterval_s = 0.25;
 
 }  // namespace
@@ -80,6 +78,8 @@ void Server::SendSnapshots() {
   if (recorder_.Recording()) {
     recorder_.Snapshot(Now(), world, config_.tick_rate, rails_, history_of(recent_worlds_.size()));
   }
+  const SnapshotFrame* quiet_frame = nullptr;
+  bool world_quiet = false;
   for (Client& c : clients_) {
     if (!c.Playing()) continue;
     RecipientState self;
@@ -90,22 +90,26 @@ void Server::SendSnapshots() {
     // heartbeat every kQuietSnapshotInterval_s is enough (idle matches cost little).
     if (!c.sent.empty()) {
       const SentSnapshot& last = c.sent.back();
-      const SnapshotFrame& prev = *last.world;
-      const bool quiet = prev.entities == world->entities &&
-                         std::equal(self.own_normal, self.own_normal + 3, last.self.own_normal) &&
-                         (prev.targets == world->targets || targets_on_rails) &&
-                         prev.active_targets == world->active_targets &&
-                         prev.round == world->round && prev.phase == world->phase &&
-                         prev.phase_ms_left == world->phase_ms_left;
-      if (quiet && static_cast<double>(world->tick - prev.tick) <
+      // Most clients got the same last frame, so the world's half of the test runs once.
+      if (last.world.get() != quiet_frame) {
+        const SnapshotFrame& prev = *last.world;
+        quiet_frame = last.world.get();
+        world_quiet = prev.entities == world->entities &&
+                      (prev.targets == world->targets || targets_on_rails) &&
+                      prev.active_targets == world->active_targets && prev.round == world->round &&
+                      prev.phase == world->phase && prev.phase_ms_left == world->phase_ms_left;
+      }
+      const bool quiet =
+          world_quiet && std::equal(self.own_normal, self.own_normal + 3, last.self.own_normal);
+      if (quiet && static_cast<double>(world->tick - last.tick) <
                        kQuietSnapshotInterval_s * config_.tick_rate) {
         continue;
       }
     }
     // The newest snapshot the client acknowledged is the baseline, if it is still kept.
     const SentSnapshot* baseline = nullptr;
-    for (auto it = c.sent.rbegin(); it != c.sent.rend() && it->tick >= c.acked_tick; ++it) {
-      if (it->tick == c.acked_tick) baseline = &*it;
+    for (size_t i = c.sent.size(); i-- > 0 && c.sent[i].tick >= c.acked_tick;) {
+      if (c.sent[i].tick == c.acked_tick) baseline = &c.sent[i];
     }
     fanout_.Encode(c.id, self, baseline != nullptr ? baseline->world.get() : nullptr,
                    baseline != nullptr ? baseline->self : RecipientState{}, &snapshot_payload_);
@@ -124,8 +128,6 @@ void Server::SendSnapshots() {
     msg.payload.swap(snapshot_payload_);  // the buffer's capacity serves the next client
     ++stats_.snapshots_sent;
     c.sent.push_back({world->tick, world, self});
-    while (c.sent.size() > kSnapshotHistory)
-      c.sent.pop_front();
   }
   SnapshotFrame players_only;
   players_only.tick = world->tick;

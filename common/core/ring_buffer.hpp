@@ -15,6 +15,9 @@ class RingBuffer {
   bool empty() const { return size_ == 0; }
   size_t size() const { return size_; }
   static constexpr size_t capacity() { return N; }
+  // The i-th element from the oldest (i < size()).
+  const T& operator[](size_t i) const { return items_[(head_ + i) % N]; }
+  T& operator[](size_t i) { return items_[(head_ + i) % N]; }
   const T& front() const { return items_[head_]; }
   const T& back() const { return items_[(head_ + size_ - 1) % N]; }
   // Appends `value`; when the ring is full the oldest element makes room.
@@ -27,6 +30,7 @@ class RingBuffer {
     head_ = (head_ + 1) % N;
     --size_;
   }
+  // Elements are overwritten, not destroyed, when they leave: what they hold lives until then.
   void clear() { head_ = size_ = 0; }
 
  private:

@@ -115,8 +115,13 @@ bool BitReader::Read(int bits, uint32_t* value) {
   const size_t first = bit_pos_ >> 3;
   const size_t end = (bit_pos_ + static_cast<size_t>(bits) + 7) >> 3;
   uint64_t window = 0;
-  for (size_t i = 0; first + i < end; ++i)
-    window |= static_cast<uint64_t>(in_[first + i]) << (8 * i);
+  if (std::endian::native == std::endian::little && first + 8 <= in_.size()) {
+    // At most 7 + 32 bits: one unaligned word read holds them.
+    std::memcpy(&window, in_.data() + first, 8);
+  } else {
+    for (size_t i = 0; first + i < end; ++i)
+      window |= static_cast<uint64_t>(in_[first + i]) << (8 * i);
+  }
   window >>= bit_pos_ & 7u;
   *value = static_cast<uint32_t>(bits >= 32 ? window : window & ((1u << bits) - 1u));
   bit_pos_ += static_cast<size_t>(bits);
