@@ -363,15 +363,17 @@ void SimulateMove(const CollisionWorld& world, const MoveParams& params, const M
     state->ground_normal = glm::vec3(0.0f, 1.0f, 0.0f);
 
   const float dt = p.tick_dt;
-  // Every query of this tick reaches at most this far from the capsule: a tick's motion (the
-  // clamped speeds below), a step up or a snap down, the ground probe and the skin gaps. A query
-  // that goes beyond it anyway (a push out of deep penetration) asks the whole world.
-  const float reach = std::max(p.step_height, p.snap_distance) + kGroundProbe + 8.0f * kSkin;
-  const glm::vec3 span(p.max_speed * dt + reach, p.max_fall_speed * dt + reach,
-                       p.max_speed * dt + reach);
-  const glm::vec3 pad(p.radius);
-  const CollisionRegion region(world, state->position - span - pad,
-                               state->position + glm::vec3(0.0f, p.height, 0.0f) + span + pad);
+  // Every query of this tick stays within this box around the capsule, metres: across, a
+  // tick's motion at the clamped speeds below plus the ground probe and the skin gaps; up, a
+  // step; down, a snap after the fall. A query that reaches beyond it anyway (a push out of deep
+  // penetration, a stair descent over many sub-steps) asks the whole world.
+  const float margin = kGroundProbe + 8.0f * kSkin;
+  const float across = p.max_speed * dt + margin + p.radius;
+  const float fall = p.max_fall_speed * dt;
+  const glm::vec3 low(across, fall + p.snap_distance + margin, across);
+  const glm::vec3 high(across, std::max(fall, p.step_height) + margin, across);
+  const CollisionRegion region(world, state->position - low,
+                               state->position + glm::vec3(0.0f, p.height, 0.0f) + high);
   const Ctx c{region, p,
               std::cos(std::clamp(p.max_slope_deg, 0.0f, 89.0f) * 0.017453292519943295f)};
 
