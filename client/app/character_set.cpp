@@ -46,7 +46,6 @@ class AnimWolf : public CharacterSet {
     // The tick after the view too, so the view falls between two animated ticks.
     if (render_tick > 0.0) ticks_.Advance(session, static_cast<uint32_t>(std::ceil(render_tick)));
     own_.Advance(session);
-    own_ticked_ = true;
   }
 
   std::vector<PlayerFidelity> Fidelity() const override {
@@ -69,8 +68,9 @@ class AnimWolf : public CharacterSet {
         return;
       }
     }
-    // The local player at its newest predicted tick, where the prediction put its body.
-    if (const AnimatedPlayer* shown = own_.Shown(); p.is_local && own_ticked_ && shown != nullptr) {
+    // The local player at its newest predicted tick, where the prediction put its body; shown
+    // only once a session has driven it (not in the local match's view).
+    if (const AnimatedPlayer* shown = own_.Shown(); p.is_local && shown != nullptr) {
       pose->joints = shown->current_skin;
       Describe(shown->animator, pose);
       return;
@@ -131,7 +131,6 @@ class AnimWolf : public CharacterSet {
   std::map<uint32_t, std::unique_ptr<CharacterAnimator>> animators_;
   TickAnimator ticks_;
   OwnAnimator own_;
-  bool own_ticked_ = false;  // a session drives the local player (not the local match's view)
   double render_tick_ = 0.0;
 };
 
