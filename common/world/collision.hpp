@@ -121,7 +121,6 @@ class CollisionRegion {
 
   // False when the region held too many triangles and answers from the whole world.
   bool Gathered() const { return count_ >= 0; }
-  int TriangleCount() const { return count_; }
 
  private:
   static constexpr int kCapacity = 96;
