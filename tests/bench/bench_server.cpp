@@ -3,9 +3,17 @@
 // arrives). Only the server's ticks are timed, on this thread's CPU clock: the bots' sessions run
 // between them, untimed. What the server spends on its transport's events and sends is included,
 // as it is in howl-server; what ENet's sockets add there is measured by the bot report.
+//
+// BM_ServerTickPaced runs the same ticks on the wall clock, 1/128 s apart, with the thread asleep
+// between them as howl-server's is. The difference from BM_ServerTick is what sleeping between
+// ticks costs the tick itself on this host: caches, TLB and a halted CPU that take time to come
+// back. On a virtual machine that is large, and it is in every figure measured on the real
+// server process.
 #include <benchmark/benchmark.h>
 
+#include <chrono>
 #include <string>
+#include <thread>
 
 #include "client/local/local_match.hpp"
 #include "tests/bench/bench_arena.hpp"
@@ -17,7 +25,7 @@ constexpr int kTickRate = 128;
 constexpr int kSnapshotRate = 64;
 constexpr double kWarmup_s = 3.0;  // every bot joined and moving before timing starts
 
-void BM_ServerTick(benchmark::State& state) {
+void RunServerTicks(benchmark::State& state, bool paced) {
   const bench::Arena& arena = bench::GetArena();
   const int players = static_cast<int>(state.range(0));
   LocalMatchConfig config;
@@ -49,7 +57,14 @@ void BM_ServerTick(benchmark::State& state) {
   }
   const ServerStats before = match.server().Stats();
   double server_s = 0.0;
+  const auto interval = std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+      std::chrono::duration<double>(1.0 / kTickRate));
+  auto next = std::chrono::steady_clock::now();
   for (auto _ : state) {
+    if (paced) {
+      next += interval;
+      std::this_thread::sleep_until(next);
+    }
     // LocalMatch times its server ticks on the same thread CPU clock; take the difference.
     const double cpu0 = match.ServerCpuMs();
     advance();
@@ -69,7 +84,16 @@ void BM_ServerTick(benchmark::State& state) {
       static_cast<double>(after.snapshot_history_bytes - before.snapshot_history_bytes) / ticks;
   state.counters["server_ms_per_tick"] = server_s * 1e3 / ticks;
 }
+void BM_ServerTick(benchmark::State& state) {
+  RunServerTicks(state, false);
+}
 BENCHMARK(BM_ServerTick)->Arg(16)->Arg(64)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+void BM_ServerTickPaced(benchmark::State& state) {
+  RunServerTicks(state, true);
+}
+// Google Benchmark's default half second of timed ticks is about 18 s of wall clock here.
+BENCHMARK(BM_ServerTickPaced)->Arg(64)->UseManualTime()->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 }  // namespace howl
