@@ -141,12 +141,17 @@ void TickAnimator::Step(const WorldView& view, int tick_rate) {
 bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* skin) const {
   const AnimatedPlayer* p = Find(id);
   if (p == nullptr || p->current_skin.empty()) return false;
+  BlendSkin(*p, tick, skin);
+  return true;
+}
+
+void BlendSkin(const AnimatedPlayer& p, double tick, std::vector<glm::mat4>* skin) {
   const float t =
-      static_cast<float>(std::clamp(tick - (static_cast<double>(p->tick) - 1.0), 0.0, 1.0));
-  skin->resize(p->current_skin.size());
+      static_cast<float>(std::clamp(tick - (static_cast<double>(p.tick) - 1.0), 0.0, 1.0));
+  skin->resize(p.current_skin.size());
   for (size_t j = 0; j < skin->size(); ++j) {
-    const glm::mat4& a = p->previous_skin[j];
-    const glm::mat4& b = p->current_skin[j];
+    const glm::mat4& a = p.previous_skin[j];
+    const glm::mat4& b = p.current_skin[j];
     // Rotation (with the rig's unit scale) slerped, translation lerped: one tick apart, the
     // two poses are close, so this stays on the path the animation took.
     const glm::vec3 scale_a(glm::length(glm::vec3(a[0])), glm::length(glm::vec3(a[1])),
@@ -166,7 +171,6 @@ bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* 
     m[3] = glm::mix(a[3], b[3], t);
     (*skin)[j] = m;
   }
-  return true;
 }
 
 std::vector<Footfall> TickAnimator::TakeFootfalls() {

@@ -67,6 +67,11 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
                  uint32_t tick, int tick_rate, bool measure, AnimatedPlayer* p,
                  std::vector<Footfall>* landed);
 
+// `p`'s skinning matrices at fractional server tick `tick`, blended between its last two
+// animated ticks (held at the newest beyond it, at the older before it); `p` must have been
+// animated.
+void BlendSkin(const AnimatedPlayer& p, double tick, std::vector<glm::mat4>* skin);
+
 class TickAnimator {
  public:
   // A sync boundary every half second at 60 Hz; any multiple works, all clients use the same.

@@ -252,7 +252,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     characters->Retain(view.players);
     characters->MeasureFidelity(opt.stats || hud.FidelityShown());
     if (const ClientSession* session = game->Session(); session != nullptr && session->InMatch())
-      characters->AdvanceTicks(*session, view.render_tick);
+      characters->AdvanceTicks(*session, view.render_tick, view.own_fraction);
     poses.resize(view.players.size());
     for (size_t i = 0; i < view.players.size(); ++i) {
       characters->Animate(view.players[i], anim_dt, &poses[i]);

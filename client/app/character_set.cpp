@@ -41,8 +41,10 @@ class AnimWolf : public CharacterSet {
 
   const SkinnedMeshData& mesh() const override { return mesh_; }
 
-  void AdvanceTicks(const ClientSession& session, double render_tick) override {
+  void AdvanceTicks(const ClientSession& session, double render_tick,
+                    double own_fraction) override {
     render_tick_ = render_tick;
+    own_fraction_ = own_fraction;
     // The tick after the view too, so the view falls between two animated ticks.
     if (render_tick > 0.0) ticks_.Advance(session, static_cast<uint32_t>(std::ceil(render_tick)));
     own_.Advance(session);
@@ -68,10 +70,10 @@ class AnimWolf : public CharacterSet {
         return;
       }
     }
-    // The local player at its newest predicted tick, where the prediction put its body; shown
-    // only once a session has driven it (not in the local match's view).
+    // The local player between its last two predicted ticks, where the session's view put its
+    // body; shown only once a session has driven it (not in the local match's view).
     if (const AnimatedPlayer* shown = own_.Shown(); p.is_local && shown != nullptr) {
-      pose->joints = shown->current_skin;
+      BlendSkin(*shown, static_cast<double>(shown->tick) - 1.0 + own_fraction_, &pose->joints);
       Describe(shown->animator, pose);
       return;
     }
@@ -132,6 +134,7 @@ class AnimWolf : public CharacterSet {
   TickAnimator ticks_;
   OwnAnimator own_;
   double render_tick_ = 0.0;
+  double own_fraction_ = 1.0;
 };
 
 }  // namespace

@@ -44,8 +44,11 @@ class CharacterSet {
   virtual const SkinnedMeshData& mesh() const = 0;
   // Animates the other players on every server tick up to the view's `render_tick` from
   // `session`'s snapshots (TickAnimator): Animate then draws them between their last two ticks.
-  // The local player is animated on its confirmed and predicted ticks (OwnAnimator).
-  virtual void AdvanceTicks(const ClientSession& session, double render_tick) = 0;
+  // The local player is animated on its confirmed and predicted ticks (OwnAnimator) and drawn
+  // `own_fraction` of the way from its second newest predicted tick to its newest, as the
+  // session's view places its body.
+  virtual void AdvanceTicks(const ClientSession& session, double render_tick,
+                            double own_fraction) = 0;
   // Writes player `id`'s pose: from the ticks AdvanceTicks animated; anyone not animated on
   // ticks yet advanced by `dt_s` here. Creates state for new ids.
   virtual void Animate(const GamePlayer& player, float dt_s, CharacterPose* pose) = 0;

@@ -90,6 +90,8 @@ struct GameNet {
 struct GameView {
   double time_s = 0.0;       // match time, seconds
   double render_tick = 0.0;  // the server tick (fractional) other players are shown at
+  // The local player is shown this far from its second newest predicted tick to its newest.
+  double own_fraction = 1.0;
   std::vector<GamePlayer> players;
   std::vector<GameTarget> targets;
   std::vector<GameLaser> lasers;

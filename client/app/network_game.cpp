@@ -264,9 +264,10 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
 
   // The session's view, translated.
   WorldView w;
-  s.Sample(now, &w);
+  s.Sample(now, &w, ticks_.SinceLastTick(now));
   view_.time_s = w.render_tick / s.TickRate();
   view_.render_tick = w.render_tick;
+  view_.own_fraction = w.own_fraction;
   // Another player's laser shows when the view of that player reaches the tick it fired on, so
   // the beam leaves the gun as it is drawn; it starts where the server's ray did.
   std::erase_if(pending_lasers_, [&](const ShotEvent& e) {

@@ -14,6 +14,7 @@ constexpr size_t kMaxPending = 128;  // unacknowledged inputs kept (about 2 s at
 }  // namespace
 
 void Prediction::Predict(const InputCmd& cmd) {
+  previous_ = state_;
   if (has_start_) StepPlayer(*world_, params_, cmd, &state_);
   pending_.push_back({cmd, state_, has_start_});
   while (pending_.size() > kMaxPending)
@@ -33,7 +34,9 @@ void Prediction::Reconcile(const MoveState& server_state, uint32_t last_input) {
     pending_.pop_front();
   }
   state_ = server_state;
+  previous_ = server_state;
   for (Pending& p : pending_) {
+    previous_ = state_;
     StepPlayer(*world_, params_, p.cmd, &state_);
     p.after = state_;
     p.predicted = true;

@@ -38,6 +38,9 @@ class Prediction {
   void Reconcile(const MoveState& server_state, uint32_t last_input);
 
   const MoveState& State() const { return state_; }
+  // The predicted state before the newest input: the player one tick before State(), for
+  // drawing between the two. State() itself until an input was simulated after the start.
+  const MoveState& Previous() const { return previous_; }
   bool HasStart() const { return has_start_; }
   // The newest `count` inputs, oldest first, for an input packet.
   void Recent(size_t count, std::vector<InputCmd>* out) const;
@@ -57,6 +60,7 @@ class Prediction {
   MoveParams params_;
   std::deque<Pending> pending_;  // unacknowledged inputs, ascending sequence
   MoveState state_;
+  MoveState previous_;
   bool has_start_ = false;
   PredictionStats stats_;
 };

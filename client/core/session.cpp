@@ -4,6 +4,7 @@
 #include <cmath>
 #include <numbers>
 
+#include <glm/common.hpp>
 #include <glm/geometric.hpp>
 
 #include "common/core/log.hpp"
@@ -18,6 +19,8 @@ namespace {
 
 // Interpolation's own_id when no player is left out (a demo shows the recorded player too).
 constexpr uint8_t kNoPlayer = 0xFF;
+// Farther than this in one tick is a respawn, not motion, metres (as TickAnimator::kTeleport_m).
+constexpr float kOwnTeleport_m = 3.0f;
 constexpr size_t kMaxSnapshots = 32;  // baselines and the interpolation buffer
 // Players per snapshot tick for SampleTick: two seconds at 30 Hz snapshots.
 constexpr size_t kMaxTickStates = 64;
@@ -361,9 +364,10 @@ uint32_t ClientSession::RttMs() const {
   return transport_ != nullptr ? transport_->RttMs() : 0;
 }
 
-void ClientSession::Sample(double now_s, WorldView* view) {
+void ClientSession::Sample(double now_s, WorldView* view, double own_fraction) {
   view->players.clear();
   view->targets.clear();
+  view->own_fraction = 1.0;
   const double tick_rate = std::max<uint16_t>(welcome_.tick_rate, 1);
 
   // A demo being watched shows its recorded player from the snapshots, with everyone else.
@@ -373,8 +377,13 @@ void ClientSession::Sample(double now_s, WorldView* view) {
     local.id = player_id_;
     local.name = name_;
     const MoveState& predicted = prediction_.State();
-    local.position = predicted.position;
-    local.velocity = predicted.velocity;
+    const MoveState& before = prediction_.Previous();
+    // A respawn is not drawn as a streak across the arena.
+    const bool teleported = glm::length(predicted.position - before.position) > kOwnTeleport_m;
+    const float t = teleported ? 1.0f : static_cast<float>(std::clamp(own_fraction, 0.0, 1.0));
+    view->own_fraction = t;
+    local.position = glm::mix(before.position, predicted.position, t);
+    local.velocity = glm::mix(before.velocity, predicted.velocity, t);
     local.yaw = predicted_yaw_;
     const InputCmd* newest = prediction_.Newest();
     local.aim_point = newest == nullptr ? predicted.position : AimPoint(*newest);

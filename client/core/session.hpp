@@ -120,8 +120,11 @@ class ClientSession {
   bool FinishRecording(std::string* error);
   const DemoRecorder* Recorder() const { return recorder_.get(); }
 
-  // Remote players interpolated for `now_s`; the local player from prediction.
-  void Sample(double now_s, WorldView* view);
+  // Remote players interpolated for `now_s`; the local player from prediction, `own_fraction`
+  // of the way from its second newest predicted tick to its newest (TickClock::SinceLastTick):
+  // a frame between two input ticks draws the player between them, so its motion on screen is
+  // as smooth as the frame rate allows rather than stepping by whole ticks.
+  void Sample(double now_s, WorldView* view, double own_fraction = 1.0);
 
   ConnectionState State() const { return state_; }
   DisconnectReason Reason() const { return reason_; }

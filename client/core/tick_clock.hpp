@@ -34,6 +34,13 @@ class TickClock {
   double LastTickTime() const {
     return rate_ > 0 ? start_s_ + static_cast<double>(ticks_ - 1) / rate_ : 0.0;
   }
+  // How far `now_s` lies past the newest tick handed out, in ticks, within [0, 1]: where a
+  // frame falls between the newest tick and the next, for drawing between the last two.
+  double SinceLastTick(double now_s) const {
+    if (rate_ <= 0 || ticks_ == 0) return 1.0;
+    const double since = (now_s - LastTickTime()) * rate_;
+    return since < 0.0 ? 0.0 : (since > 1.0 ? 1.0 : since);
+  }
   int Rate() const { return rate_; }
 
  private:

@@ -38,6 +38,9 @@ struct WorldView {
   RoundPhase phase = RoundPhase::kPlaying;
   double phase_time_left_s = 0.0;
   double render_tick = 0.0;  // server tick (fractional) the remote view shows
+  // Where the local player is shown between its second newest predicted tick (0) and its newest
+  // (1); 1 when it is shown at its newest (a teleport, no frame timing given).
+  double own_fraction = 1.0;
 };
 
 }  // namespace howl
