@@ -25,6 +25,13 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
   const bool resync = tick % TickAnimator::ResyncTicks(tick_rate) == 0;
   if (teleported || (!p.synced && boundary) || resync || fresh) {
     // Starting over plants the feet under the body: the same on every client that starts here.
+    // A player already shown in place fades to it from the animation it had.
+    if (!fresh && !teleported) {
+      p.fading = anim;
+      p.fade_ticks = 0;
+    } else {
+      p.fading.reset();
+    }
     anim.Reset();
     p.meter.Break();
     if (!p.synced && boundary) p.synced = true;
@@ -37,6 +44,7 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
   in.dt = dt;
   in.world = &world;
   if (!anim.Update(in)) return false;
+  if (p.fading && !p.fading->Update(in)) p.fading.reset();
   p.tick = tick;
   p.previous_world = fresh ? std::vector<glm::mat4>(anim.JointWorldMatrices().begin(),
                                                     anim.JointWorldMatrices().end())
@@ -47,7 +55,15 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
     p.previous_skin.assign(skin.begin(), skin.end());
   else
     p.previous_skin.swap(p.current_skin);
-  p.current_skin.assign(skin.begin(), skin.end());
+  if (p.fading) {
+    const uint32_t fade = TickAnimator::FadeTicks(tick_rate);
+    p.fade_ticks = std::min(p.fade_ticks + 1, fade);
+    BlendPoses(p.fading->SkinningMatrices(), skin,
+               static_cast<float>(p.fade_ticks) / static_cast<float>(fade), &p.current_skin);
+    if (p.fade_ticks == fade) p.fading.reset();
+  } else {
+    p.current_skin.assign(skin.begin(), skin.end());
+  }
 
   const std::span<const FootState> legs = anim.Feet();
   if (p.landings.size() != legs.size()) p.landings.assign(legs.size(), 0);
@@ -76,6 +92,10 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
 uint32_t TickAnimator::ResyncTicks(int tick_rate) {
   const double boundaries = std::round(kResync_s * std::max(tick_rate, 1) / kSyncTicks);
   return kSyncTicks * static_cast<uint32_t>(std::max(boundaries, 1.0));
+}
+
+uint32_t TickAnimator::FadeTicks(int tick_rate) {
+  return static_cast<uint32_t>(std::max(1.0, std::round(kResyncFade_s * std::max(tick_rate, 1))));
 }
 
 TickAnimator::TickAnimator(const CharacterRig* rig, const CollisionWorld* world, TickPlayers which)
@@ -148,12 +168,17 @@ bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* 
 void BlendSkin(const AnimatedPlayer& p, double tick, std::vector<glm::mat4>* skin) {
   const float t =
       static_cast<float>(std::clamp(tick - (static_cast<double>(p.tick) - 1.0), 0.0, 1.0));
-  skin->resize(p.current_skin.size());
-  for (size_t j = 0; j < skin->size(); ++j) {
-    const glm::mat4& a = p.previous_skin[j];
-    const glm::mat4& b = p.current_skin[j];
-    // Rotation (with the rig's unit scale) slerped, translation lerped: one tick apart, the
-    // two poses are close, so this stays on the path the animation took.
+  BlendPoses(p.previous_skin, p.current_skin, t, skin);
+}
+
+void BlendPoses(std::span<const glm::mat4> from, std::span<const glm::mat4> to, float t,
+                std::vector<glm::mat4>* out) {
+  out->resize(std::min(from.size(), to.size()));
+  for (size_t j = 0; j < out->size(); ++j) {
+    const glm::mat4& a = from[j];
+    const glm::mat4& b = to[j];
+    // Rotation (with the rig's unit scale) slerped, translation lerped: between close poses
+    // (one tick apart, or the two animations of a fade) this stays near the path they took.
     const glm::vec3 scale_a(glm::length(glm::vec3(a[0])), glm::length(glm::vec3(a[1])),
                             glm::length(glm::vec3(a[2])));
     const glm::vec3 scale_b(glm::length(glm::vec3(b[0])), glm::length(glm::vec3(b[1])),
@@ -169,7 +194,7 @@ void BlendSkin(const AnimatedPlayer& p, double tick, std::vector<glm::mat4>* ski
     m[1] = glm::vec4(r[1] * scale.y, 0.0f);
     m[2] = glm::vec4(r[2] * scale.z, 0.0f);
     m[3] = glm::mix(a[3], b[3], t);
-    (*skin)[j] = m;
+    (*out)[j] = m;
   }
 }
 

@@ -6,13 +6,17 @@
 //
 // A player's animation starts on the first tick that is a multiple of kSyncTicks, and starts
 // over after a teleport (a respawn) and on every resync boundary (ResyncTicks), so clients that
-// first saw a player on different ticks agree from the next resync on. Each player also carries
-// the live fidelity figures (RigMeter).
+// first saw a player on different ticks agree from the next resync on. Starting over plants the
+// feet under the body; so that it does not show as a jump, the pose shown fades from the old
+// animation, run on beside the new one, to the new one over kResyncFade_s. Footfalls and figures
+// are the new animation's alone. Each player also carries the live fidelity figures (RigMeter).
 #pragma once
 
 #include <cstdint>
 #include <map>
 #include <memory>
+#include <optional>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -46,8 +50,13 @@ struct AnimatedPlayer {
   bool synced = false;  // started on a kSyncTicks boundary: agrees with every other client
   uint32_t ticks = 0;   // ticks animated since it synced
   std::vector<uint32_t> landings;  // per leg, FootState::landings at the newest tick
+  // The animation from before the last start-over while the shown pose fades from it (only
+  // when the player was already shown in place: not on its first tick, not after a teleport).
+  std::optional<CharacterAnimator> fading;
+  uint32_t fade_ticks = 0;  // ticks of the fade shown so far
   // Joint transforms (joint local -> world) at the tick before the newest and at the newest,
-  // and the skinning matrices (bind-space vertex -> world) likewise, for drawing in between.
+  // and the skinning matrices (bind-space vertex -> world) likewise, for drawing in between;
+  // the skinning matrices are the shown pose, the fade's blend while one runs.
   std::vector<glm::mat4> previous_world, current_world;
   std::vector<glm::mat4> previous_skin, current_skin;
 };
@@ -67,6 +76,11 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
                  uint32_t tick, int tick_rate, bool measure, AnimatedPlayer* p,
                  std::vector<Footfall>* landed);
 
+// Pose `a` turned `t` of the way toward pose `b`, matrix by matrix (joint local or bind space ->
+// world, the rig's scale): rotations slerped, translations lerped. Both the same length.
+void BlendPoses(std::span<const glm::mat4> a, std::span<const glm::mat4> b, float t,
+                std::vector<glm::mat4>* out);
+
 // `p`'s skinning matrices at fractional server tick `tick`, blended between its last two
 // animated ticks (held at the newest beyond it, at the older before it); `p` must have been
 // animated.
@@ -82,6 +96,10 @@ class TickAnimator {
   // kSyncTicks. A client that came late agrees from the next one on.
   static constexpr double kResync_s = 10.0;
   static uint32_t ResyncTicks(int tick_rate);
+  // How long the shown pose takes to fade from the old animation to the new one after a
+  // start-over, seconds: long enough that a foot moved half a stride glides rather than jumps.
+  static constexpr double kResyncFade_s = 0.25;
+  static uint32_t FadeTicks(int tick_rate);
   // Farther than this between two ticks is a teleport (a respawn), metres.
   static constexpr float kTeleport_m = 3.0f;
   static constexpr uint32_t kMaxCatchUpTicks = 256;
