@@ -1,11 +1,13 @@
 // The committed arena, loaded for each test suite of in-process matches: the server's level
-// path, and the level and its collision for the bots' prediction and sight.
+// path, and the level and its collision for the bots' prediction and sight; ArenaWolfTest adds
+// the committed wolf rig, for the suites that animate.
 #pragma once
 
 #include <string>
 
 #include <gtest/gtest.h>
 
+#include "common/anim/character.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 
@@ -23,6 +25,19 @@ class ArenaMatchTest : public ::testing::Test {
   static inline std::string level_path_;
   static inline Level level_;
   static inline CollisionWorld world_;
+};
+
+class ArenaWolfTest : public ArenaMatchTest {
+ protected:
+  static void SetUpTestSuite() {
+    ArenaMatchTest::SetUpTestSuite();
+    std::string error;
+    ASSERT_TRUE(CharacterRig::Load(
+        std::string(HOWL_SOURCE_DIR) + "/assets/characters/wolf.rig.json", &rig_, &error))
+        << error;
+  }
+
+  static inline CharacterRig rig_;
 };
 
 }  // namespace howl

@@ -63,16 +63,8 @@ struct Result {
   double prediction_error_max_m = 0.0;
 };
 
-class OwnAnimation : public ArenaMatchTest {
+class OwnAnimation : public ArenaWolfTest {
  protected:
-  static void SetUpTestSuite() {
-    ArenaMatchTest::SetUpTestSuite();
-    std::string error;
-    ASSERT_TRUE(CharacterRig::Load(
-        std::string(HOWL_SOURCE_DIR) + "/assets/characters/wolf.rig.json", &rig_, &error))
-        << error;
-  }
-
   static Result Play(double seconds, double latency_ms, double jitter_ms, double loss_pct) {
     LocalMatchConfig config;
     config.server.level_path = level_path_;
@@ -130,8 +122,6 @@ class OwnAnimation : public ArenaMatchTest {
         1000.0 * r.shown.worst_m, 1000.0 * r.prediction_error_max_m);
     return r;
   }
-
-  static inline CharacterRig rig_;
 };
 
 // What A animated from its own confirmed states is what B animated of A, footfall for footfall.

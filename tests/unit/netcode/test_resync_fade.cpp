@@ -18,17 +18,7 @@
 namespace howl {
 namespace {
 
-class ResyncFade : public ArenaMatchTest {
- protected:
-  static void SetUpTestSuite() {
-    ArenaMatchTest::SetUpTestSuite();
-    std::string error;
-    ASSERT_TRUE(CharacterRig::Load(
-        std::string(HOWL_SOURCE_DIR) + "/assets/characters/wolf.rig.json", &rig_, &error))
-        << error;
-  }
-  static inline CharacterRig rig_;
-};
+class ResyncFade : public ArenaWolfTest {};
 
 // Per tick, the farthest any joint of the shown mesh moved beyond the body's own motion, metres:
 // each joint where the shown skinning matrices put its bind position.
