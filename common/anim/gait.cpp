@@ -58,6 +58,16 @@ glm::vec3 SwingPoint(const glm::vec3& from, const glm::vec3& to, float apex_y, f
 constexpr float kProfileSpacing = 0.04f;
 constexpr int kMaxProfileSamples = 33;
 constexpr int kPathChecks = 24;
+// Metres the ground under a landing foot's toe may rise off the slope under the foot: less than
+// the 10 mm a toe may sink into the level.
+constexpr float kToeRise_m = 0.005f;
+
+// How far ground at height `h` lies above the plane through ground height `here` with unit
+// normal `n`, `d` (metres, horizontal) from the point there: a step, not the slope itself.
+float RiseOffPlane(float here, const glm::vec3& n, const glm::vec3& d, float h) {
+  const float along = n.y > 1e-3f ? -(n.x * d.x + n.z * d.z) / n.y : 0.0f;
+  return h - (here + along);
+}
 
 // Apex height (world y) of a swing from `from` to `to` whose foot joint, `foot_height` above
 // its sole, keeps the profile's swing_clearance above the ground under every point of the path,
@@ -186,7 +196,7 @@ bool GaitJob::Run() {
     const glm::vec3 h = legs[i].home;
     return root + RotateYaw(yaw, glm::vec3(h.x, 0.0f, h.z));
   };
-  // Where a swing starting now should end: where home will be at landing, half a stance ahead.
+  // Where the swing should end: where home will be at landing, half a stance ahead.
   auto toe_world = [&](size_t i) { return RotateYaw(yaw, legs[i].toe); };
   auto hip_world = [&](size_t i) {
     return root + glm::vec3(0.0f, *body_offset, 0.0f) + RotateYaw(yaw, legs[i].hip);
@@ -207,7 +217,10 @@ bool GaitJob::Run() {
   // along the step, so neither the toe nor the shin meets a riser or a nose.
   auto predict = [&](size_t i) {
     const glm::vec3 home = home_world(i);
-    const glm::vec3 stride = flat_velocity * (swing_time * 1.5f);
+    // What is left of the swing, then half a stance: the lift re-aims every run, so the stride
+    // shrinks as the swing goes on and the landing stays half a stance ahead of home.
+    const float left = 1.0f - std::clamp(feet[i].swing_t, 0.0f, 1.0f);
+    const glm::vec3 stride = flat_velocity * (swing_time * (left + 0.5f));
     glm::vec3 p = home + stride;
     float here = root.y;
     glm::vec3 n_here(0.0f, 1.0f, 0.0f);
@@ -237,13 +250,15 @@ bool GaitJob::Run() {
       const float run = glm::length(dir);
       bool moved = false;
       if (run > 1e-4f) {
-        // A step (a change of height) or a crease (a change of slope, as where a ramp meets a
-        // platform): a foot landing a little short of the spot would turn to the other slope.
+        // A step (a change of height off the spot's own slope) or a crease (a change of slope,
+        // as where a ramp meets a platform): a foot landing a little short of the spot would
+        // turn to the other slope.
         auto edge_at = [&](const glm::vec3& d) {
           float h;
           glm::vec3 n;
           return GroundAt(*this, p.x + d.x, p.z + d.z, &h, &n) &&
-                 (std::abs(h - here) > 0.02f || glm::dot(n, n_here) < 0.9962f);
+                 (std::abs(RiseOffPlane(here, n_here, d, h)) > 0.02f ||
+                  glm::dot(n, n_here) < 0.9962f);
         };
         dir *= g.tread_margin / run;
         const bool edge_behind = edge_at(-dir), edge_ahead = edge_at(dir);
@@ -252,18 +267,21 @@ bool GaitJob::Run() {
           moved = true;
         }
       }
-      // A toe over a step up (into its riser) or down: the foot goes back by the toe's reach
-      // and the margin, so the whole foot stands on the tread.
+      // A toe over a step up (into its riser) or down, or over ground rising off the foot's
+      // slope at all (a ramp beyond a crease, which the toe would cut into): the foot goes back
+      // by the toe's reach and the margin, so the whole foot stands on the tread.
       const glm::vec3 toe = toe_world(i);
       const float toe_len = std::sqrt(toe.x * toe.x + toe.z * toe.z);
       if (toe_len > 1e-3f) {
         if (moved) found = GroundAt(*this, p.x, p.z, &here, &n_here);
         const glm::vec3 reach = glm::vec3(toe.x, 0.0f, toe.z) * (1.0f + g.tread_margin / toe_len);
         float at_toe;
-        if (found && GroundAt(*this, p.x + reach.x, p.z + reach.z, &at_toe) &&
-            std::abs(at_toe - here) > 0.02f) {
-          p -= reach;
-          moved = true;
+        if (found && GroundAt(*this, p.x + reach.x, p.z + reach.z, &at_toe)) {
+          const float rise = RiseOffPlane(here, n_here, reach, at_toe);
+          if (rise > kToeRise_m || rise < -0.02f) {
+            p -= reach;
+            moved = true;
+          }
         }
       }
       if (moved) found = GroundAt(*this, p.x, p.z, &here, &n_here);

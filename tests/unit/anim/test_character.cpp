@@ -567,6 +567,71 @@ TEST(Animator, HexapodWalksThroughTheSameCode) {
   WalkAndCheck(Hexapod(), 1.2f, "hexapod");
 }
 
+// Straight ahead on flat ground at a steady `speed` (m/s) and `rate` (Hz): after half a second
+// to settle from the planted start, how many of 3 s of ticks had no foot planted, and how many
+// had a foot held at the end of its reach (a swing that ended beyond it).
+struct SteadyGait {
+  int ticks = 0;
+  int none_planted = 0;
+  int reaching = 0;
+};
+
+SteadyGait WalkStraight(const CharacterRig& rig, float speed, int rate) {
+  CharacterAnimator anim(&rig);
+  CollisionWorld world;
+  world.Build({{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}}, {0, 2, 1, 0, 3, 2});
+  const float dt = 1.0f / static_cast<float>(rate);
+  const glm::vec3 vel(0.0f, 0.0f, speed);
+  SteadyGait g;
+  for (int f = 0; f < static_cast<int>(3.5f * rate); ++f) {
+    AnimateInput in;
+    in.root_position = glm::vec3(0.0f, 0.0f, -20.0f) + vel * (static_cast<float>(f) * dt);
+    in.yaw = 0.0f;
+    in.velocity = vel;
+    in.aim_point = in.root_position + glm::vec3(0.0f, 1.0f, 10.0f);
+    in.dt = dt;
+    in.world = &world;
+    EXPECT_TRUE(anim.Update(in));
+    if (f < rate / 2) continue;
+    bool planted = false, reaching = false;
+    for (const FootState& foot : anim.Feet()) {
+      planted = planted || foot.phase == FootPhase::kPlanted;
+      reaching = reaching || foot.phase == FootPhase::kReaching;
+    }
+    ++g.ticks;
+    g.none_planted += planted ? 0 : 1;
+    g.reaching += reaching ? 1 : 0;
+  }
+  return g;
+}
+
+// Each swing lands half a stance ahead of where home will be, so at any speed up to the wolf's
+// run speed (the game's top speed) one of its feet is down on every tick and none is left
+// hanging at full reach. A landing spot aimed a whole stance ahead (the stride of the swing's
+// start kept through the lift) put its feet out of reach from 2 m/s on: at 3 m/s and 128 Hz no
+// foot was planted on any tick. The other rigs are printed, not held to it: near their run
+// speeds the quadruped's and the hexapod's shorter legs still fall behind on some ticks.
+TEST(Animator, TheWolfKeepsAFootDownAtEverySpeed) {
+  const std::pair<const char*, const CharacterRig*> rigs[] = {{"wolf", &Wolf()},
+                                                              {"quadruped", &Quadruped()},
+                                                              {"badger", &Badger()},
+                                                              {"hexapod", &Hexapod()}};
+  for (const auto& [name, rig] : rigs) {
+    const bool held = rig == &Wolf();
+    for (const int rate : {60, 128}) {
+      for (float speed = 1.0f; speed <= rig->profile().gait.run_speed + 1e-3f; speed += 1.0f) {
+        const SteadyGait g = WalkStraight(*rig, speed, rate);
+        std::printf(
+            "%s at %.0f m/s, %d Hz: %d of %d ticks with no foot down, %d with one hanging\n", name,
+            speed, rate, g.none_planted, g.ticks, g.reaching);
+        if (!held) continue;
+        EXPECT_EQ(g.none_planted, 0) << name << " at " << speed << " m/s, " << rate << " Hz";
+        EXPECT_EQ(g.reaching, 0) << name << " at " << speed << " m/s, " << rate << " Hz";
+      }
+    }
+  }
+}
+
 TEST(RigProfile, BadgerAndHexapodMapOntoCharacterSpace) {
   // Feet on the ground under their hips, heads in front (+Z) after each file's own mapping.
   for (const CharacterRig* rig : {&Badger(), &Hexapod()}) {

@@ -38,7 +38,7 @@ Motion WalkAcrossResync(const CharacterRig& rig, const CollisionWorld& world, co
   const uint32_t first = (resync - static_cast<uint32_t>(tick_rate)) / TickAnimator::kSyncTicks *
                          TickAnimator::kSyncTicks;
   const SpawnPoint& spawn = level.spawns.at(0);
-  const glm::vec3 velocity = YawForward(spawn.yaw) * 3.0f;  // a walk, m/s
+  const glm::vec3 velocity = YawForward(spawn.yaw) * 2.0f;  // a walk, m/s
   Motion m;
   // Bind-space joint positions: the joint's origin mapped back through its inverse bind.
   std::vector<glm::vec4> joints;
@@ -92,11 +92,10 @@ TEST_F(ResyncFade, StartingOverAtAResyncGlidesInsteadOfJumping) {
     EXPECT_TRUE(m.fading_seen);
     EXPECT_TRUE(m.fade_ended);
     ASSERT_GT(m.steady_m, 0.0f);
-    // Here: 60 Hz, walking 251 mm and across the resync 123 mm; 128 Hz, 51 mm and 107 mm, the
-    // worst of it the restarted gait's own first steps late in the fade. Without the fade the
-    // feet jump to their new places in one tick: 276 mm at 60 Hz, 593 mm at 128 Hz.
+    // Here: 60 Hz, walking 106 mm and across the resync 82 mm; 128 Hz, 50 mm and 32 mm. Without
+    // the fade the feet jump to their new places in one tick: 214 mm at 60 Hz, 197 mm at 128 Hz.
     // Deterministic, so the bound only needs room for changes to the gait.
-    EXPECT_LE(m.resync_m, 2.5f * m.steady_m) << rate << " Hz";
+    EXPECT_LE(m.resync_m, m.steady_m) << rate << " Hz";
   }
 }
 
