@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include <glm/geometric.hpp>
+
 namespace howl {
 
 OwnAnimator::OwnAnimator(const CharacterRig* rig, const CollisionWorld* world)
@@ -33,7 +35,19 @@ void OwnAnimator::Advance(const ClientSession& session) {
                 &landed_);
     if (tick <= newest_shown_tick_) continue;
     newest_shown_tick_ = tick;
-    if (record_) shown_footfalls_.insert(shown_footfalls_.end(), landed_.begin(), landed_.end());
+    if (!record_) continue;
+    for (const Footfall& f : landed_) {
+      if (f.leg >= last_shown_.size()) last_shown_.resize(f.leg + 1u);
+      std::optional<Footfall>& last = last_shown_[f.leg];
+      // A foot shown landing from a predicted tick's own state, which others see interpolated
+      // between snapshots, can land a tick before the confirmed animation does; the branch
+      // from the next snapshot then lands it again, a tick later, on the same spot. The player
+      // saw one landing.
+      const bool again = last && f.tick - last->tick <= kSameLandingTicks &&
+                         glm::length(f.position - last->position) <= kSameLanding_m;
+      last = f;
+      if (!again) shown_footfalls_.push_back(f);
+    }
   }
   // The confirmed tick itself was shown (as a prediction) before; it is the start of the branch.
   newest_shown_tick_ = std::max(newest_shown_tick_, newest);

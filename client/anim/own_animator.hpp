@@ -42,6 +42,11 @@ class OwnAnimator {
   uint32_t newest_shown_tick_ = 0;
   std::vector<PlayerView> predicted_;
   std::vector<Footfall> landed_, shown_footfalls_;
+  // Per leg, the newest landing shown; one on the same spot a tick or two later is the same
+  // landing seen again from the next branch.
+  static constexpr uint32_t kSameLandingTicks = 2;
+  static constexpr float kSameLanding_m = 0.01f;
+  std::vector<std::optional<Footfall>> last_shown_;
   bool record_ = false;
 };
 

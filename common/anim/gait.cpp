@@ -196,7 +196,6 @@ bool GaitJob::Run() {
     const glm::vec3 h = legs[i].home;
     return root + RotateYaw(yaw, glm::vec3(h.x, 0.0f, h.z));
   };
-  // Where the swing should end: where home will be at landing, half a stance ahead.
   auto toe_world = [&](size_t i) { return RotateYaw(yaw, legs[i].toe); };
   auto hip_world = [&](size_t i) {
     return root + glm::vec3(0.0f, *body_offset, 0.0f) + RotateYaw(yaw, legs[i].hip);
@@ -213,8 +212,9 @@ bool GaitJob::Run() {
     RayHit hit;
     return dist < 1e-4f || !world->Raycast(hip, d / dist, dist, &hit);
   };
-  // Also sets the foot's swing end normal. The spot keeps tread_margin from a step's edge
-  // along the step, so neither the toe nor the shin meets a riser or a nose.
+  // Where the swing should end: where home will be at landing, half a stance ahead. Also sets
+  // the foot's swing end normal. The spot keeps tread_margin from a step's edge along the step,
+  // so neither the toe nor the shin meets a riser or a nose.
   auto predict = [&](size_t i) {
     const glm::vec3 home = home_world(i);
     // What is left of the swing, then half a stance: the lift re-aims every run, so the stride
@@ -451,11 +451,19 @@ bool GaitJob::Run() {
     sink = std::max(sink, needed);
   }
   // No leg on or near the ground (planted, or swinging from or onto it) folds below
-  // min_leg_height for another's reach: that foot lets go instead.
+  // min_leg_height for another's reach: that foot lets go instead. A foot high in its swing
+  // counts where it will land: its leg is folded now by the lift itself, which does not stop
+  // the body sinking, but it must not land folded tighter.
   for (size_t i = 0; i < n && sink > 0.0f; ++i) {
-    if (feet[i].phase == FootPhase::kReaching) continue;
+    const FootState& f = feet[i];
+    if (f.phase == FootPhase::kReaching) continue;
+    float foot_y = f.position.y;
+    if (f.phase == FootPhase::kSwing &&
+        f.position.y - std::min(f.swing_from.y, f.swing_to.y) > 0.5f * g.step_height) {
+      foot_y = f.swing_to.y;
+    }
     const float hip_y = root.y + *body_offset + legs[i].hip.y;
-    const float room = hip_y - feet[i].position.y - g.min_leg_height * legs[i].length;
+    const float room = hip_y - foot_y - g.min_leg_height * legs[i].length;
     sink = std::min(sink, std::max(room, 0.0f));
   }
   *body_offset = std::max(*body_offset - sink, -g.max_drop);

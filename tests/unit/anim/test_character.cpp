@@ -605,19 +605,26 @@ SteadyGait WalkStraight(const CharacterRig& rig, float speed, int rate) {
   return g;
 }
 
-// Each swing lands half a stance ahead of where home will be, so at any speed up to the wolf's
-// run speed (the game's top speed) one of its feet is down on every tick and none is left
-// hanging at full reach. A landing spot aimed a whole stance ahead (the stride of the swing's
-// start kept through the lift) put its feet out of reach from 2 m/s on: at 3 m/s and 128 Hz no
-// foot was planted on any tick. The other rigs are printed, not held to it: near their run
-// speeds the quadruped's and the hexapod's shorter legs still fall behind on some ticks.
-TEST(Animator, TheWolfKeepsAFootDownAtEverySpeed) {
+// Each swing lands half a stance ahead of where home will be, so at any speed up to a rig's run
+// speed (the wolf's is the game's top speed) one of its feet is down on every tick and none is
+// left hanging at full reach. Two faults each broke this:
+// - A landing spot aimed a whole stance ahead (the stride of the swing's start kept through the
+//   lift) put the wolf's feet out of reach from 2 m/s on: at 3 m/s and 128 Hz no foot was
+//   planted on any tick.
+// - A foot high in its swing held the body up, so it could not sink for the planted feet's
+//   reach: the quadruped, whose legs stand nearly straight, let its feet hang at 2 and 3 m/s
+//   (up to 44 of 384 ticks at 128 Hz).
+// The hexapod is printed, not held: at 3 m/s and 60 Hz its hind feet still hang on 36 of 180
+// ticks. Its body stands lifted for min_leg_height (0.7 of a leg's length, above its sprawled
+// rest height), which shortens their reach; a lower min_leg_height lets them reach, but puts
+// its femurs into the arena's walls by 9 to 20 mm, depending chaotically on the value.
+TEST(Animator, EveryRigKeepsAFootDownAtEverySpeed) {
   const std::pair<const char*, const CharacterRig*> rigs[] = {{"wolf", &Wolf()},
                                                               {"quadruped", &Quadruped()},
                                                               {"badger", &Badger()},
                                                               {"hexapod", &Hexapod()}};
   for (const auto& [name, rig] : rigs) {
-    const bool held = rig == &Wolf();
+    const bool held = rig != &Hexapod();
     for (const int rate : {60, 128}) {
       for (float speed = 1.0f; speed <= rig->profile().gait.run_speed + 1e-3f; speed += 1.0f) {
         const SteadyGait g = WalkStraight(*rig, speed, rate);

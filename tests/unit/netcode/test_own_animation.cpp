@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 
@@ -27,32 +28,53 @@ using Falls = std::map<std::pair<uint32_t, uint8_t>, glm::vec3>;  // (tick, leg)
 struct Agreement {
   size_t compared = 0;    // footfalls of `reference` inside the ticks both covered
   size_t matched = 0;     // of those, the other has at the same tick and leg within 1 mm
-  size_t extra = 0;       // the other's footfalls in that range the reference lacks
-  size_t within_1cm = 0;  // of those compared, at the same tick and leg within 1 cm
+  size_t extra = 0;       // the other's footfalls in that range paired with none of the reference
+  size_t within_1cm = 0;  // of those compared, paired with one of the other's (see Compare)
   float worst_m = 0.0f;   // farthest apart of those at the same tick and leg, metres
 };
 
 // `reference` against `other`, over the ticks both recorded from the first resync boundary
 // on at which both were animating (before it, each started the player on its own boundary).
-Agreement Compare(const Falls& reference, const Falls& other, int tick_rate) {
+// Each reference footfall pairs with one of the other's of the same leg within 1 cm, at the same
+// tick or up to `tick_slack` ticks from it; a footfall of the other's that pairs with none is
+// extra, so one landing reported twice counts.
+Agreement Compare(const Falls& reference, const Falls& other, int tick_rate, uint32_t tick_slack) {
   Agreement a;
   if (reference.empty() || other.empty()) return a;
   const uint32_t resync = TickAnimator::ResyncTicks(tick_rate);
   const uint32_t began = std::max(reference.begin()->first.first, other.begin()->first.first);
   const uint32_t first = (began / resync + 1) * resync;
   const uint32_t last = std::min(reference.rbegin()->first.first, other.rbegin()->first.first);
-  for (const auto& [key, pos] : reference) {
+  std::set<Falls::key_type> paired;
+  for (const Falls::value_type& fall : reference) {
+    const Falls::key_type& key = fall.first;
+    const glm::vec3& pos = fall.second;
     if (key.first < first || key.first > last) continue;
     ++a.compared;
     auto it = other.find(key);
-    if (it == other.end()) continue;
-    const float d = glm::length(it->second - pos);
-    if (d <= 0.001f) ++a.matched;
-    if (d <= 0.01f) ++a.within_1cm;
-    a.worst_m = std::max(a.worst_m, d);
+    if (it != other.end()) {
+      const float d = glm::length(it->second - pos);
+      if (d <= 0.001f) ++a.matched;
+      a.worst_m = std::max(a.worst_m, d);
+    }
+    for (uint32_t off = 0; off <= tick_slack; ++off) {
+      const auto near = [&](uint32_t tick) {
+        const Falls::key_type k{tick, key.second};
+        const auto o = other.find(k);
+        if (o == other.end() || paired.count(k) || glm::length(o->second - pos) > 0.01f) {
+          return false;
+        }
+        paired.insert(k);
+        return true;
+      };
+      if (near(key.first + off) || (off > 0 && key.first >= off && near(key.first - off))) {
+        ++a.within_1cm;
+        break;
+      }
+    }
   }
   for (const auto& [key, pos] : other) {
-    if (key.first >= first && key.first <= last && reference.count(key) == 0) ++a.extra;
+    if (key.first >= first && key.first <= last && paired.count(key) == 0) ++a.extra;
   }
   return a;
 }
@@ -110,8 +132,9 @@ class OwnAnimation : public ArenaWolfTest {
       }
     }
     Result r;
-    r.confirmed = Compare(seen, confirmed, rate);
-    r.shown = Compare(seen, shown, rate);
+    r.confirmed = Compare(seen, confirmed, rate, 0);
+    // A shown landing may come a tick early; see ShownFootfallsAreWhatOthersSee...
+    r.shown = Compare(seen, shown, rate, 1);
     r.prediction_error_max_m = match.bots()[0]->session().Stats().prediction_error_max;
     std::printf(
         "%.0f ms, %.0f%% loss: B saw %zu footfalls of A; A's confirmed match %zu/%zu (%zu extra), "
@@ -132,22 +155,23 @@ TEST_F(OwnAnimation, ConfirmedFootfallsAreWhatOthersSee) {
   EXPECT_EQ(r.confirmed.extra, 0u);
 }
 
-// With no loss the prediction never errs: every footfall A was shown ahead of the server lands
-// on the tick B saw it land. Those on a tick past A's last predicted snapshot tick were shown
-// from that tick's own state, which B sees interpolated, so they may differ by millimetres.
+// With no loss the prediction never errs: every footfall A was shown ahead of the server is one
+// B saw, at the tick B saw it land or, for those on a tick past A's last predicted snapshot
+// tick, a tick before: A showed that tick from its own state, which B sees interpolated between
+// snapshots, so the feet may differ by millimetres and a landing come a tick sooner.
 TEST_F(OwnAnimation, ShownFootfallsAreWhatOthersSeeWhenThePredictionHolds) {
   const Result r = Play(40.0, 75.0, 0.0, 0.0);
   ASSERT_GT(r.shown.compared, 100u);
   EXPECT_EQ(r.prediction_error_max_m, 0.0);
   EXPECT_EQ(r.shown.within_1cm, r.shown.compared);
   EXPECT_EQ(r.shown.extra, 0u);
-  // Deterministic: 214 of 225 here.
+  // Deterministic: 129 of 132 at the same tick here.
   EXPECT_GE(static_cast<double>(r.shown.matched), 0.9 * static_cast<double>(r.shown.compared));
 }
 
 // At 150 ms and 5% loss an input now and then reaches the server late, so the server simulates
 // it on a later tick than A's prediction numbered it, and A's shown feet are corrected by the
-// next snapshot's replay. The simulation is deterministic: 276 of 301 within 1 cm here.
+// next snapshot's replay. The simulation is deterministic: 157 of 169 within 1 cm here.
 TEST_F(OwnAnimation, ShownFootfallsMostlyHoldUnderLoss) {
   const Result r = Play(40.0, 75.0, 15.0, 5.0);
   ASSERT_GT(r.shown.compared, 100u);
