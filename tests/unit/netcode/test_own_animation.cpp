@@ -57,17 +57,19 @@ Agreement Compare(const Falls& reference, const Falls& other, int tick_rate, uin
       if (d <= 0.001f) ++a.matched;
       a.worst_m = std::max(a.worst_m, d);
     }
+    // Pairs this footfall with the other's of the same leg at `tick`, if that one is free and
+    // within 1 cm.
+    const auto pair_at = [&](uint32_t tick) {
+      const Falls::key_type k{tick, key.second};
+      const auto o = other.find(k);
+      if (o == other.end() || paired.count(k) || glm::length(o->second - pos) > 0.01f) {
+        return false;
+      }
+      paired.insert(k);
+      return true;
+    };
     for (uint32_t off = 0; off <= tick_slack; ++off) {
-      const auto near = [&](uint32_t tick) {
-        const Falls::key_type k{tick, key.second};
-        const auto o = other.find(k);
-        if (o == other.end() || paired.count(k) || glm::length(o->second - pos) > 0.01f) {
-          return false;
-        }
-        paired.insert(k);
-        return true;
-      };
-      if (near(key.first + off) || (off > 0 && key.first >= off && near(key.first - off))) {
+      if (pair_at(key.first + off) || (off > 0 && key.first >= off && pair_at(key.first - off))) {
         ++a.within_1cm;
         break;
       }
@@ -133,7 +135,8 @@ class OwnAnimation : public ArenaWolfTest {
     }
     Result r;
     r.confirmed = Compare(seen, confirmed, rate, 0);
-    // A shown landing may come a tick early; see ShownFootfallsAreWhatOthersSee...
+    // A shown landing may come a tick early: see
+    // ShownFootfallsAreWhatOthersSeeWhenThePredictionHolds.
     r.shown = Compare(seen, shown, rate, 1);
     r.prediction_error_max_m = match.bots()[0]->session().Stats().prediction_error_max;
     std::printf(
