@@ -42,6 +42,7 @@ DatagramBatch::~DatagramBatch() {
 void DatagramBatch::Open(int socket) {
   if (socket_ != socket) recv_count_ = recv_next_ = 0;  // read-ahead belongs to its socket
   socket_ = socket;
+  drained_ = false;
   g_open = this;
 }
 
@@ -107,6 +108,7 @@ void DatagramBatch::SendQueued() {
 
 int DatagramBatch::Take(sockaddr_in* from, uint8_t* out, size_t capacity) {
   if (recv_next_ == recv_count_) {
+    if (drained_) return 0;
     std::vector<mmsghdr>& messages = recv_messages_;
     std::vector<iovec>& slots = recv_slots_;
     messages.assign(kReadAhead, mmsghdr{});
@@ -121,7 +123,14 @@ int DatagramBatch::Take(sockaddr_in* from, uint8_t* out, size_t capacity) {
     }
     const int got = recvmmsg(socket_, messages.data(), kReadAhead, MSG_DONTWAIT, nullptr);
     ++stats_.receive_calls;
-    if (got < 0) return errno == EWOULDBLOCK || errno == EAGAIN ? 0 : -1;
+    if (got < 0) {
+      drained_ = errno == EWOULDBLOCK || errno == EAGAIN;
+      return drained_ ? 0 : -1;
+    }
+    // A read that did not fill every slot emptied the socket: asking again in this batch would
+    // cost a system call to find it empty, and what arrives meanwhile waits for the next batch
+    // just as it would after that call.
+    drained_ = static_cast<size_t>(got) < kReadAhead;
     for (int k = 0; k < got; ++k) {
       recv_lengths_[k] = messages[k].msg_len;
       recv_flags_[k] = messages[k].msg_hdr.msg_flags;

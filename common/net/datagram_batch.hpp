@@ -27,7 +27,7 @@ struct DatagramBatchStats {
   uint64_t send_calls = 0;          // sendmmsg calls that carried them
   uint64_t send_dropped = 0;        // refused by the kernel (a full send buffer), as UDP loses
   uint64_t datagrams_received = 0;  // read through recvmmsg inside a batch
-  uint64_t receive_calls = 0;       // recvmmsg calls, the one that found the socket empty included
+  uint64_t receive_calls = 0;       // recvmmsg calls, one that found the socket empty included
 };
 
 class DatagramBatch {
@@ -48,7 +48,8 @@ class DatagramBatch {
   // Queues one datagram gathered from `count` pieces; returns its length, as a send would.
   int Queue(const sockaddr_in& to, const iovec* pieces, size_t count);
   // The next datagram read ahead (reading a batch when none is left): its length, 0 when the
-  // socket is empty, -1 on an error or a datagram longer than `capacity` (as ENet's own).
+  // socket is empty, -1 on an error or a datagram longer than `capacity` (as ENet's own). Once a
+  // read has emptied the socket, the batch reads no more until it is opened again.
   int Take(sockaddr_in* from, uint8_t* out, size_t capacity);
 
  private:
@@ -68,6 +69,7 @@ class DatagramBatch {
   std::vector<sockaddr_in> recv_from_;
   std::vector<int> recv_flags_;
   size_t recv_count_ = 0, recv_next_ = 0;
+  bool drained_ = false;  // the last read of this batch left the socket empty
   DatagramBatchStats stats_;
 };
 

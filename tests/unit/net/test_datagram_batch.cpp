@@ -8,8 +8,14 @@
 #include <thread>
 #include <vector>
 
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
 #include <gtest/gtest.h>
 
+#include "common/net/datagram_batch.hpp"
 #include "common/net/enet_transport.hpp"
 
 namespace howl {
@@ -113,6 +119,75 @@ TEST(DatagramBatch, ServerTrafficIsBatchedAndArrivesInOrder) {
   // They were read through the batch too.
   EXPECT_GT(after.datagrams_in, before.datagrams_in + kClients);
   EXPECT_GT(after.receive_calls, 0u);
+}
+
+// A bound, non-blocking UDP socket on 127.0.0.1 and its address.
+struct LoopbackSocket {
+  LoopbackSocket() {
+    fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    socklen_t len = sizeof(addr);
+    if (fd >= 0 && (bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)) != 0 ||
+                    getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len) != 0)) {
+      close(fd);
+      fd = -1;
+    }
+  }
+  ~LoopbackSocket() {
+    if (fd >= 0) close(fd);
+  }
+  void SendTo(const LoopbackSocket& to, uint8_t value) const {
+    sendto(fd, &value, 1, 0, reinterpret_cast<const sockaddr*>(&to.addr), sizeof(to.addr));
+  }
+  int fd = -1;
+  sockaddr_in addr{};
+};
+
+// A read that leaves slots unfilled has emptied the socket, so the batch asks the kernel no more
+// until it is opened again: each tick's receive costs one recvmmsg, not a second to find nothing.
+// Loopback queues a datagram in the receiver's socket before sendto returns, so the counts below
+// are exact.
+TEST(DatagramBatch, AReadThatEmptiesTheSocketIsTheBatchsLast) {
+  LoopbackSocket rx, tx;
+  ASSERT_GE(rx.fd, 0);
+  ASSERT_GE(tx.fd, 0);
+  DatagramBatch batch;
+  sockaddr_in from{};
+  uint8_t byte = 0;
+  for (uint8_t i = 0; i < 5; ++i)
+    tx.SendTo(rx, i);
+  batch.Open(rx.fd);
+  for (uint8_t i = 0; i < 5; ++i) {
+    ASSERT_EQ(batch.Take(&from, &byte, 1), 1);
+    EXPECT_EQ(byte, i);
+    EXPECT_EQ(from.sin_port, tx.addr.sin_port);
+  }
+  EXPECT_EQ(batch.Take(&from, &byte, 1), 0);
+  EXPECT_EQ(batch.Stats().receive_calls, 1u);
+  // What arrives after the emptying read waits for the next batch.
+  tx.SendTo(rx, 9);
+  EXPECT_EQ(batch.Take(&from, &byte, 1), 0);
+  EXPECT_EQ(batch.Stats().receive_calls, 1u);
+  batch.Close();
+  batch.Open(rx.fd);
+  ASSERT_EQ(batch.Take(&from, &byte, 1), 1);
+  EXPECT_EQ(byte, 9);
+  EXPECT_EQ(batch.Take(&from, &byte, 1), 0);
+  EXPECT_EQ(batch.Stats().receive_calls, 2u);
+  batch.Close();
+
+  // A read that fills every slot (64) may have left more behind: the batch reads on.
+  constexpr int kMany = 64 + 3;
+  for (int i = 0; i < kMany; ++i)
+    tx.SendTo(rx, static_cast<uint8_t>(i));
+  batch.Open(rx.fd);
+  int got = 0;
+  while (batch.Take(&from, &byte, 1) == 1)
+    EXPECT_EQ(byte, static_cast<uint8_t>(got++));
+  EXPECT_EQ(got, kMany);
+  EXPECT_EQ(batch.Stats().receive_calls, 4u);
+  batch.Close();
 }
 
 }  // namespace
