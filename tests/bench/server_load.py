@@ -4,15 +4,21 @@ from /proc) is read when every bot has joined and again when they leave, so star
 quiet server before and after do not count.
 
   python3 tests/bench/server_load.py --bin-dir build/bin --source-dir . [--seconds 30]
-      [--profile]
+      [--profile] [--floor]
 
 --profile also records the server with perf (Debian package linux-perf) over the measured
 window and prints its CPU by stage of the tick: each sample goes to the first stage, in the
 order below, that one of its frames belongs to. perf's own overhead raises the CPU figure of
 that run by roughly a tenth.
+
+--floor then runs howl-bench's BM_LoopbackFloor/64 (the same datagrams and waits with no game and
+no ENet, bench_loopback_floor.cpp) and prints what this host's network alone costs a server thread
+beside the figure above, and the part of it that is howl's own. Only for the default 64 players at
+128 Hz with 64 Hz snapshots, the traffic that benchmark reproduces.
 """
 
 import argparse
+import json
 import os
 import re
 import collections
@@ -33,7 +39,10 @@ parser.add_argument("--players", type=int, default=64)
 parser.add_argument("--tick-rate", type=int, default=128)
 parser.add_argument("--snapshot-rate", type=int, default=64)
 parser.add_argument("--profile", action="store_true")
+parser.add_argument("--floor", action="store_true")
 args = parser.parse_args()
+if args.floor and (args.players, args.tick_rate, args.snapshot_rate) != (64, 128, 64):
+    sys.exit("--floor measures the traffic of 64 players at 128 Hz with 64 Hz snapshots only")
 
 # (stage, a substring of a frame that puts a sample there), checked in order.
 STAGES = [
@@ -119,9 +128,10 @@ try:
     user, system = cpu1[0] - cpu0[0], cpu1[1] - cpu0[1]
     # The system share is the kernel's: the datagrams' way through the network stack (loopback
     # delivery into the bots' sockets included) and the sleep between ticks.
+    server_ms = (user + system) * 1000 / ticks
     print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
           f"server CPU {user + system:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
-          f"{(user + system) * 1000 / ticks:.3f} ms a tick (user {user * 1000 / ticks:.3f}, "
+          f"{server_ms:.3f} ms a tick (user {user * 1000 / ticks:.3f}, "
           f"system {system * 1000 / ticks:.3f}); {still} players at the end")
     if perf:
         perf.wait(timeout=60)
@@ -144,6 +154,14 @@ try:
         out, sends, into, receives = (int(v) for v in stats.groups())
         print(f"datagrams out {out} in {sends} sendmmsg calls ({out / max(sends, 1):.1f} a call), "
               f"in {into} in {receives} recvmmsg calls ({into / max(receives, 1):.1f} a call)")
+    # With the server stopped, so the two do not share the machine.
+    if args.floor:
+        bench = subprocess.run(
+            [os.path.join(args.bin_dir, "howl-bench"), "--benchmark_filter=BM_LoopbackFloor/64/",
+             "--benchmark_format=json"], check=True, capture_output=True, text=True).stdout
+        floor_ms = json.loads(bench)["benchmarks"][0]["server_ms_per_tick"]
+        print(f"network floor (BM_LoopbackFloor/64): {floor_ms:.3f} ms a tick; the server's own "
+              f"work above it: {server_ms - floor_ms:.3f} ms a tick")
 finally:
     for b in bots:
         if b.poll() is None:
