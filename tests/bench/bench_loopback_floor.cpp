@@ -125,8 +125,8 @@ void BM_LoopbackFloor(benchmark::State& state) {
     uint64_t tick = 0, received = 0, sent = 0;
     timespec next{};
     clock_gettime(CLOCK_MONOTONIC, &next);
-    // One clock read a tick: on this virtual machine each is a system call, and timing the
-    // phases of the tick apart with two more reads raised the figure by about a third.
+    // One clock read a tick, at its end: the span from one end to the next is the whole tick,
+    // its wait included. On a virtual machine each read is a system call (about 1.5 us here).
     double last = ThreadCpu_s();
     const auto one_tick = [&] {
       next = Add(next, kTick_ns);
