@@ -13,11 +13,10 @@
 // ticks alone, and the empty read that follows it. On loopback the sender's system call
 // also delivers into the receiver's socket, so each side pays for what it sends arriving, as in
 // the real process. It is the part of the real-process figure of `tests/bench/server_load.py`
-// that no change to howl's code can remove; BM_ServerTick is the game's part.
+// that no change to the game tick can remove; BM_ServerTick is the game's part.
 #include <benchmark/benchmark.h>
 
 #include <arpa/inet.h>
-#include <fcntl.h>
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>

@@ -4,7 +4,7 @@ from /proc) is read when every bot has joined and again when they leave, so star
 quiet server before and after do not count.
 
   python3 tests/bench/server_load.py --bin-dir build/bin --source-dir . [--seconds 30]
-      [--profile] [--floor]
+      [--profile] [--floor] [--runs N]
 
 --profile also records the server with perf (Debian package linux-perf) over the measured
 window and prints its CPU by stage of the tick: each sample goes to the first stage, in the
@@ -15,6 +15,9 @@ that run by roughly a tenth.
 no ENet, bench_loopback_floor.cpp) and prints what this host's network alone costs a server thread
 beside the figure above, and the part of it that is howl's own. Only for the default 64 players at
 128 Hz with 64 Hz snapshots, the traffic that benchmark reproduces.
+
+--runs N repeats the whole measurement N times, a fresh server and bots each time, and ends with
+the median, least and greatest of each figure.
 """
 
 import argparse
@@ -23,6 +26,7 @@ import os
 import re
 import collections
 import signal
+import statistics
 import subprocess
 import sys
 import tempfile
@@ -40,7 +44,10 @@ parser.add_argument("--tick-rate", type=int, default=128)
 parser.add_argument("--snapshot-rate", type=int, default=64)
 parser.add_argument("--profile", action="store_true")
 parser.add_argument("--floor", action="store_true")
+parser.add_argument("--runs", type=int, default=1)
 args = parser.parse_args()
+if args.runs < 1:
+    sys.exit("--runs must be at least 1")
 if args.floor and (args.players, args.tick_rate, args.snapshot_rate) != (64, 128, 64):
     sys.exit("--floor measures the traffic of 64 players at 128 Hz with 64 Hz snapshots only")
 
@@ -95,75 +102,98 @@ def joined(server):
         re.findall(r" leave id=", server.stdout()))
 
 
-port = free_udp_port()
-server = start_server(args.bin_dir, port, "--tick-rate", str(args.tick_rate), "--snapshot-rate",
-                      str(args.snapshot_rate), "--max-players", str(args.players),
-                      "--max-per-address", "0")
-bots = []
-try:
-    half = args.players // 2
-    for i, count in enumerate((half, args.players - half)):
-        bots.append(subprocess.Popen(
-            [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--count",
-             str(count), "--duration", str(args.seconds + 5), "--quiet", "--seed", str(i + 1),
-             "--bot-skill", "1"],
-            stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-    deadline = time.monotonic() + 30
-    while joined(server) < args.players:
-        if time.monotonic() > deadline:
-            sys.exit(f"only {joined(server)} of {args.players} bots joined")
-        time.sleep(0.1)
-    profile_dir = tempfile.TemporaryDirectory() if args.profile else None
-    perf = None
-    if profile_dir:
-        perf = subprocess.Popen(
-            ["perf", "record", "-q", "-F", "2000", "--call-graph", "dwarf,16384", "-p",
-             str(server.proc.pid), "-o", os.path.join(profile_dir.name, "perf.data"), "--",
-             "sleep", str(args.seconds)], stdout=subprocess.DEVNULL)
-    cpu0, t0 = cpu_seconds(server.proc.pid), time.monotonic()
-    time.sleep(args.seconds)
-    cpu1, t1 = cpu_seconds(server.proc.pid), time.monotonic()
-    still = joined(server)
-    ticks = (t1 - t0) * args.tick_rate
-    user, system = cpu1[0] - cpu0[0], cpu1[1] - cpu0[1]
-    # The system share is the kernel's: the datagrams' way through the network stack (loopback
-    # delivery into the bots' sockets included) and the sleep between ticks.
-    server_ms = (user + system) * 1000 / ticks
-    print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
-          f"server CPU {user + system:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
-          f"{server_ms:.3f} ms a tick (user {user * 1000 / ticks:.3f}, "
-          f"system {system * 1000 / ticks:.3f}); {still} players at the end")
-    if perf:
-        perf.wait(timeout=60)
-    for b in bots:
-        b.wait(timeout=60)
-    if profile_dir:
-        print_profile(os.path.join(profile_dir.name, "perf.data"))
-    # The stats line the server logs on SIGTERM: how many datagrams each system call moved.
-    server.proc.send_signal(signal.SIGTERM)
-    server.wait(timeout=10)
-    stats = re.search(r"datagrams_out=(\d+) send_calls=(\d+) datagrams_in=(\d+) "
-                      r"receive_calls=(\d+)", server.stdout())
-    sizes = re.search(r"snapshots=(\d+) full_snapshots=\d+ snapshot_payload_bytes=(\d+) "
-                      r"snapshot_history_bytes=(\d+)", server.stdout())
-    if sizes:
-        count, payload, history = (int(v) for v in sizes.groups())
-        print(f"snapshots {count}: {payload / max(count, 1):.0f} bytes each, of which "
-              f"{history / max(count, 1):.0f} the history")
-    if stats:
-        out, sends, into, receives = (int(v) for v in stats.groups())
-        print(f"datagrams out {out} in {sends} sendmmsg calls ({out / max(sends, 1):.1f} a call), "
-              f"in {into} in {receives} recvmmsg calls ({into / max(receives, 1):.1f} a call)")
-    # With the server stopped, so the two do not share the machine.
+def measure():
+    """One load run: prints its figures and returns (server ms a tick, floor ms or None)."""
+    port = free_udp_port()
+    server = start_server(args.bin_dir, port, "--tick-rate", str(args.tick_rate), "--snapshot-rate",
+                          str(args.snapshot_rate), "--max-players", str(args.players),
+                          "--max-per-address", "0")
+    bots = []
+    try:
+        half = args.players // 2
+        for i, count in enumerate((half, args.players - half)):
+            bots.append(subprocess.Popen(
+                [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
+                 "--count", str(count), "--duration", str(args.seconds + 5), "--quiet", "--seed",
+                 str(i + 1), "--bot-skill", "1"],
+                stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
+        deadline = time.monotonic() + 30
+        while joined(server) < args.players:
+            if time.monotonic() > deadline:
+                sys.exit(f"only {joined(server)} of {args.players} bots joined")
+            time.sleep(0.1)
+        profile_dir = tempfile.TemporaryDirectory() if args.profile else None
+        perf = None
+        if profile_dir:
+            perf = subprocess.Popen(
+                ["perf", "record", "-q", "-F", "2000", "--call-graph", "dwarf,16384", "-p",
+                 str(server.proc.pid), "-o", os.path.join(profile_dir.name, "perf.data"), "--",
+                 "sleep", str(args.seconds)], stdout=subprocess.DEVNULL)
+        cpu0, t0 = cpu_seconds(server.proc.pid), time.monotonic()
+        time.sleep(args.seconds)
+        cpu1, t1 = cpu_seconds(server.proc.pid), time.monotonic()
+        still = joined(server)
+        ticks = (t1 - t0) * args.tick_rate
+        user, system = cpu1[0] - cpu0[0], cpu1[1] - cpu0[1]
+        # The system share is the kernel's: the datagrams' way through the network stack (loopback
+        # delivery into the bots' sockets included) and the sleep between ticks.
+        server_ms = (user + system) * 1000 / ticks
+        print(f"{args.players} bots, {args.tick_rate} Hz ticks, {args.snapshot_rate} Hz snapshots: "
+              f"server CPU {user + system:.2f} s over {t1 - t0:.1f} s ({ticks:.0f} ticks) = "
+              f"{server_ms:.3f} ms a tick (user {user * 1000 / ticks:.3f}, "
+              f"system {system * 1000 / ticks:.3f}); {still} players at the end")
+        if perf:
+            perf.wait(timeout=60)
+        for b in bots:
+            b.wait(timeout=60)
+        if profile_dir:
+            print_profile(os.path.join(profile_dir.name, "perf.data"))
+        # The stats line the server logs on SIGTERM: how many datagrams each system call moved.
+        server.proc.send_signal(signal.SIGTERM)
+        server.wait(timeout=10)
+        stats = re.search(r"datagrams_out=(\d+) send_calls=(\d+) datagrams_in=(\d+) "
+                          r"receive_calls=(\d+)", server.stdout())
+        sizes = re.search(r"snapshots=(\d+) full_snapshots=\d+ snapshot_payload_bytes=(\d+) "
+                          r"snapshot_history_bytes=(\d+)", server.stdout())
+        if sizes:
+            count, payload, history = (int(v) for v in sizes.groups())
+            print(f"snapshots {count}: {payload / max(count, 1):.0f} bytes each, of which "
+                  f"{history / max(count, 1):.0f} the history")
+        if stats:
+            out, sends, into, receives = (int(v) for v in stats.groups())
+            print(f"over the server's life, joins included: datagrams out {out} in {sends} "
+                  f"sendmmsg calls ({out / max(sends, 1):.1f} a call), in {into} in {receives} "
+                  f"recvmmsg calls ({into / max(receives, 1):.1f} a call)")
+        # With the server stopped, so the two do not share the machine.
+        floor_ms = None
+        if args.floor:
+            bench = subprocess.run(
+                [os.path.join(args.bin_dir, "howl-bench"),
+                 "--benchmark_filter=BM_LoopbackFloor/64/", "--benchmark_format=json"],
+                check=True, capture_output=True, text=True).stdout
+            floor_ms = json.loads(bench)["benchmarks"][0]["server_ms_per_tick"]
+            print(f"network floor (BM_LoopbackFloor/64): {floor_ms:.3f} ms a tick; the server's "
+                  f"own work above it: {server_ms - floor_ms:.3f} ms a tick")
+        return server_ms, floor_ms
+    finally:
+        for b in bots:
+            if b.poll() is None:
+                b.kill()
+        server.kill()
+
+
+# The host's speed drifts by a third between runs minutes apart (steal time, neighbours on the
+# same machine), more than most changes move the figure: compare medians of several runs.
+results = []
+for run in range(args.runs):
+    if args.runs > 1:
+        print(f"-- run {run + 1} of {args.runs}")
+    results.append(measure())
+if args.runs > 1:
+    def spread(values):
+        return (f"median {statistics.median(values):.3f}, min {min(values):.3f}, "
+                f"max {max(values):.3f} ms a tick")
+    print(f"over {args.runs} runs: server CPU {spread([r[0] for r in results])}")
     if args.floor:
-        bench = subprocess.run(
-            [os.path.join(args.bin_dir, "howl-bench"), "--benchmark_filter=BM_LoopbackFloor/64/",
-             "--benchmark_format=json"], check=True, capture_output=True, text=True).stdout
-        floor_ms = json.loads(bench)["benchmarks"][0]["server_ms_per_tick"]
-        print(f"network floor (BM_LoopbackFloor/64): {floor_ms:.3f} ms a tick; the server's own "
-              f"work above it: {server_ms - floor_ms:.3f} ms a tick")
-finally:
-    for b in bots:
-        if b.poll() is None:
-            b.kill()
-    server.kill()
+        print(f"  network floor {spread([r[1] for r in results])}")
+        print(f"  the server's own work above it {spread([r[0] - r[1] for r in results])}")
