@@ -57,6 +57,13 @@ if(bench_sources)
   # A bounded smoke run so the suite keeps building and running; figures come from a full run.
   add_test(NAME bench.smoke COMMAND howl-bench --benchmark_min_time=0.01)
   set_tests_properties(bench.smoke PROPERTIES LABELS "bench")
+  # The same for the real-process figures: a real server and 64 bots for two short runs, each
+  # beside its network floor, so the script and what it parses keep working.
+  add_test(NAME bench.server_load
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/bench/server_load.py
+      --bin-dir ${CMAKE_BINARY_DIR}/bin --source-dir ${CMAKE_SOURCE_DIR} --seconds 2 --runs 2
+      --floor --floor-min-time 0.02)
+  set_tests_properties(bench.server_load PROPERTIES LABELS "bench" TIMEOUT 180)
 endif()
 
 # rig.bars.<name>: `howl-rig check` on each committed rig must meet every gait bar (exit 0).

@@ -4,7 +4,7 @@ from /proc) is read when every bot has joined and again when they leave, so star
 quiet server before and after do not count.
 
   python3 tests/bench/server_load.py --bin-dir build/bin --source-dir . [--seconds 30]
-      [--profile] [--floor] [--runs N]
+      [--profile] [--floor [--floor-min-time S]] [--runs N]
 
 --profile also records the server with perf (Debian package linux-perf) over the measured
 window and prints its CPU by stage of the tick: each sample goes to the first stage, in the
@@ -15,6 +15,8 @@ that run by roughly a tenth.
 no ENet, bench_loopback_floor.cpp) and prints what this host's network alone costs a server thread
 beside the figure above, and the part of it that is howl's own. Only for the default 64 players at
 128 Hz with 64 Hz snapshots, the traffic that benchmark reproduces.
+
+--floor-min-time S sets how long that benchmark runs (default 0.5 s of the server thread's CPU).
 
 --runs N repeats the whole measurement N times, a fresh server and bots each time, and ends with
 the median, least and greatest of each figure.
@@ -45,9 +47,14 @@ parser.add_argument("--snapshot-rate", type=int, default=64)
 parser.add_argument("--profile", action="store_true")
 parser.add_argument("--floor", action="store_true")
 parser.add_argument("--runs", type=int, default=1)
+# Google Benchmark's --benchmark_min_time for the floor, in seconds of the server thread's CPU:
+# at about 0.15 ms a tick its default of 0.5 s is some 3,000 ticks, 25-40 s of wall clock.
+parser.add_argument("--floor-min-time", type=float, default=0.5)
 args = parser.parse_args()
 if args.runs < 1:
     sys.exit("--runs must be at least 1")
+if not args.floor_min_time > 0:
+    sys.exit("--floor-min-time must be above 0")
 if args.floor and (args.players, args.tick_rate, args.snapshot_rate) != (64, 128, 64):
     sys.exit("--floor measures the traffic of 64 players at 128 Hz with 64 Hz snapshots only")
 
@@ -114,7 +121,7 @@ def measure():
         for i, count in enumerate((half, args.players - half)):
             bots.append(subprocess.Popen(
                 [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
-                 "--count", str(count), "--duration", str(args.seconds + 5), "--quiet", "--seed",
+                 "--count", str(count), "--duration", str(args.seconds + 60), "--quiet", "--seed",
                  str(i + 1), "--bot-skill", "1"],
                 stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         deadline = time.monotonic() + 30
@@ -144,8 +151,13 @@ def measure():
               f"system {system * 1000 / ticks:.3f}); {still} players at the end")
         if perf:
             perf.wait(timeout=60)
+        # The bots leave on SIGTERM as at the end of --duration, which only bounds a stray run.
+        for b in bots:
+            b.send_signal(signal.SIGTERM)
         for b in bots:
             b.wait(timeout=60)
+        if still < args.players:
+            sys.exit(f"only {still} of {args.players} players were still playing at the end")
         if profile_dir:
             print_profile(os.path.join(profile_dir.name, "perf.data"))
         # The stats line the server logs on SIGTERM: how many datagrams each system call moved.
@@ -155,21 +167,22 @@ def measure():
                           r"receive_calls=(\d+)", server.stdout())
         sizes = re.search(r"snapshots=(\d+) full_snapshots=\d+ snapshot_payload_bytes=(\d+) "
                           r"snapshot_history_bytes=(\d+)", server.stdout())
-        if sizes:
-            count, payload, history = (int(v) for v in sizes.groups())
-            print(f"snapshots {count}: {payload / max(count, 1):.0f} bytes each, of which "
-                  f"{history / max(count, 1):.0f} the history")
-        if stats:
-            out, sends, into, receives = (int(v) for v in stats.groups())
-            print(f"over the server's life, joins included: datagrams out {out} in {sends} "
-                  f"sendmmsg calls ({out / max(sends, 1):.1f} a call), in {into} in {receives} "
-                  f"recvmmsg calls ({into / max(receives, 1):.1f} a call)")
+        if not (stats and sizes):
+            sys.exit("the server's stats line is missing or changed its form")
+        count, payload, history = (int(v) for v in sizes.groups())
+        print(f"snapshots {count}: {payload / max(count, 1):.0f} bytes each, of which "
+              f"{history / max(count, 1):.0f} the history")
+        out, sends, into, receives = (int(v) for v in stats.groups())
+        print(f"over the server's life, joins included: datagrams out {out} in {sends} "
+              f"sendmmsg calls ({out / max(sends, 1):.1f} a call), in {into} in {receives} "
+              f"recvmmsg calls ({into / max(receives, 1):.1f} a call)")
         # With the server stopped, so the two do not share the machine.
         floor_ms = None
         if args.floor:
             bench = subprocess.run(
                 [os.path.join(args.bin_dir, "howl-bench"),
-                 "--benchmark_filter=BM_LoopbackFloor/64/", "--benchmark_format=json"],
+                 "--benchmark_filter=BM_LoopbackFloor/64/", "--benchmark_format=json",
+                 f"--benchmark_min_time={args.floor_min_time}"],
                 check=True, capture_output=True, text=True).stdout
             floor_ms = json.loads(bench)["benchmarks"][0]["server_ms_per_tick"]
             print(f"network floor (BM_LoopbackFloor/64): {floor_ms:.3f} ms a tick; the server's "
