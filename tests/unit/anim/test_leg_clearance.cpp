@@ -22,13 +22,14 @@
 #include "common/sim/movement.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/unit/anim/committed_assets.hpp"
 
 namespace howl {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
 constexpr float kDeg = 180.0f / kPi;
-const std::string kSource = HOWL_SOURCE_DIR;
+const std::string& kSource = anim_test::kSourceDir;
 
 struct Segment {
   float duration_s;
@@ -76,20 +77,6 @@ struct Metrics {
   int stairs_tilt_step_frame = -1;
 };
 
-const CollisionWorld& Arena() {
-  static CollisionWorld world;
-  static bool built = [] {
-    Level level;
-    std::string error;
-    const bool ok = LoadLevel(kSource + "/assets/levels/arena.gltf", &level, &error);
-    EXPECT_TRUE(ok) << error;
-    world.Build(level.positions, level.indices);
-    return ok;
-  }();
-  EXPECT_TRUE(built);
-  return world;
-}
-
 // Joints whose up the tilt bar measures, per leg: the chain's end and the profile's toe.
 std::vector<int> FootJoints(const CharacterRig& rig, size_t leg) {
   std::vector<int> joints = {rig.legs()[leg].joints.back()};
@@ -98,7 +85,7 @@ std::vector<int> FootJoints(const CharacterRig& rig, size_t leg) {
 }
 
 Metrics Walk(const CharacterRig& rig, int frames = 10000) {
-  const CollisionWorld& world = Arena();
+  const CollisionWorld& world = anim_test::ArenaWorld();
   const std::vector<Segment> script = ArenaWalk();
   const size_t legs = rig.legs().size();
   const Skeleton& sk = rig.skeleton();
@@ -153,17 +140,7 @@ Metrics Walk(const CharacterRig& rig, int frames = 10000) {
           m.pen_where = where;
         }
       };
-      for (size_t k = 0; k < joints.size(); ++k) {
-        const glm::vec3 a(pose[joints[k]][3]);
-        deepest(a, sk.joint_names[joints[k]]);
-        if (k + 1 == joints.size()) break;
-        const glm::vec3 b(pose[joints[k + 1]][3]);
-        const int n = static_cast<int>(std::ceil(glm::length(b - a) / 0.02f));
-        for (int s = 1; s < n; ++s) {
-          deepest(a + (b - a) * (static_cast<float>(s) / static_cast<float>(n)),
-                  sk.joint_names[joints[k]] + "-" + sk.joint_names[joints[k + 1]]);
-        }
-      }
+      anim_test::ForEachPointAlongChain(pose, joints, sk.joint_names, 0.02f, deepest);
 
       const bool planted = anim.Feet()[i].phase == FootPhase::kPlanted;
       const glm::vec3 foot = anim.Debug().feet[i];
@@ -270,22 +247,15 @@ std::string ReadFile(const std::string& path) {
   return s.str();
 }
 
-CharacterRig LoadRig(const std::string& name) {
-  CharacterRig rig;
-  std::string error;
-  EXPECT_TRUE(CharacterRig::Load(kSource + "/assets/characters/" + name, &rig, &error)) << error;
-  return rig;
-}
-
 TEST(LegClearance, WolfOverTheArena) {
-  const CharacterRig rig = LoadRig("wolf.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
   const Metrics m = Walk(rig);
   Report("wolf", rig, m);
   ExpectBars(m);
 }
 
 TEST(LegClearance, QuadrupedOverTheArena) {
-  const CharacterRig rig = LoadRig("quadruped.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("quadruped");
   const Metrics m = Walk(rig);
   Report("quadruped", rig, m);
   ExpectBars(m);
@@ -293,7 +263,7 @@ TEST(LegClearance, QuadrupedOverTheArena) {
 
 // Short legs under a long body (millimetres, +X forward).
 TEST(LegClearance, BadgerOverTheArena) {
-  const CharacterRig rig = LoadRig("badger.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("badger");
   const Metrics m = Walk(rig);
   Report("badger", rig, m);
   ExpectBars(m);
@@ -301,7 +271,7 @@ TEST(LegClearance, BadgerOverTheArena) {
 
 // Six 3-joint legs in a tripod gait (inches, +Z up).
 TEST(LegClearance, HexapodOverTheArena) {
-  const CharacterRig rig = LoadRig("hexapod.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("hexapod");
   const Metrics m = Walk(rig);
   Report("hexapod", rig, m);
   ExpectBars(m);

@@ -20,13 +20,13 @@
 #include "common/sim/movement.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/unit/anim/committed_assets.hpp"
 
 namespace howl {
 namespace {
 
 constexpr float kPi = 3.14159265358979f;
 constexpr float kDeg = 180.0f / kPi;
-const std::string kSource = HOWL_SOURCE_DIR;
 
 // A wall face of the arena (assets/generators/arena.cpp): a point on it and its outward normal,
 // world metres, horizontal.
@@ -85,20 +85,6 @@ struct Metrics {
   int pressed_frames = 0;  // the capsule (0.3 m radius) touching its wall
 };
 
-const CollisionWorld& Arena() {
-  static CollisionWorld world;
-  static bool built = [] {
-    Level level;
-    std::string error;
-    const bool ok = LoadLevel(kSource + "/assets/levels/arena.gltf", &level, &error);
-    EXPECT_TRUE(ok) << error;
-    world.Build(level.positions, level.indices);
-    return ok;
-  }();
-  EXPECT_TRUE(built);
-  return world;
-}
-
 float YawOf(const glm::vec3& dir) {
   return std::atan2(dir.x, dir.z);
 }
@@ -107,7 +93,7 @@ float YawOf(const glm::vec3& dir) {
 constexpr float kDepthSearch_m = 2.0f;
 
 Metrics AgainstWalls(const CharacterRig& rig) {
-  const CollisionWorld& world = Arena();
+  const CollisionWorld& world = anim_test::ArenaWorld();
   const Skeleton& sk = rig.skeleton();
   const size_t legs = rig.legs().size();
   MoveParams params;
@@ -168,17 +154,7 @@ Metrics AgainstWalls(const CharacterRig& rig) {
                 m.pen_where = std::string(wall.name) + ": " + where;
               }
             };
-            for (size_t k = 0; k < joints.size(); ++k) {
-              const glm::vec3 a(pose[joints[k]][3]);
-              deepest(a, sk.joint_names[joints[k]]);
-              if (k + 1 == joints.size()) break;
-              const glm::vec3 b(pose[joints[k + 1]][3]);
-              const int n = static_cast<int>(std::ceil(glm::length(b - a) / 0.02f));
-              for (int s = 1; s < n; ++s) {
-                deepest(a + (b - a) * (static_cast<float>(s) / static_cast<float>(n)),
-                        sk.joint_names[joints[k]] + "-" + sk.joint_names[joints[k + 1]]);
-              }
-            }
+            anim_test::ForEachPointAlongChain(pose, joints, sk.joint_names, 0.02f, deepest);
             const bool planted = anim.Feet()[i].phase == FootPhase::kPlanted;
             const glm::vec3 foot = anim.Debug().feet[i];
             if (planted && (!was_planted[i] || anim.Feet()[i].stance_time == 0.0f)) {
@@ -219,30 +195,23 @@ void ReportAndCheck(const char* label, const Metrics& m) {
   EXPECT_EQ(m.non_finite_frames, 0);
 }
 
-CharacterRig LoadRig(const std::string& name) {
-  CharacterRig rig;
-  std::string error;
-  EXPECT_TRUE(CharacterRig::Load(kSource + "/assets/characters/" + name, &rig, &error)) << error;
-  return rig;
-}
-
 TEST(LegWalls, WolfPressedAgainstTheArenasWalls) {
-  const CharacterRig rig = LoadRig("wolf.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
   ReportAndCheck("wolf", AgainstWalls(rig));
 }
 
 TEST(LegWalls, QuadrupedPressedAgainstTheArenasWalls) {
-  const CharacterRig rig = LoadRig("quadruped.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("quadruped");
   ReportAndCheck("quadruped", AgainstWalls(rig));
 }
 
 TEST(LegWalls, BadgerPressedAgainstTheArenasWalls) {
-  const CharacterRig rig = LoadRig("badger.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("badger");
   ReportAndCheck("badger", AgainstWalls(rig));
 }
 
 TEST(LegWalls, HexapodPressedAgainstTheArenasWalls) {
-  const CharacterRig rig = LoadRig("hexapod.rig.json");
+  const CharacterRig& rig = anim_test::CommittedRig("hexapod");
   ReportAndCheck("hexapod", AgainstWalls(rig));
 }
 

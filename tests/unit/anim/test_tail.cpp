@@ -20,41 +20,14 @@
 #include "common/anim/character.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
+#include "tests/unit/anim/committed_assets.hpp"
 
 namespace howl {
 namespace {
 
-const std::string kSource = HOWL_SOURCE_DIR;
+const std::string& kSource = anim_test::kSourceDir;
 constexpr float kClearanceSlack = 1e-3f;  // metres below the profile's clearance a test allows
 constexpr float kSampleSpacing = 0.02f;   // metres between probes along a tail bone
-
-const CharacterRig& Rig(const std::string& name) {
-  static std::map<std::string, CharacterRig> rigs;
-  auto it = rigs.find(name);
-  if (it == rigs.end()) {
-    std::string error;
-    CharacterRig rig;
-    EXPECT_TRUE(
-        CharacterRig::Load(kSource + "/assets/characters/" + name + ".rig.json", &rig, &error))
-        << error;
-    it = rigs.emplace(name, std::move(rig)).first;
-  }
-  return it->second;
-}
-
-const CollisionWorld& Arena() {
-  static CollisionWorld world;
-  static bool built = [] {
-    Level level;
-    std::string error;
-    const bool ok = LoadLevel(kSource + "/assets/levels/arena.gltf", &level, &error);
-    EXPECT_TRUE(ok) << error;
-    world.Build(level.positions, level.indices);
-    return ok;
-  }();
-  EXPECT_TRUE(built);
-  return world;
-}
 
 // A closed, outward-facing box (12 triangles), world metres.
 void AddBox(const glm::vec3& lo, const glm::vec3& hi, std::vector<glm::vec3>* pos,
@@ -148,7 +121,7 @@ class EveryTail : public ::testing::TestWithParam<std::string> {};
 // seconds every tail joint stays within 2 cm of its bind pose (gravity's sag is gravity /
 // stiffness per joint, under 2 mm).
 TEST_P(EveryTail, KeepsItsModelledCurveAtRest) {
-  const CharacterRig& rig = Rig(GetParam());
+  const CharacterRig& rig = anim_test::CommittedRig(GetParam());
   ASSERT_NE(rig.tail(), nullptr);
   CollisionWorld floor;
   floor.Build({{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}}, {0, 2, 1, 0, 3, 2});
@@ -173,7 +146,7 @@ INSTANTIATE_TEST_SUITE_P(Rigs, EveryTail,
 // A quarter turn on the spot in 0.25 s, then standing: the tip is left behind by more than
 // 5 cm, then settles back to within 2 cm of its bind pose.
 TEST(Tail, SwaysAfterAQuarterTurnAndSettles) {
-  CharacterAnimator anim(&Rig("wolf"));
+  CharacterAnimator anim(&anim_test::CommittedRig("wolf"));
   const float dt = 1.0f / 60.0f;
   float swing = 0.0f, after = 0.0f;
   for (int f = 0; f < 420; ++f) {
@@ -193,7 +166,7 @@ TEST(Tail, SwaysAfterAQuarterTurnAndSettles) {
 // From standing to a 5 m/s run in 0.2 s, then a stop as sharp: the tail lags each time; while
 // running it only bobs a little with the gait, and after stopping it settles.
 TEST(Tail, LagsAfterASharpStartAndStop) {
-  CharacterAnimator anim(&Rig("wolf"));
+  CharacterAnimator anim(&anim_test::CommittedRig("wolf"));
   const float dt = 1.0f / 60.0f;
   glm::vec3 root(0.0f);
   float start = 0.0f, steady = 0.0f, stop = 0.0f, after = 0.0f;
@@ -222,17 +195,18 @@ class TailInTheArena : public ::testing::TestWithParam<std::string> {};
 // The scripted arena walk (stairs, the ledge, the ramps, turns): no tail joint or point along a
 // tail bone is ever inside the level or closer to the ground under it than the clearance.
 TEST_P(TailInTheArena, NeverEntersTheGround) {
-  const CharacterRig& rig = Rig(GetParam());
+  const CharacterRig& rig = anim_test::CommittedRig(GetParam());
   std::vector<WalkFrame> frames;
   std::string error;
-  ASSERT_TRUE(RunScriptedWalk(rig, Arena(), ArenaWalkScript(), &frames, &error)) << error;
+  ASSERT_TRUE(RunScriptedWalk(rig, anim_test::ArenaWorld(), ArenaWalkScript(), &frames, &error))
+      << error;
   ASSERT_EQ(frames.size(), 10000u);
   GroundCheck all;
   int lowest_frame = -1, deepest_frame = -1;
   for (const WalkFrame& f : frames) {
     ASSERT_EQ(f.tail.size(), rig.tail()->joints.size());
     const float lowest = all.lowest, depth = all.depth;
-    Probe(Arena(), f.tail, &all);
+    Probe(anim_test::ArenaWorld(), f.tail, &all);
     if (all.lowest < lowest) lowest_frame = f.frame;
     if (all.depth > depth) deepest_frame = f.frame;
   }
@@ -258,7 +232,7 @@ INSTANTIATE_TEST_SUITE_P(Rigs, TailInTheArena, ::testing::Values("wolf", "quadru
 // taller than the body, while the hips wag: the tail lies over the step and the treads and
 // along the wall, never in them.
 TEST(Tail, RestsOverAStepAndStairsBehind) {
-  const CharacterRig& rig = Rig("wolf");
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
   struct Box {
     glm::vec3 lo, hi;
   };
@@ -326,7 +300,7 @@ glm::mat4 BodyMatrix(const Scripted& b) {
 }
 
 TEST(Tail, SameMotionAtEveryFrameRate) {
-  const CharacterRig& rig = Rig("wolf");
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
   const std::vector<glm::vec3> rest = RestOf(rig);
   const int rates[] = {30, 60, 144, 1000};
   const int seconds = 6;
@@ -368,7 +342,7 @@ TEST(Tail, SameMotionAtEveryFrameRate) {
 // every joint stays finite, within its bone length of its parent, and near its rest place;
 // after the body stops the tail settles to rest.
 TEST(Tail, StaysWholeUnderFrameTimeJitter) {
-  const CharacterRig& rig = Rig("wolf");
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
   const std::vector<glm::vec3> rest = RestOf(rig);
   const TailProfile& tp = rig.profile().tail;
   std::mt19937 rng(99);
@@ -425,7 +399,7 @@ TEST(Tail, StaysWholeUnderFrameTimeJitter) {
 }
 
 TEST(Tail, RefusesBadInput) {
-  const CharacterRig& rig = Rig("wolf");
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
   const std::vector<glm::vec3> rest = RestOf(rig);
   TailState state;
   std::vector<glm::vec3> out(rest.size()), short_out(1);
