@@ -20,6 +20,7 @@
 #include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
+#include <sys/syscall.h>
 #include <time.h>
 #include <unistd.h>
 
@@ -175,6 +176,16 @@ void BM_LoopbackFloor(benchmark::State& state) {
 // Paced at 128 Hz: Google Benchmark's default half second of CPU time is about 30 s of wall
 // clock here.
 BENCHMARK(BM_LoopbackFloor)->Arg(0)->Arg(64)->UseManualTime()->Unit(benchmark::kMicrosecond);
+
+// A system call that does no work (getppid): what entering and leaving the kernel alone costs on
+// this host, the unit the floor is made of. Page-table isolation without PCID, or a hypervisor
+// that traps the guest's interrupt flag, multiply it; compare hosts by it before comparing their
+// real-process figures.
+void BM_SystemCall(benchmark::State& state) {
+  for (auto _ : state)
+    benchmark::DoNotOptimize(syscall(SYS_getppid));
+}
+BENCHMARK(BM_SystemCall)->Unit(benchmark::kNanosecond);
 
 }  // namespace
 }  // namespace howl

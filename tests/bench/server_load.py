@@ -13,8 +13,9 @@ that run by roughly a tenth.
 
 --floor then runs howl-bench's BM_LoopbackFloor/64 (the same datagrams and waits with no game and
 no ENet, bench_loopback_floor.cpp) and prints what this host's network alone costs a server thread
-beside the figure above, and the part of it that is howl's own. Only for the default 64 players at
-128 Hz with 64 Hz snapshots, the traffic that benchmark reproduces.
+beside the figure above, and the part of it that is howl's own, with what one system call costs
+this host (BM_SystemCall). Only for the default 64 players at 128 Hz with 64 Hz snapshots, the
+traffic that benchmark reproduces.
 
 --floor-min-time S sets how long that benchmark runs (default 0.5 s of the server thread's CPU).
 
@@ -181,12 +182,14 @@ def measure():
         if args.floor:
             bench = subprocess.run(
                 [os.path.join(args.bin_dir, "howl-bench"),
-                 "--benchmark_filter=BM_LoopbackFloor/64/", "--benchmark_format=json",
-                 f"--benchmark_min_time={args.floor_min_time}"],
+                 "--benchmark_filter=BM_LoopbackFloor/64/|BM_SystemCall",
+                 "--benchmark_format=json", f"--benchmark_min_time={args.floor_min_time}"],
                 check=True, capture_output=True, text=True).stdout
-            floor_ms = json.loads(bench)["benchmarks"][0]["server_ms_per_tick"]
+            results = {b["name"].split("/")[0]: b for b in json.loads(bench)["benchmarks"]}
+            floor_ms = results["BM_LoopbackFloor"]["server_ms_per_tick"]
             print(f"network floor (BM_LoopbackFloor/64): {floor_ms:.3f} ms a tick; the server's "
-                  f"own work above it: {server_ms - floor_ms:.3f} ms a tick")
+                  f"own work above it: {server_ms - floor_ms:.3f} ms a tick; a system call costs "
+                  f"{results['BM_SystemCall']['cpu_time']:.0f} ns here (BM_SystemCall)")
         return server_ms, floor_ms
     finally:
         for b in bots:
