@@ -1,7 +1,7 @@
 """Server CPU per tick under load, from real processes: howl-server at 128 Hz with 64 Hz
 snapshots and 64 howl-bots in two processes of 32 over loopback. The server's CPU (user + system,
-from /proc) is read when every bot has joined and again when they leave, so start-up and the
-quiet server before and after do not count.
+from /proc) is read when every bot has joined and again --seconds later, before the bots are told
+to leave, so start-up and the quiet server before and after do not count.
 
   python3 tests/bench/server_load.py --bin-dir build/bin --source-dir . [--seconds 30]
       [--profile] [--floor [--floor-min-time S]] [--runs N]
