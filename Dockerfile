@@ -13,6 +13,7 @@ RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
       build-essential cmake ninja-build pkg-config \
       libenet-dev libglm-dev libcereal-dev libtinygltf-dev nlohmann-json3-dev libstb-dev \
+      libpng-dev libturbojpeg0-dev \
       libcli11-dev libcpp-httplib-dev \
  && rm -rf /var/lib/apt/lists/*
 # The default --level is compiled in as <source>/assets/levels/arena.gltf, so the source lives
@@ -25,12 +26,13 @@ RUN cmake -S . -B build -G Ninja -DCMAKE_BUILD_TYPE=Release \
 
 FROM debian:bookworm-slim
 # What `ldd howl-server` lists, by package: libenet.so.7 (libenet7), libtinygltf.so.2d
-# (libtinygltf2d), libstb.so.0 (libstb0), libcpp-httplib.so.0.11 (libcpp-httplib0.11, which
+# (libtinygltf2d), libstb.so.0 (libstb0), libpng16.so.16
+# (libpng16-16), libturbojpeg.so.0 (libturbojpeg0), libcpp-httplib.so.0.11 (libcpp-httplib0.11, which
 # pulls in libssl3, zlib1g and libbrotli1 for libssl, libcrypto, libz and libbrotli*), and
 # libstdc++.so.6, libgcc_s, libc and libm (libstdc++6, libgcc-s1, libc6, already in the base).
 RUN apt-get update \
  && DEBIAN_FRONTEND=noninteractive apt-get install -y --no-install-recommends \
-      libenet7 libtinygltf2d libstb0 libcpp-httplib0.11 libstdc++6 \
+      libenet7 libtinygltf2d libstb0 libpng16-16 libturbojpeg0 libcpp-httplib0.11 libstdc++6 \
  && rm -rf /var/lib/apt/lists/* \
  && groupadd --gid 10001 howl \
  && useradd --uid 10001 --gid 10001 --no-create-home --home-dir /nonexistent \

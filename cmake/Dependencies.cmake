@@ -11,6 +11,10 @@ find_package(CLI11 CONFIG REQUIRED)
 # its class layouts depend on the CPPHTTPLIB_*_SUPPORT macros it was built with: pkg-config
 # carries both the library and those macros.
 pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
+# glTF images: libpng and libjpeg-turbo, both fuzzed continuously upstream.
+pkg_check_modules(PNG REQUIRED IMPORTED_TARGET libpng)
+pkg_check_modules(TURBOJPEG REQUIRED IMPORTED_TARGET libturbojpeg)
+# stb_image_write, for the generators' textures and the fuzz seeds.
 find_path(STB_INCLUDE_DIR stb_image_write.h PATH_SUFFIXES stb REQUIRED)
 
 if(HOWL_BUILD_CLIENT)

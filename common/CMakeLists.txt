@@ -12,7 +12,7 @@ target_include_directories(howl_common SYSTEM PUBLIC ${STB_INCLUDE_DIR})
 target_compile_definitions(howl_common PUBLIC GLM_FORCE_XYZW_ONLY
   HOWL_ASSET_DIR="${HOWL_ASSET_DIR}")
 target_link_libraries(howl_common PUBLIC glm::glm cereal::cereal TinyGLTF::TinyGLTF
-  nlohmann_json::nlohmann_json PkgConfig::ENET Threads::Threads)
+  nlohmann_json::nlohmann_json PkgConfig::ENET PkgConfig::PNG PkgConfig::TURBOJPEG Threads::Threads)
 
 # howl_anim: FABRIK, skeletons, rig profiles, gait, tail and aim. Used by the client, the
 # animation tests and the benchmarks.

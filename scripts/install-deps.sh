@@ -5,7 +5,7 @@ set -euo pipefail
 
 packages=(
   build-essential cmake ninja-build pkg-config clang clang-format libclang-rt-14-dev
-  libenet-dev libglm-dev libcereal-dev libtinygltf-dev nlohmann-json3-dev libstb-dev
+  libenet-dev libglm-dev libcereal-dev libtinygltf-dev nlohmann-json3-dev libstb-dev libpng-dev libturbojpeg0-dev
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libepoxy-dev libimgui-dev libgl-dev libopenal-dev libopenal1 libopenal-data
   libcpp-httplib-dev qstat

@@ -27,7 +27,9 @@ int main(int argc, char** argv) {
   int max_players = static_cast<int>(config.max_players);
 
   CLI::App app{"howl-server: authoritative dedicated server for howl"};
-  app.add_option("--port", port, "UDP port to listen on")->check(CLI::Range(1, 65535));
+  app.add_option("--port", port,
+                 "UDP port to listen on (0: one the OS picks, named in the start line)")
+      ->check(CLI::Range(0, 65535));
   app.add_option("--bind", config.bind_host, "address to bind (default: every address)");
   app.add_option("--max-players", max_players, "players allowed at once")
       ->check(CLI::Range(1, static_cast<int>(howl::kMaxPlayers)));

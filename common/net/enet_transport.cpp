@@ -345,6 +345,12 @@ std::unique_ptr<ServerTransport> CreateEnetServer(const EnetServerOptions& optio
     *error = "cannot bind UDP port " + std::to_string(options.port) + " (in use?)";
     return nullptr;
   }
+  // Port 0 asks the OS for one; the server logs the port it got, so read it back.
+  if (options.port == 0 && enet_socket_get_address(host->socket, &host->address) != 0) {
+    enet_host_destroy(host);
+    *error = "cannot read the UDP port the OS picked";
+    return nullptr;
+  }
   ApplyLimits(host);
   // The decoder, not ENet, rejects oversized packets, so their sender is dropped with a reason;
   // packets beyond twice the limit are discarded by ENet unread.

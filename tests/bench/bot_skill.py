@@ -20,7 +20,7 @@ import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(__file__), "..", "integration"))
-from howl_testlib import Process, free_udp_port  # noqa: E402
+from howl_testlib import Process, bound_port  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin-dir", required=True)
@@ -49,11 +49,10 @@ class Match:
 
     def __init__(self, label, groups, rounds):
         self.label, self.groups, self.rounds = label, groups, rounds
-        self.port = free_udp_port()
-        self.server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(self.port),
+        self.server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                                "--intermission", str(args.intermission), "--no-discovery"],
                               f"server {label}")
-        self.server.wait_for_line(r" start ", timeout=10)
+        self.port = bound_port(self.server)
         self.bots = []
         for i, (prefix, skill, count) in enumerate(groups):
             self.bots.append(Process(

@@ -11,16 +11,16 @@ import signal
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
-from howl_testlib import (free_udp_port, parse_args, run_bots, start_netsim,  # noqa: E402
+from howl_testlib import (parse_args, run_bots, start_netsim,  # noqa: E402
                           start_server, stop_netsim)
 
 args = parse_args()
 
 
 def run(bots, seconds, bot_flags=(), server_flags=(), netsim=None):
-    port = free_udp_port()
-    server = start_server(args.bin_dir, port, "--max-players", "64", "--max-per-address", "0",
+    server = start_server(args.bin_dir, "--max-players", "64", "--max-per-address", "0",
                           *server_flags)
+    port = server.port
     proxy = None
     target = port
     try:

@@ -36,7 +36,7 @@ import tempfile
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "integration"))
-from howl_testlib import free_udp_port, start_server  # noqa: E402
+from howl_testlib import start_server  # noqa: E402
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin-dir", required=True)
@@ -112,10 +112,10 @@ def joined(server):
 
 def measure():
     """One load run: prints its figures and returns (server ms a tick, floor ms or None)."""
-    port = free_udp_port()
-    server = start_server(args.bin_dir, port, "--tick-rate", str(args.tick_rate), "--snapshot-rate",
+    server = start_server(args.bin_dir, "--tick-rate", str(args.tick_rate), "--snapshot-rate",
                           str(args.snapshot_rate), "--max-players", str(args.players),
                           "--max-per-address", "0")
+    port = server.port
     bots = []
     try:
         half = args.players // 2

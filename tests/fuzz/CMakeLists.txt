@@ -19,8 +19,12 @@ endif()
 # Cereal and tinygltf templates, nlohmann::json) is compiled into these two libraries, not into
 # the harnesses. In this build tree they carry the coverage instrumentation; other programs that
 # link them still work because the ASan runtime supplies no-op coverage hooks.
+# Stack-depth coverage is off: its feature is a depth measured from the stack's starting address,
+# whose alignment moves with the length of the command line and environment, so the same inputs
+# would steer differently from another folder or machine.
+set(HOWL_FUZZ_COVERAGE -fno-sanitize-coverage=stack-depth)
 foreach(lib howl_common howl_anim)
-  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link)
+  target_compile_options(${lib} PRIVATE -fsanitize=fuzzer-no-link ${HOWL_FUZZ_COVERAGE})
 endforeach()
 
 # Adds harness `fuzz_<name>` from fuzz_<name>.cpp and its CTest test `fuzz.<name>`: a bounded
@@ -30,7 +34,7 @@ function(howl_add_fuzzer name)
   add_executable(${target} ${target}.cpp fuzz_frames.hpp)
   target_link_libraries(${target} PRIVATE ${ARGN})
   target_compile_definitions(${target} PRIVATE HOWL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
-  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
+  target_compile_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined ${HOWL_FUZZ_COVERAGE})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer,address,undefined)
   add_test(NAME fuzz.${name}
     COMMAND ${CMAKE_COMMAND} -DHARNESS=$<TARGET_FILE:${target}>

@@ -16,7 +16,7 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string path =
-      howl::fuzz::ScratchDir("fuzz_level") + "/" + howl::fuzz::ScratchName("level", data, size);
+      howl::fuzz::ScratchFile("fuzz_level", howl::fuzz::ScratchName("level", data, size));
   howl::fuzz::WriteScratchFile("fuzz_level", path, data, size);
   howl::Level level;
   std::string error;

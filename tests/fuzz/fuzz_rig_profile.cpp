@@ -1,6 +1,8 @@
 // libFuzzer harness for the rig profile loader: howl::ParseRigProfile on arbitrary JSON text,
 // resolved against the skeletons of the committed characters (a profile's joint names only get
 // far if they match a real skeleton). Must never crash, hang or trip ASan/UBSan.
+#include <unistd.h>
+
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -17,13 +19,20 @@ struct Skeletons {
   howl::SkinnedModel quadruped;
 };
 
+// Loaded from inside the characters folder by relative names, so the model paths that reach
+// ParseRigProfile (and its string comparisons, which steer libFuzzer) are the same in any
+// checkout.
 const Skeletons& LoadSkeletons() {
   static const Skeletons* skeletons = [] {
     auto* s = new Skeletons;
-    const std::string dir = std::string(HOWL_SOURCE_DIR) + "/assets/characters/";
+    const std::string dir = std::string(HOWL_SOURCE_DIR) + "/assets/characters";
     std::string error;
-    if (!howl::LoadSkinnedModel(dir + "wolf.gltf", &s->wolf, &error) ||
-        !howl::LoadSkinnedModel(dir + "quadruped.gltf", &s->quadruped, &error)) {
+    if (chdir(dir.c_str()) != 0) {
+      std::fprintf(stderr, "fuzz_rig_profile: cannot enter %s\n", dir.c_str());
+      std::abort();
+    }
+    if (!howl::LoadSkinnedModel("wolf.gltf", &s->wolf, &error) ||
+        !howl::LoadSkinnedModel("quadruped.gltf", &s->quadruped, &error)) {
       std::fprintf(stderr, "fuzz_rig_profile: %s\n", error.c_str());
       std::abort();
     }

@@ -1,5 +1,8 @@
 // Scratch files for the harnesses whose loader only takes a path (fuzz_level,
 // fuzz_skinned_model): each input is written to a file in a folder of this process's own first.
+// The process works inside that folder and names the file relative to it, so the loader sees the
+// same path string on every machine and in every run: the folder's random name never reaches the
+// code under test, whose string comparisons steer libFuzzer's mutations.
 #pragma once
 
 #include <unistd.h>
@@ -15,7 +18,7 @@ namespace howl::fuzz {
 // A folder of this process's own (parallel jobs must not share files), in memory when /dev/shm
 // exists so the file round trip costs little; removed at exit. A relative buffer URI in an input
 // resolves here. `harness` names the folder and any error.
-inline const std::string& ScratchDir(const char* harness) {
+inline const std::string& ScratchDirPath(const char* harness) {
   static const std::string dir = [harness] {
     const char* base = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : std::getenv("TMPDIR");
     std::string pattern =
@@ -33,6 +36,21 @@ inline const std::string& ScratchDir(const char* harness) {
   }();
   (void)cleanup;
   return dir;
+}
+
+// Makes the scratch folder the working directory (once) and returns `name`, the path the loader
+// is given: relative, so the same bytes in any run give the same path.
+inline std::string ScratchFile(const char* harness, const std::string& name) {
+  static const bool entered = [harness] {
+    if (chdir(ScratchDirPath(harness).c_str()) != 0) {
+      std::fprintf(stderr, "%s: chdir: ", harness);
+      std::perror(nullptr);
+      std::abort();
+    }
+    return true;
+  }();
+  (void)entered;
+  return name;
 }
 
 // Writes the input to `path`; aborts the run when it cannot (the harness would test nothing).

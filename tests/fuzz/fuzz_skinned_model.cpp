@@ -12,8 +12,8 @@
 #include "tests/fuzz/fuzz_scratch.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
-  const std::string path = howl::fuzz::ScratchDir("fuzz_skinned_model") + "/" +
-                           howl::fuzz::ScratchName("model", data, size);
+  const std::string path =
+      howl::fuzz::ScratchFile("fuzz_skinned_model", howl::fuzz::ScratchName("model", data, size));
   howl::fuzz::WriteScratchFile("fuzz_skinned_model", path, data, size);
   howl::SkinnedModel model;
   std::string error;

@@ -8,7 +8,9 @@
 //   fuzz_rig_profile: the committed rig profiles, minified, and a minimal one.
 //   fuzz_skinned_model: a minimal skinned model (two joints, one triangle) as a self-contained
 //                     .glb and .gltf, and the same with TEXCOORD_0, COLOR_0 and a 2x2 PNG base
-//                     colour texture (in a buffer view of the .glb and .gltf, and as a data URI).
+//                     colour texture (in a buffer view of the .glb and .gltf, and as a data URI),
+//                     the same PNG with an empty first IDAT chunk (a stb_image fuzz finding),
+//                     and a JPEG texture.
 // Usage: howl-fuzz-seeds OUT_DIR   (the committed corpus is tests/fuzz/corpus)
 #include <cstdint>
 #include <cstdio>
@@ -30,6 +32,7 @@
 #include "common/net/protocol.hpp"
 #include "common/net/snapshot_codec.hpp"
 #include "tests/fuzz/fuzz_frames.hpp"
+#include "tests/support/png_chunks.hpp"
 
 namespace {
 
@@ -421,25 +424,43 @@ std::string TinyPng() {
   return png;
 }
 
+// The same pixels as an 8x8 JPEG (each 2x2 colour spread over a 4x4 quadrant).
+std::string TinyJpeg() {
+  uint8_t rgb[8 * 8 * 3];
+  const uint8_t quadrant[4][3] = {{255, 0, 0}, {0, 255, 0}, {0, 0, 255}, {255, 255, 255}};
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 8; ++x)
+      for (int c = 0; c < 3; ++c)
+        rgb[(y * 8 + x) * 3 + c] = quadrant[(y / 4) * 2 + x / 4][c];
+  std::string jpeg;
+  stbi_write_jpg_to_func(
+      [](void* context, void* data, int size) {
+        static_cast<std::string*>(context)->append(static_cast<const char*>(data),
+                                                   static_cast<size_t>(size));
+      },
+      &jpeg, 8, 8, 3, rgb, 90);
+  return jpeg;
+}
+
 // The minimal model with float TEXCOORD_0, normalized unsigned byte COLOR_0 and a base colour
-// texture whose image is TinyPng() in buffer view 8.
-void TexturedSkinnedModel(json* gltf, std::string* bin) {
+// texture whose image (`image`, of MIME type `mime`) is in buffer view 8.
+void TexturedSkinnedModel(json* gltf, std::string* bin, const std::string& image = TinyPng(),
+                          const char* mime = "image/png") {
   MinimalSkinnedModel(gltf, bin);
   const float uvs[3][2] = {{0, 0}, {1, 0}, {0.5f, 1}};
   const uint8_t colors[3][4] = {{255, 255, 255, 255}, {255, 128, 64, 255}, {32, 64, 128, 255}};
-  const std::string png = TinyPng();
   while (bin->size() % 4 != 0)
     bin->push_back('\0');
   const size_t uv_offset = bin->size();
   bin->append(reinterpret_cast<const char*>(uvs), sizeof uvs);
   const size_t color_offset = bin->size();
   bin->append(reinterpret_cast<const char*>(colors), sizeof colors);
-  const size_t png_offset = bin->size();
-  bin->append(png);
+  const size_t image_offset = bin->size();
+  bin->append(image);
   json& views = (*gltf)["bufferViews"];
   views.push_back({{"buffer", 0}, {"byteOffset", uv_offset}, {"byteLength", sizeof uvs}});
   views.push_back({{"buffer", 0}, {"byteOffset", color_offset}, {"byteLength", sizeof colors}});
-  views.push_back({{"buffer", 0}, {"byteOffset", png_offset}, {"byteLength", png.size()}});
+  views.push_back({{"buffer", 0}, {"byteOffset", image_offset}, {"byteLength", image.size()}});
   json& accessors = (*gltf)["accessors"];
   accessors.push_back({{"bufferView", 6}, {"componentType", 5126}, {"count", 3}, {"type", "VEC2"}});
   accessors.push_back({{"bufferView", 7},
@@ -452,7 +473,7 @@ void TexturedSkinnedModel(json* gltf, std::string* bin) {
   attributes["COLOR_0"] = 7;
   (*gltf)["materials"][0]["pbrMetallicRoughness"]["baseColorTexture"] = {{"index", 0}};
   (*gltf)["textures"] = {{{"sampler", 0}, {"source", 0}}};
-  (*gltf)["images"] = {{{"bufferView", 8}, {"mimeType", "image/png"}}};
+  (*gltf)["images"] = {{{"bufferView", 8}, {"mimeType", mime}}};
   (*gltf)["samplers"] = {{{"wrapS", 33071}, {"wrapT", 10497}}};
   (*gltf)["buffers"][0]["byteLength"] = bin->size();
 }
@@ -471,6 +492,14 @@ bool WriteSkinnedModelSeeds(const fs::path& dir) {
   json data_uri = textured;
   data_uri["images"][0] = {{"uri", "data:image/png;base64," + Base64(TinyPng())}};
   ok &= WriteText(dir / "textured-data-uri.gltf", MakeEmbeddedGltf(data_uri, textured_bin));
+  json empty_idat;
+  std::string empty_idat_bin;
+  TexturedSkinnedModel(&empty_idat, &empty_idat_bin, howl::test::WithEmptyFirstIdat(TinyPng()));
+  ok &= WriteText(dir / "textured-empty-idat.glb", MakeGlb(empty_idat, empty_idat_bin));
+  json jpeg;
+  std::string jpeg_bin;
+  TexturedSkinnedModel(&jpeg, &jpeg_bin, TinyJpeg(), "image/jpeg");
+  ok &= WriteText(dir / "textured-jpeg.glb", MakeGlb(jpeg, jpeg_bin));
   return ok;
 }
 

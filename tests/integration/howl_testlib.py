@@ -5,6 +5,7 @@ import json
 import math
 import os
 import re
+import shutil
 import signal
 import socket
 import subprocess
@@ -17,11 +18,24 @@ def parse_args():
     parser = argparse.ArgumentParser()
     parser.add_argument("--bin-dir", required=True)
     parser.add_argument("--source-dir", required=True)
+    # Scripts made of independent parts run one with --part NAME (CTest runs each as its own
+    # test, in parallel; see HOWL_INTEGRATION_PARTS_* in CMakeLists.txt), or all without it.
+    parser.add_argument("--part", help="run only this part of the script")
     return parser.parse_args()
 
 
+def xvfb_run():
+    """A drop-in for `xvfb-run` (`-a -s "SERVER ARGS" COMMAND...`) that lets Xvfb pick a free
+    display itself, so parallel tests never share one; None without Xvfb."""
+    if shutil.which("Xvfb") is None:
+        return None
+    return os.path.join(os.path.dirname(os.path.abspath(__file__)), "xvfb_exec.py")
+
+
 def free_udp_port():
-    """A UDP port on loopback that nothing is bound to right now."""
+    """A UDP port on loopback that nothing is bound to right now, for an address where nothing
+    must answer. A process that binds a port is given 0 instead and names the port it got
+    (bound_port), so tests running in parallel never race for one."""
     with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
         s.bind(("127.0.0.1", 0))
         return s.getsockname()[1]
@@ -80,9 +94,17 @@ class Process:
             self.proc.wait()
 
 
-def start_server(bin_dir, port, *extra):
-    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), *extra], "server")
-    server.wait_for_line(r" start ", timeout=10)
+def bound_port(server, timeout=10):
+    """The game port of a howl-server started with --port 0, from its start line."""
+    line = server.wait_for_line(r" start .*port=\d+", timeout=timeout)
+    return int(re.search(r" port=(\d+)", line).group(1))
+
+
+def start_server(bin_dir, *extra, env=None):
+    """A howl-server on a port the OS picks; its .port is that port."""
+    server = Process([os.path.join(bin_dir, "howl-server"), "--port", "0", *extra], "server",
+                     env=env)
+    server.port = bound_port(server)
     return server
 
 
@@ -114,10 +136,10 @@ def check(condition, message):
 
 def start_netsim(bin_dir, forward_port, *flags):
     """howl-netsim in front of 127.0.0.1:forward_port; returns (process, listen port)."""
-    port = free_udp_port()
-    proc = Process([os.path.join(bin_dir, "howl-netsim"), "--listen", str(port), "--forward",
+    proc = Process([os.path.join(bin_dir, "howl-netsim"), "--listen", "0", "--forward",
                     f"127.0.0.1:{forward_port}", *flags], "netsim")
-    proc.wait_for_line(r"listening on", timeout=5, stream="err")
+    line = proc.wait_for_line(r"listening on \S+:\d+,", timeout=5, stream="err")
+    port = int(re.search(r"listening on \S+:(\d+),", line).group(1))
     return proc, port
 
 

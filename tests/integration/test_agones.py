@@ -24,7 +24,7 @@ import sys
 import tempfile
 import time
 
-from howl_testlib import Process, check, free_udp_port, parse_args
+from howl_testlib import Process, bound_port, check, parse_args
 
 args = parse_args()
 sys.dont_write_bytecode = True  # the sidecar module is imported from the source tree
@@ -76,10 +76,10 @@ def make_level(tmp):
     return path
 
 
-def start_server(port, level, env, *extra):
-    server = Process([SERVER, "--port", str(port), "--level", level, *extra], "server", env=env)
-    server.wait_for_line(r" start ", timeout=10)
-    return server
+def start_server(level, env, *extra):
+    """howl-server on a port the OS picks; returns it and that port."""
+    server = Process([SERVER, "--port", "0", "--level", level, *extra], "server", env=env)
+    return server, bound_port(server)
 
 
 def start_bots(port, level, count, duration, *extra):
@@ -110,8 +110,7 @@ def check_pings_while_ticking(pings, first_s, last_s, what):
 
 def rounds_counter_and_shutdown(level):
     sidecar = AgonesSidecar(initial_delay_s=1.0).start()
-    port = free_udp_port()
-    server = start_server(port, level, base_env(AGONES_SDK_HTTP_PORT=str(sidecar.port)),
+    server, port = start_server(level, base_env(AGONES_SDK_HTTP_PORT=str(sidecar.port)),
                           "--rounds", "2", "--intermission", "0.5")
     bots = []
     try:
@@ -172,9 +171,8 @@ def rounds_counter_and_shutdown(level):
 
 def stalled_loop_goes_unhealthy(level):
     sidecar = AgonesSidecar(initial_delay_s=1.0, period_s=5.0, failure_threshold=3).start()
-    port = free_udp_port()
     env = base_env(AGONES_SDK_HTTP_PORT=str(sidecar.port), HOWL_TEST_STALL_AFTER_S="4")
-    server = start_server(port, level, env)
+    server, port = start_server(level, env)
     try:
         sidecar.wait_for("/ready", timeout=5)
         stall_line = server.wait_for_line(r" test stall: ticking stops", timeout=10)
@@ -202,8 +200,7 @@ def stalled_loop_goes_unhealthy(level):
 
 def late_sidecar_alpha_api_and_sigterm(level):
     sdk_port = free_tcp_port()
-    port = free_udp_port()
-    server = start_server(port, level, base_env(AGONES_SDK_HTTP_PORT=str(sdk_port)),
+    server, port = start_server(level, base_env(AGONES_SDK_HTTP_PORT=str(sdk_port)),
                           "--agones-api", "v1alpha1")
     sidecar = None
     try:
@@ -240,8 +237,7 @@ def late_sidecar_alpha_api_and_sigterm(level):
 
 
 def rounds_without_agones(level):
-    port = free_udp_port()
-    server = start_server(port, level, base_env(), "--rounds", "1", "--intermission", "0.5")
+    server, port = start_server(level, base_env(), "--rounds", "1", "--intermission", "0.5")
     bots = start_bots(port, level, 2, 30)
     try:
         rc = server.wait(timeout=30)
@@ -254,7 +250,7 @@ def rounds_without_agones(level):
 
 def bad_settings(level):
     def run(flags, env):
-        p = subprocess.run([SERVER, "--port", str(free_udp_port()), "--level", level, *flags],
+        p = subprocess.run([SERVER, "--port", "0", "--level", level, *flags],
                            capture_output=True, text=True, timeout=20, env=env)
         return p.returncode, p.stdout + p.stderr
 

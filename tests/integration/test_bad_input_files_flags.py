@@ -19,7 +19,7 @@ def run(cmd):
 
 
 for flags, expect in [
-    (["--port", "0"], "--port"),
+    (["--port", "-1"], "--port"),
     (["--port", "70000"], "--port"),
     (["--max-players", "0"], "--max-players"),
     (["--tick-rate", "abc"], "--tick-rate"),
@@ -40,11 +40,11 @@ with tempfile.TemporaryDirectory() as tmp:
     with open(empty, "w") as f:
         f.write('{"asset": {"version": "2.0"}, "scenes": [{"nodes": []}], "scene": 0}')
     for path in (missing, garbage, empty):
-        rc, out = run([server, "--port", "45999", "--level", path])
+        rc, out = run([server, "--port", "0", "--level", path])
         check(rc != 0 and rc < 128, f"howl-server --level {os.path.basename(path)} exits {rc}")
         check(path in out, f"the error names the file: {out.strip().splitlines()[-1]}")
     # A folder, and spawn points past float range or past the snapshot grid.
-    rc, out = run([server, "--port", "45999", "--level", tmp])
+    rc, out = run([server, "--port", "0", "--level", tmp])
     check(rc != 0 and rc < 128 and "is a folder" in out, f"howl-server --level FOLDER: {out.strip()}")
     arena = os.path.join(args.source_dir, "assets", "levels", "arena.gltf")
     shutil.copy(os.path.join(os.path.dirname(arena), "arena.bin"), tmp)
@@ -56,7 +56,7 @@ with tempfile.TemporaryDirectory() as tmp:
         far = os.path.join(tmp, "far.gltf")
         with open(far, "w") as f:
             json.dump(doc, f)
-        rc, out = run([server, "--port", "45999", "--level", far])
+        rc, out = run([server, "--port", "0", "--level", far])
         check(rc != 0 and rc < 128 and expect in out,
               f"howl-server with a spawn at x = {x:g} is refused: {out.strip().splitlines()[-1]}")
     rig = os.path.join(args.bin_dir, "howl-rig")

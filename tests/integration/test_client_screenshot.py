@@ -226,7 +226,7 @@ def main():
     check = os.path.join(args.bin_dir, "howl-check")
     expect(os.path.exists(howl), f"{howl} not built")
     expect(os.path.exists(check), f"{check} not built")
-    xvfb = shutil.which("xvfb-run")
+    xvfb = lib.xvfb_run()
     expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
     with tempfile.TemporaryDirectory() as tmp:
         check_game_rejects(howl, tmp)

@@ -8,7 +8,7 @@ import os
 import subprocess
 import tempfile
 
-from howl_testlib import Process, check, free_udp_port, parse_args
+from howl_testlib import Process, check, bound_port, parse_args
 
 args = parse_args()
 demo_tool = os.path.join(args.bin_dir, "howl-demo")
@@ -21,12 +21,12 @@ def run_demo(path, *flags):
 with tempfile.TemporaryDirectory() as tmp:
     log_path = os.path.join(tmp, "matches.jsonl")
     demo_path = os.path.join(tmp, "bot.howldemo")
-    port = free_udp_port()
     record_dir = os.path.join(tmp, "server_demos")
     os.mkdir(record_dir)
-    server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+    server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                       "--match-log", log_path, "--intermission", "1", "--no-discovery",
                       "--record", record_dir], "server")
+    port = bound_port(server)
     try:
         server.wait_for_line(r" start ", timeout=10)
         # Skill-1 bots end a round in a few seconds: 12 s holds several rounds.

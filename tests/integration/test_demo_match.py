@@ -1,5 +1,6 @@
-"""A two-minute match of eight bots on a real howl-server that records it (--record) and keeps a
-match log, watched by an idle bot that animates every player live (--animate --footfalls).
+"""A 30-second match of eight bots on a real howl-server that records it (--record) and keeps a
+match log, watched by an idle bot that animates every player live (--animate --footfalls). The
+bots play at full skill, so rounds end within it.
 howl-demo replaying the server's recording:
 - gives every finished round's scores exactly as the match log has them;
 - puts every footfall where the live watcher saw it, within one tick and 1 mm;
@@ -7,30 +8,32 @@ howl-demo replaying the server's recording:
   leg penetration <= 10 mm, roll < 0.1 degrees, no non-finite tick.
 The bars are those `howl-rig check` holds a rig to; here they are met by the animation of a real
 match (bots run into walls, stop dead and turn on the spot), deterministically: the replay
-animates the same snapshots the same way on every run."""
+animates the same snapshots the same way on every run. The same bars over a two-minute match at
+the default skill are measured in-process on simulated time (MatchFidelity in
+tests/unit/netcode/test_match_fidelity.cpp)."""
 
 import json
 import os
 import subprocess
 import tempfile
 
-from howl_testlib import (Process, check, compare_footfalls, free_udp_port, load_footfalls,
+from howl_testlib import (Process, check, compare_footfalls, bound_port, load_footfalls,
                           parse_args)
 
 args = parse_args()
 bin_dir = args.bin_dir
-MATCH_S = 120
+MATCH_S = 30
 
 with tempfile.TemporaryDirectory() as tmp:
     record_dir = os.path.join(tmp, "demos")
     os.mkdir(record_dir)
     log_path = os.path.join(tmp, "matches.jsonl")
     live = os.path.join(tmp, "live.jsonl")
-    port = free_udp_port()
-    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), "--no-discovery",
+    server = Process([os.path.join(bin_dir, "howl-server"), "--port", "0", "--no-discovery",
                       "--record", record_dir, "--match-log", log_path, "--intermission", "2",
                       "--max-per-address", "0"],
                      "server")
+    port = bound_port(server)
     try:
         server.wait_for_line(r" start ", timeout=10)
         watcher = Process([os.path.join(bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
@@ -38,7 +41,8 @@ with tempfile.TemporaryDirectory() as tmp:
                            "--name", "watch", "--animate", "--footfalls", live], "watcher")
         server.wait_for_line(r"watch-0", timeout=10)
         bots = Process([os.path.join(bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
-                        "--count", "8", "--duration", str(MATCH_S), "--quiet", "--seed", "21"],
+                        "--count", "8", "--duration", str(MATCH_S), "--quiet", "--seed", "21",
+                        "--bot-skill", "1"],
                        "bots")
         check(bots.wait(timeout=MATCH_S + 60) == 0, "the eight bots stayed connected")
         check(watcher.wait(timeout=60) == 0, f"the watcher stayed connected: {watcher.stderr()}")

@@ -17,15 +17,15 @@ import howl_testlib as lib  # noqa: E402
 from test_client_screenshot import expect, run_client  # noqa: E402
 
 args = lib.parse_args()
-xvfb = shutil.which("xvfb-run")
+xvfb = lib.xvfb_run()
 expect(xvfb is not None, "xvfb-run is installed")
 check = os.path.join(args.bin_dir, "howl-check")
 
 with tempfile.TemporaryDirectory() as tmp:
     demo = os.path.join(tmp, "watch.howldemo")
-    port = lib.free_udp_port()
-    server = lib.Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+    server = lib.Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                           "--no-discovery"], "server")
+    port = lib.bound_port(server)
     try:
         server.wait_for_line(r" start ", timeout=10)
         watcher = lib.Process([os.path.join(args.bin_dir, "howl-bot"), "--connect",

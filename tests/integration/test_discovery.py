@@ -18,6 +18,7 @@ import sys
 import tempfile
 import time
 
+import howl_testlib
 from howl_testlib import Process, check, free_udp_port, parse_args, start_server
 
 # Each server's per-source discovery bucket (DiscoveryLimits() in server/query_service.cpp).
@@ -71,14 +72,14 @@ level = os.path.join(tmp, "pine-hollow.gltf")
 shutil.copy(os.path.join(levels, "arena.gltf"), level)
 
 discovery_port = free_udp_port()
-port_a, port_b = free_udp_port(), free_udp_port()
 servers = []
 bots = None
 try:
-    servers.append(start_server(args.bin_dir, port_a, "--name", "Den Alpha", "--max-players", "6",
+    servers.append(start_server(args.bin_dir, "--name", "Den Alpha", "--max-players", "6",
                                 "--discovery-port", str(discovery_port)))
-    servers.append(start_server(args.bin_dir, port_b, "--name", "Den Beta", "--level", level,
+    servers.append(start_server(args.bin_dir, "--name", "Den Beta", "--level", level,
                                 "--discovery-port", str(discovery_port)))
+    port_a, port_b = servers[0].port, servers[1].port
     for s in servers:
         s.wait_for_line(rf" discovery port={discovery_port}$", timeout=5)
     bots = Process([os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port_a}",
@@ -177,7 +178,7 @@ try:
 
     # A server with --no-discovery on the same port stays silent; the others answer again once
     # their buckets have refilled.
-    servers.append(start_server(args.bin_dir, free_udp_port(), "--name", "Den Quiet",
+    servers.append(start_server(args.bin_dir, "--name", "Den Quiet",
                                 "--no-discovery", "--discovery-port", str(discovery_port)))
     time.sleep(BURST / RATE_PER_S + 0.5)
     sock.sendto(ping(7), (LOOPBACK_BROADCAST, discovery_port))
@@ -195,7 +196,7 @@ try:
           f"a discovery port equal to the game port is refused ({out.stderr.strip()})")
 
     # The screen itself: howl-check draws the Find games screen over the local match.
-    xvfb = shutil.which("xvfb-run")
+    xvfb = howl_testlib.xvfb_run()
     check_tool = os.path.join(args.bin_dir, "howl-check")
     if xvfb is None or not os.path.exists(check_tool):
         print("skip: the Find games screenshot needs xvfb-run and howl-check")

@@ -18,7 +18,7 @@ import os
 import subprocess
 import tempfile
 
-from howl_testlib import (Process, check, compare_footfalls, free_udp_port, load_footfalls,
+from howl_testlib import (Process, check, compare_footfalls, bound_port, load_footfalls,
                           parse_args, start_netsim, stop_netsim)
 
 args = parse_args()
@@ -26,11 +26,11 @@ bin_dir = args.bin_dir
 
 
 with tempfile.TemporaryDirectory() as tmp:
-    port = free_udp_port()
     record_dir = os.path.join(tmp, "server_demos")
     os.mkdir(record_dir)
-    server = Process([os.path.join(bin_dir, "howl-server"), "--port", str(port), "--no-discovery",
+    server = Process([os.path.join(bin_dir, "howl-server"), "--port", "0", "--no-discovery",
                       "--record", record_dir], "server")
+    port = bound_port(server)
     netsim = None
     watchers = []
     try:

@@ -11,7 +11,7 @@ import signal
 import subprocess
 import time
 
-from howl_testlib import Process, free_udp_port, parse_args, run_bots
+from howl_testlib import Process, bound_port, parse_args, run_bots
 
 args = parse_args()
 HOSTILE = os.path.join(args.bin_dir, "howl-hostile")
@@ -24,6 +24,7 @@ SHOTS_PER_S = 4.0  # 1 / kFireCooldown
 # (input credit), so a window of server time can hold slightly more than its share.
 RATE_TOLERANCE = 1.05
 failures = []
+ran = []  # scenarios run, so that a --part naming none fails
 
 
 def expect(condition, message):
@@ -53,14 +54,17 @@ def stats_of(log):
 
 
 def scenario(name, attack, bot_seconds, server_flags=()):
-    """Fresh server + honest bots; runs attack(port, server) and the checks every scenario shares."""
+    """Fresh server + honest bots; runs attack(port, server) and the checks every scenario shares.
+    With --part, only the scenario of that name runs. True when it ran."""
+    if args.part is not None and args.part != name:
+        return False
+    ran.append(name)
     print(f"--- {name}", flush=True)
-    port = free_udp_port()
-    server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+    server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                       "--max-players", str(MAX_PLAYERS), "--hello-timeout", "2", *server_flags],
                      "server")
     try:
-        server.wait_for_line(r" start ", timeout=10)
+        port = bound_port(server)
     except AssertionError:
         expect(False, f"{name}: server starts with {' '.join(server_flags)} "
                       f"(rc={server.proc.poll()}, stderr: {server.stderr()[-300:]})")
@@ -104,6 +108,7 @@ def scenario(name, attack, bot_seconds, server_flags=()):
     scenario.last_log = server.stdout()
     scenario.last_stats = stats_of(server.stdout())
     print(f"{name}: server stats {scenario.last_stats}", flush=True)
+    return True
 
 
 # (a) Garbage datagrams, including forged ENet connects nobody acknowledges.
@@ -136,10 +141,10 @@ def malformed(port, server):
 
 
 malformed.cases = 0
-scenario("malformed", malformed, bot_seconds=12)
-counted = int(scenario.last_stats.get("malformed", -1))
-expect(counted >= malformed.cases,
-       f"malformed: the server counted every malformed packet ({counted} >= {malformed.cases})")
+if scenario("malformed", malformed, bot_seconds=12):
+    counted = int(scenario.last_stats.get("malformed", -1))
+    expect(counted >= malformed.cases,
+           f"malformed: the server counted every malformed packet ({counted} >= {malformed.cases})")
 
 
 # (c) Connects and never says hello (every scenario's server has --hello-timeout 2).
@@ -217,15 +222,16 @@ def invalid_input(port, server):
 
 
 invalid_input.seconds = 4
-scenario("invalid-input", invalid_input, bot_seconds=9)
-rejects = [l for l in scenario.last_log.splitlines()
-           if re.search(r" reject .*name=invalid", l) or re.search(r" reject .*id=2\b", l)]
-expect(len(rejects) >= 1, "invalid-input: the server logged rejecting its inputs "
-                          "('reject id=N name=invalid ...' lines)")
-expect(len(rejects) <= invalid_input.seconds + 2,
-       f"invalid-input: rejections logged at most once per second ({len(rejects)} lines)")
-rejected = int(scenario.last_stats.get("rejected", -1))
-expect(rejected > 0, f"invalid-input: the stats line counts rejected inputs (rejected={rejected})")
+if scenario("invalid-input", invalid_input, bot_seconds=9):
+    rejects = [l for l in scenario.last_log.splitlines()
+               if re.search(r" reject .*name=invalid", l) or re.search(r" reject .*id=2\b", l)]
+    expect(len(rejects) >= 1, "invalid-input: the server logged rejecting its inputs "
+                              "('reject id=N name=invalid ...' lines)")
+    expect(len(rejects) <= invalid_input.seconds + 2,
+           f"invalid-input: rejections logged at most once per second ({len(rejects)} lines)")
+    rejected = int(scenario.last_stats.get("rejected", -1))
+    expect(rejected > 0,
+           f"invalid-input: the stats line counts rejected inputs (rejected={rejected})")
 
 
 # (e) A flood of connections from 200 hosts on 200 addresses.
@@ -245,10 +251,10 @@ def flood(port, server):
            f"other reasons {dict((k, v) for k, v in r['refused'].items() if k != 'server is full')})")
 
 
-scenario("flood", flood, bot_seconds=20)
-refused = int(scenario.last_stats.get("refused", -1))
-expect(refused >= 200 - (MAX_PLAYERS - HONEST),
-       f"flood: the server counted the refusals (refused={refused})")
+if scenario("flood", flood, bot_seconds=20):
+    refused = int(scenario.last_stats.get("refused", -1))
+    expect(refused >= 200 - (MAX_PLAYERS - HONEST),
+           f"flood: the server counted the refusals (refused={refused})")
 
 
 # (e) Ten connections from one address against --max-per-address 3.
@@ -268,6 +274,7 @@ def per_address(port, server):
 scenario("per-address", per_address, bot_seconds=14, server_flags=("--max-per-address", "3"))
 
 print()
+expect(ran, f"a scenario ran (--part {args.part})")
 if failures:
     print(f"{len(failures)} expectation(s) failed:")
     for f in failures:

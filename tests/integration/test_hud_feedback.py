@@ -210,7 +210,7 @@ def main():
     args = lib.parse_args()
     check = os.path.join(args.bin_dir, "howl-check")
     expect(os.path.exists(check), f"{check} not built")
-    xvfb = shutil.which("xvfb-run")
+    xvfb = lib.xvfb_run()
     expect(xvfb is not None, "xvfb-run not installed (scripts/install-deps.sh installs xvfb)")
     with tempfile.TemporaryDirectory() as tmp:
         wall_rows = check_hit_marker_and_wall(check, xvfb, tmp)

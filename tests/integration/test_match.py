@@ -4,11 +4,11 @@ activated, and the bot report's scores match the server's log."""
 import os
 import signal
 
-from howl_testlib import check, free_udp_port, parse_args, run_bots, server_scores, start_server
+from howl_testlib import check, parse_args, run_bots, server_scores, start_server
 
 args = parse_args()
-port = free_udp_port()
-server = start_server(args.bin_dir, port)
+server = start_server(args.bin_dir)
+port = server.port
 try:
     rc, report, bots = run_bots(args.bin_dir, port, 4, 15, "--seed", "3", "--bot-skill", "1")
     print(bots.stderr()[-2000:])

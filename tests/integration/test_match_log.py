@@ -10,7 +10,7 @@ import signal
 import tempfile
 import time
 
-from howl_testlib import Process, check, free_udp_port, parse_args
+from howl_testlib import Process, check, bound_port, parse_args
 
 args = parse_args()
 rng = random.Random(7)
@@ -19,9 +19,9 @@ with tempfile.TemporaryDirectory() as tmp:
     log_path = os.path.join(tmp, "matches.jsonl")
     announced = 0
     for attempt in range(3):
-        port = free_udp_port()
-        server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+        server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                           "--match-log", log_path], "server")
+        port = bound_port(server)
         server.wait_for_line(r" start ", timeout=10)
         bots = Process([os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
                         "--count", "4", "--duration", "30", "--quiet",

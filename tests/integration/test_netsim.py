@@ -12,7 +12,7 @@ import threading
 import time
 
 import howl_testlib
-from howl_testlib import Process, check, free_udp_port, parse_args, run_bots, start_server
+from howl_testlib import Process, check, parse_args, run_bots, start_server
 
 args = parse_args()
 NETSIM = os.path.join(args.bin_dir, "howl-netsim")
@@ -280,14 +280,14 @@ def test_queue_bound(echo):
 
 def test_flags():
     for flags in (["--loss", "101"], ["--latency", "-1"], ["--dup", "-5"], ["--jitter", "x"]):
-        p = Process([NETSIM, "--listen", str(free_udp_port()), "--forward", "127.0.0.1:1", *flags],
+        p = Process([NETSIM, "--listen", "0", "--forward", "127.0.0.1:1", *flags],
                     "netsim")
         rc = p.wait(timeout=5)
         check(rc != 0 and p.stderr().strip() != "", f"{flags} refused with a message (rc {rc})")
-    p = Process([NETSIM, "--listen", str(free_udp_port()), "--forward", "nohost"], "netsim")
+    p = Process([NETSIM, "--listen", "0", "--forward", "nohost"], "netsim")
     check(p.wait(timeout=5) != 0 and "HOST:PORT" in p.stderr(), "--forward without a port refused")
     t0 = time.monotonic()
-    p = Process([NETSIM, "--listen", str(free_udp_port()), "--forward", "127.0.0.1:1",
+    p = Process([NETSIM, "--listen", "0", "--forward", "127.0.0.1:1",
                  "--duration", "0.5"], "netsim")
     rc = p.wait(timeout=5)
     took = time.monotonic() - t0
@@ -297,8 +297,8 @@ def test_flags():
 
 
 def test_game_over_bad_network():
-    server_port = free_udp_port()
-    server = start_server(args.bin_dir, server_port)
+    server = start_server(args.bin_dir)
+    server_port = server.port
     proc = None
     try:
         proc, port = start_netsim(server_port, "--latency", "75", "--jitter", "30", "--loss", "5",

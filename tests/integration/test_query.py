@@ -15,7 +15,7 @@ import tempfile
 import time
 import xml.etree.ElementTree as ET
 
-from howl_testlib import Process, check, free_udp_port, parse_args, start_server
+from howl_testlib import Process, check, parse_args, start_server
 
 # The server's per-source bucket (RateLimiter::Limits in common/net/query_responder.hpp).
 BURST = 10
@@ -47,9 +47,9 @@ shutil.copy(os.path.join(levels, "arena.bin"), tmp)
 level = os.path.join(tmp, "moonlit-den.gltf")
 shutil.copy(os.path.join(levels, "arena.gltf"), level)
 
-port = free_udp_port()
-server = start_server(args.bin_dir, port, "--name", "Query Den", "--level", level,
+server = start_server(args.bin_dir, "--name", "Query Den", "--level", level,
                       "--max-players", "6")
+port = server.port
 bots = []
 try:
     for prefix in ("alpha", "beta"):

@@ -3,11 +3,11 @@ refuses with 'server is full'; an honest bot still plays."""
 
 import os
 
-from howl_testlib import check, free_udp_port, parse_args, run_bots, start_server
+from howl_testlib import check, parse_args, run_bots, start_server
 
 args = parse_args()
-port = free_udp_port()
-server = start_server(args.bin_dir, port, "--max-players", "2")
+server = start_server(args.bin_dir, "--max-players", "2")
+port = server.port
 try:
     rc, report, bots = run_bots(args.bin_dir, port, 1, 1.5, "--protocol-version", "999",
                                 "--name", "old")

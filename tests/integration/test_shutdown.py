@@ -6,13 +6,14 @@ import signal
 import tempfile
 import time
 
-from howl_testlib import Process, check, free_udp_port, parse_args, start_server
+import howl_testlib
+from howl_testlib import Process, check, parse_args, start_server
 import os
 
 args = parse_args()
 for sig in (signal.SIGTERM, signal.SIGINT):
-    port = free_udp_port()
-    server = start_server(args.bin_dir, port)
+    server = start_server(args.bin_dir)
+    port = server.port
     bots = Process([os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}",
                     "--count", "3", "--duration", "30", "--report", "json"], "bots")
     try:
@@ -36,11 +37,11 @@ for sig in (signal.SIGTERM, signal.SIGINT):
 
 # The graphical client under Xvfb: a server that shuts down ends the game in order, with
 # "server shut down" and exit 0.
-xvfb = shutil.which("xvfb-run")
+xvfb = howl_testlib.xvfb_run()
 check_bin = os.path.join(args.bin_dir, "howl-check")
 if xvfb and os.path.exists(check_bin):
-    port = free_udp_port()
-    server = start_server(args.bin_dir, port)
+    server = start_server(args.bin_dir)
+    port = server.port
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tempfile.mkdtemp())
     if "ASAN_OPTIONS" in env:
         env["ASAN_OPTIONS"] += ":detect_leaks=0"  # Mesa's unattributable allocations

@@ -8,7 +8,7 @@ import os
 import signal
 import time
 
-from howl_testlib import Process, check, free_udp_port, parse_args, start_server
+from howl_testlib import Process, check, parse_args, start_server
 
 args = parse_args()
 with open(os.path.join(args.bin_dir, "howl-server"), "rb") as f:
@@ -23,8 +23,8 @@ def bot(port, name, duration):
                     "--connect-timeout", "2"], name)
 
 
-port = free_udp_port()
-server = start_server(args.bin_dir, port, "--max-players", "2", "--idle-timeout", "3")
+server = start_server(args.bin_dir, "--max-players", "2", "--idle-timeout", "3")
+port = server.port
 procs = []
 try:
     stay = bot(port, "stay", 30)

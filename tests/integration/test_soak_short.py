@@ -24,7 +24,7 @@ import subprocess
 import sys
 import time
 
-from howl_testlib import Process, free_udp_port
+from howl_testlib import Process, bound_port
 
 parser = argparse.ArgumentParser()
 parser.add_argument("--bin-dir", required=True)
@@ -68,10 +68,10 @@ def server_flags():
             else [])
 
 
-port = free_udp_port()
-server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", str(port),
+server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                   "--max-players", str(min(64, args.bots + WATCHERS)), *server_flags(),
                   *(["--record", args.record] if args.record else [])], "server")
+port = bound_port(server)
 server.wait_for_line(r" start ", timeout=10)
 bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet",
             "--bot-skill", "1"]

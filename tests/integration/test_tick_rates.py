@@ -9,7 +9,7 @@ import os
 import re
 import signal
 
-from howl_testlib import check, free_udp_port, parse_args, run_bots, server_scores, start_server
+from howl_testlib import check, parse_args, run_bots, server_scores, start_server
 
 args = parse_args()
 with open(os.path.join(args.bin_dir, "howl-server"), "rb") as f:
@@ -22,10 +22,12 @@ def binomial_tail(n, k, p):
 
 
 total_hits = total_confirmed = 0
-for rate in (30, 60, 128):
-    port = free_udp_port()
-    server = start_server(args.bin_dir, port, "--max-per-address", "0", "--tick-rate", str(rate),
+# Each rate is its own CTest test (--part 30, 60 or 128), so the three run side by side.
+rates = (30, 60, 128) if args.part is None else (int(args.part),)
+for rate in rates:
+    server = start_server(args.bin_dir, "--max-per-address", "0", "--tick-rate", str(rate),
                           "--snapshot-rate", str(min(rate, 30)), "--intermission", "1")
+    port = server.port
     try:
         rc, report, bots = run_bots(args.bin_dir, port, 8, 20, "--seed", str(rate), "--quiet",
                                     "--bot-skill", "1")

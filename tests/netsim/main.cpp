@@ -140,7 +140,7 @@ int main(int argc, char** argv) {
   CLI::App app{"howl-netsim: UDP proxy with latency, jitter, loss, duplication and reordering"};
   app.add_option("--listen", listen_port, "UDP port clients send to")
       ->required()
-      ->check(CLI::Range(1, 65535));
+      ->check(CLI::Range(0, 65535));
   app.add_option("--forward", forward, "server address HOST:PORT")->required();
   app.add_option("--bind", bind_host, "address the listening socket binds");
   app.add_option("--latency", impairment.latency_ms, "one-way delay each way, milliseconds")
@@ -186,6 +186,16 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "howl-netsim: cannot bind %s:%d: %s\n", bind_host.c_str(), listen_port,
                  std::strerror(errno));
     return 1;
+  }
+  if (listen_port == 0) {
+    // The OS picked the port: the log line below names it for whoever started us.
+    sockaddr_storage bound{};
+    socklen_t bound_len = sizeof bound;
+    if (getsockname(listen_fd, reinterpret_cast<sockaddr*>(&bound), &bound_len) == 0) {
+      listen_port = ntohs(bound.ss_family == AF_INET6
+                              ? reinterpret_cast<const sockaddr_in6*>(&bound)->sin6_port
+                              : reinterpret_cast<const sockaddr_in*>(&bound)->sin_port);
+    }
   }
 
   struct sigaction action {};

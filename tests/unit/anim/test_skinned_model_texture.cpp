@@ -17,6 +17,7 @@
 #include <nlohmann/json.hpp>
 
 #include "common/anim/skinned_model.hpp"
+#include "tests/support/png_chunks.hpp"
 
 namespace howl {
 namespace {
@@ -196,6 +197,25 @@ TEST_F(QuadrupedCopy, ExternalAndDataUriImagesDecodeToTheSameTexels) {
   ASSERT_TRUE(LoadSkinnedModel(Write(data_uri), &b, &error)) << error;
   ASSERT_EQ(b.mesh.textures.size(), 1u);
   EXPECT_TRUE(b.mesh.textures[0].rgba == committed.mesh.textures[0].rgba);
+}
+
+// A PNG whose first IDAT chunk is empty is valid and holds the same pixels. It reached undefined
+// behaviour in the earlier stb_image decoder (a null pointer passed to memcpy), as found by
+// fuzz_skinned_model; tests/fuzz/corpus/fuzz_skinned_model/textured-empty-idat.glb keeps it
+// covered.
+TEST_F(QuadrupedCopy, APngWithAnEmptyFirstIdatChunkDecodesToTheSameTexels) {
+  SkinnedModel committed;
+  std::string error;
+  ASSERT_TRUE(LoadSkinnedModel(kChars + "quadruped.gltf", &committed, &error)) << error;
+  const std::string png = test::WithEmptyFirstIdat(FurPng());
+  ASSERT_FALSE(png.empty());
+  ASSERT_EQ(png.size(), FurPng().size() + 12);  // the empty chunk: length, type and CRC
+  json data_uri = gltf_;
+  data_uri["images"][0] = json{{"uri", "data:image/png;base64," + Base64(png)}};
+  SkinnedModel model;
+  ASSERT_TRUE(LoadSkinnedModel(Write(data_uri), &model, &error)) << error;
+  ASSERT_EQ(model.mesh.textures.size(), 1u);
+  EXPECT_TRUE(model.mesh.textures[0].rgba == committed.mesh.textures[0].rgba);
 }
 
 TEST_F(QuadrupedCopy, GlbWithABufferViewImageLoads) {
