@@ -1,6 +1,6 @@
 # libFuzzer harnesses, one per parser that reads untrusted bytes: the wire protocol and the server
 # query protocol (network), the level and character loaders (glTF/GLB files), the rig profile
-# loader (JSON) and the demo file parser. Built only in a clang build
+# loader (JSON), the demo file parser, and the client's sound (WAV) and config (JSON) readers. Built only in a clang build
 # configured with -DHOWL_BUILD_FUZZERS=ON -DHOWL_SANITIZE=ON; see tests/fuzz/README.md.
 if(NOT HOWL_BUILD_FUZZERS)
   return()
@@ -50,6 +50,11 @@ howl_add_fuzzer(level howl_common)
 howl_add_fuzzer(rig_profile howl_anim)
 howl_add_fuzzer(skinned_model howl_anim)
 howl_add_fuzzer(demo howl_common)
+# The client's own files: its sounds and its config (the sources alone, without OpenAL or GL).
+howl_add_fuzzer(wav howl_common)
+target_sources(fuzz_wav PRIVATE ${CMAKE_SOURCE_DIR}/client/audio/wav_file.cpp)
+howl_add_fuzzer(config howl_common)
+target_sources(fuzz_config PRIVATE ${CMAKE_SOURCE_DIR}/client/app/settings.cpp)
 
 # Writes the seed corpora (valid messages of every type, query requests and replies, self-contained
 # levels, rig profiles and

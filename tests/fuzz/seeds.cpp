@@ -11,6 +11,10 @@
 //                     colour texture (in a buffer view of the .glb and .gltf, and as a data URI),
 //                     the same PNG with an empty first IDAT chunk (a stb_image fuzz finding),
 //                     and a JPEG texture.
+//   fuzz_wav:         a short mono 16-bit PCM WAV, plain and as WAVE_FORMAT_EXTENSIBLE with an
+//                     extra chunk before the data.
+//   fuzz_config:      a config as the game saves it, and one with values out of range and of the
+//                     wrong type.
 // Usage: howl-fuzz-seeds OUT_DIR   (the committed corpus is tests/fuzz/corpus)
 #include <cstdint>
 #include <cstdio>
@@ -619,6 +623,88 @@ bool WriteDemoSeeds(const fs::path& dir) {
   return ok;
 }
 
+// ---------------------------------------------------------------------------------------------
+// Sounds and config
+
+void Put16(std::string* out, uint32_t v) {
+  out->push_back(static_cast<char>(v & 0xff));
+  out->push_back(static_cast<char>((v >> 8) & 0xff));
+}
+void Put32(std::string* out, uint32_t v) {
+  Put16(out, v & 0xffff);
+  Put16(out, v >> 16);
+}
+
+// RIFF WAVE, one channel, 16 bits, 22050 Hz, 64 samples of a ramp; `extensible` writes the fmt
+// chunk as WAVE_FORMAT_EXTENSIBLE with the PCM subformat and puts a LIST chunk before the data.
+std::string Wav(bool extensible) {
+  std::string fmt;
+  Put16(&fmt, extensible ? 0xfffe : 1);
+  Put16(&fmt, 1);          // channels
+  Put32(&fmt, 22050);      // sample rate
+  Put32(&fmt, 22050 * 2);  // bytes per second
+  Put16(&fmt, 2);          // block align
+  Put16(&fmt, 16);         // bits per sample
+  if (extensible) {
+    Put16(&fmt, 22);   // extension size
+    Put16(&fmt, 16);   // valid bits
+    Put32(&fmt, 0x4);  // channel mask: front centre
+    // KSDATAFORMAT_SUBTYPE_PCM
+    const uint8_t guid[16] = {1, 0, 0, 0, 0, 0, 0x10, 0, 0x80, 0, 0, 0xaa, 0, 0x38, 0x9b, 0x71};
+    fmt.append(reinterpret_cast<const char*>(guid), sizeof guid);
+  }
+  std::string data;
+  for (int i = 0; i < 64; ++i)
+    Put16(&data, static_cast<uint16_t>(static_cast<int16_t>(i * 512 - 16384)));
+  std::string body = "WAVE";
+  body += "fmt ";
+  Put32(&body, static_cast<uint32_t>(fmt.size()));
+  body += fmt;
+  if (extensible) {
+    body += "LIST";
+    Put32(&body, 4);
+    body += "INFO";
+  }
+  body += "data";
+  Put32(&body, static_cast<uint32_t>(data.size()));
+  body += data;
+  std::string wav = "RIFF";
+  Put32(&wav, static_cast<uint32_t>(body.size()));
+  return wav + body;
+}
+
+bool WriteWavSeeds(const fs::path& dir) {
+  return WriteText(dir / "ramp.wav", Wav(false)) && WriteText(dir / "extensible.wav", Wav(true));
+}
+
+bool WriteConfigSeeds(const fs::path& dir) {
+  const json saved = {{"mouse_sensitivity", 1.0},
+                      {"edge_pan_speed", 1.5},
+                      {"fov_deg", 70.0},
+                      {"invert_y", false},
+                      {"fullscreen", false},
+                      {"vsync", true},
+                      {"volume", 0.8},
+                      {"mute", false},
+                      {"keys",
+                       {{"forward", 87},
+                        {"back", 83},
+                        {"left", 65},
+                        {"right", 68},
+                        {"scoreboard", 258},
+                        {"debug_view", 290},
+                        {"net_graph", 291},
+                        {"swap_shoulder", 81},
+                        {"fidelity", 292}}}};
+  const json odd = {{"mouse_sensitivity", 1e9},
+                    {"fov_deg", -5},
+                    {"volume", "loud"},
+                    {"vsync", 1},
+                    {"keys", {{"forward", 1.5}, {"back", 100000}, {"left", nullptr}}}};
+  return WriteText(dir / "saved.json", saved.dump(2) + "\n") &&
+         WriteText(dir / "odd.json", odd.dump());
+}
+
 int main(int argc, char** argv) {
   if (argc != 2) {
     std::fprintf(stderr, "usage: howl-fuzz-seeds OUT_DIR\n");
@@ -628,7 +714,7 @@ int main(int argc, char** argv) {
   const fs::path source_dir = HOWL_SOURCE_DIR;
   bool ok = true;
   for (const char* harness : {"fuzz_protocol", "fuzz_query", "fuzz_level", "fuzz_rig_profile",
-                              "fuzz_skinned_model", "fuzz_demo"})
+                              "fuzz_skinned_model", "fuzz_demo", "fuzz_wav", "fuzz_config"})
     fs::create_directories(out / harness);
   ok &= WriteProtocolSeeds(out / "fuzz_protocol");
   ok &= WriteQuerySeeds(out / "fuzz_query");
@@ -636,5 +722,7 @@ int main(int argc, char** argv) {
   ok &= WriteRigProfileSeeds(out / "fuzz_rig_profile", source_dir);
   ok &= WriteSkinnedModelSeeds(out / "fuzz_skinned_model");
   ok &= WriteDemoSeeds(out / "fuzz_demo");
+  ok &= WriteWavSeeds(out / "fuzz_wav");
+  ok &= WriteConfigSeeds(out / "fuzz_config");
   return ok ? 0 : 1;
 }
