@@ -3,7 +3,8 @@
 #  1. the normal build (build/): unit, integration (real processes over loopback, the client
 #     under Xvfb), benchmark smoke runs;
 #  2. a clang build with AddressSanitizer + UndefinedBehaviorSanitizer and the libFuzzer
-#     harnesses (build-asan/): the whole suite again, plus bounded, deterministic fuzz runs.
+#     harnesses (build-asan/): the suite again but for the benchmark smoke runs (timing code
+#     whose paths the unit tests already run sanitized), plus bounded, deterministic fuzz runs.
 # Tests run in parallel, two per core: each binds only ports the OS picks and runs its own X
 # server, and figures come from thread CPU time or simulated time, so a busy machine passes.
 #   scripts/test.sh          both stages
@@ -53,5 +54,5 @@ CC=clang CXX=clang++ HOWL_BUILD_DIR="$root/build-asan" "$root/scripts/build.sh" 
 stage_done "sanitized build"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE soak --timeout 900)
+(cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE 'soak|bench' --timeout 900)
 stage_done "sanitized tests"

@@ -6,6 +6,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/core/flag_parse.hpp"
 #include "common/core/log.hpp"
 #include "common/net/enet_transport.hpp"
 #include "server/agones/agones_lifecycle.hpp"
@@ -82,7 +83,7 @@ int main(int argc, char** argv) {
   std::string agones_counter = "players";
   app.add_option("--agones-player-counter", agones_counter,
                  "Agones counter that holds the player count");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = howl::ParseFlags(app, argc, argv)) return *exit_code;
 
   std::string error;
   howl::TickLoopOptions loop;
@@ -105,7 +106,7 @@ int main(int argc, char** argv) {
                    "howl-server: --agones-player-counter must be 1-63 characters of "
                    "[A-Za-z0-9._-], got \"%s\"\n",
                    agones_counter.c_str());
-      return 1;
+      return howl::kExitBadFlags;
     }
     o.player_counter = agones_counter;
     agones_options = o;
@@ -119,7 +120,13 @@ int main(int argc, char** argv) {
                  "howl-server: --discovery-port %d is the game port; pick another or pass "
                  "--no-discovery\n",
                  discovery_port);
-    return 1;
+    return howl::kExitBadFlags;
+  }
+  // Flags that are each in range but do not fit together (a snapshot rate above the tick
+  // rate) are bad flags too; Start() checks the same again for every caller.
+  if (!howl::ValidateServerConfig(config, &error)) {
+    std::fprintf(stderr, "howl-server: %s\n", error.c_str());
+    return howl::kExitBadFlags;
   }
 
   std::signal(SIGINT, OnSignal);

@@ -6,6 +6,7 @@
 #include "client/app/list_servers.hpp"
 #include "client/app/player_flags.hpp"
 #include "client/core/favourites.hpp"
+#include "common/core/flag_parse.hpp"
 
 int main(int argc, char** argv) {
   howl::AppOptions opt;
@@ -21,7 +22,7 @@ int main(int argc, char** argv) {
       ->check([](const std::string& s) {
         return howl::PlausibleAddress(s) ? std::string() : "not a HOST:PORT address: " + s;
       });
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto exit_code = howl::ParseFlags(cli, argc, argv)) return *exit_code;
   if (list_servers) {
     howl::ListServersOptions ls;
     ls.browser.discovery_port = opt.discovery_port;

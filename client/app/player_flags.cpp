@@ -52,12 +52,14 @@ CLI::Option* AddPlayerFlags(CLI::App* cli, AppOptions* opt) {
   cli->add_option("--record", opt->record_path,
                   "write what this client receives to a demo file (play it with --demo or "
                   "howl-demo)");
-  cli->add_option("--demo", opt->demo_path,
-                  "play a demo file back: Space pauses, [ and ] halve and double the speed "
-                  "(0.25x-4x), Left/Right seek 5 s, Home restarts, Tab follows the next player, "
-                  "F frees the camera (WASD moves it)");
+  CLI::Option* demo = cli->add_option(
+      "--demo", opt->demo_path,
+      "play a demo file back: Space pauses, [ and ] halve and double the speed "
+      "(0.25x-4x), Left/Right seek 5 s, Home restarts, Tab follows the next player, "
+      "F frees the camera (WASD moves it)");
   cli->add_option("--seek", opt->demo_seek_s, "with --demo: start this many seconds in")
-      ->check(CLI::Range(0.0, 1e6));
+      ->check(CLI::Range(0.0, 1e6))
+      ->needs(demo);
   return connect;
 }
 

@@ -20,6 +20,7 @@
 #include "client/anim/tick_animator.hpp"
 #include "client/bot/bot_player.hpp"
 #include "client/core/session.hpp"
+#include "common/core/flag_parse.hpp"
 #include "common/core/log.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
@@ -95,7 +96,7 @@ int main(int argc, char** argv) {
   std::string footfalls_path;
   app.add_option("--footfalls", footfalls_path,
                  "with --animate: write the first bot's footfalls of the others, a JSON line each");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = howl::ParseFlags(app, argc, argv)) return *exit_code;
 
   howl::Level level;
   std::string error;

@@ -13,6 +13,7 @@
 #include "client/anim/fidelity_report.hpp"
 #include "client/anim/tick_animator.hpp"
 #include "client/core/demo_replay.hpp"
+#include "common/core/flag_parse.hpp"
 
 namespace {
 
@@ -38,12 +39,7 @@ int main(int argc, char** argv) {
                  "rig profile to animate the players with, instead of the one the demo names");
   std::string footfalls_path;
   app.add_option("--footfalls", footfalls_path, "write every footfall, a JSON line each");
-  try {
-    app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : kExitBadInput;
-  }
+  if (const auto exit_code = howl::ParseFlags(app, argc, argv)) return *exit_code;
 
   howl::Demo demo;
   std::string error;

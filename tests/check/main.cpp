@@ -8,6 +8,7 @@
 
 #include "client/app/app.hpp"
 #include "client/app/player_flags.hpp"
+#include "common/core/flag_parse.hpp"
 #include "tests/check/check_mode.hpp"
 
 int main(int argc, char** argv) {
@@ -44,7 +45,7 @@ int main(int argc, char** argv) {
          "then turns it a quarter turn left from frame 90")
       ->check(CLI::IsMember({"none", "stairs", "aim", "wall", "blocked", "tail"}))
       ->excludes(connect);
-  CLI11_PARSE(cli, argc, argv);
+  if (const auto exit_code = howl::ParseFlags(cli, argc, argv)) return *exit_code;
   howl::ParseScene(scene, &check.scene);
   if (frames->count() == 0) {
     std::fprintf(

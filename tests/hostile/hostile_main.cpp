@@ -7,6 +7,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/core/flag_parse.hpp"
 #include "common/net/enet_transport.hpp"
 #include "tests/hostile/scenarios.hpp"
 
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(1.0, 10000.0));
   app.add_option("--give-up", options.give_up_s, "seconds an unanswered connect is retried")
       ->check(CLI::Range(0.5, 60.0));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = howl::ParseFlags(app, argc, argv)) return *exit_code;
 
   std::string error;
   if (!howl::ParseAddress(connect, &options.server, &error)) {

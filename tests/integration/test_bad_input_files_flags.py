@@ -1,4 +1,5 @@
-"""Bad flags and bad level files: a clear error naming the problem, a non-zero exit, no crash."""
+"""Bad flags and bad level files: a clear error naming the problem, a non-zero exit, no crash. A
+bad flag exits 2 in every binary, as bad input does in howl-rig and howl-demo."""
 
 import json
 import os
@@ -28,8 +29,35 @@ for flags, expect in [
     (["--bogus"], "bogus"),
 ]:
     rc, out = run([server, *flags])
-    check(rc != 0 and rc < 128, f"howl-server {' '.join(flags)} exits {rc} (non-zero, no crash)")
+    check(rc == 2, f"howl-server {' '.join(flags)} exits {rc} (2: bad input)")
     check(expect in out, f"its message names {expect}: {out.strip().splitlines()[-1]}")
+
+# Every binary: an unknown flag and a value out of range exit 2 with a line naming the flag,
+# and --help exits 0.
+binaries = {
+    "howl": ["--bots", "99"],
+    "howl-server": ["--tick-rate", "5"],
+    "howl-bot": ["--count", "0"],
+    "howl-demo": ["x.howldemo", "--report", "xml"],
+    "howl-rig": ["skeleton", "x.gltf", "--metres-per-unit", "-1"],
+    "howl-netsim": ["--listen", "70000", "--forward", "127.0.0.1:1"],
+}
+for name, out_of_range in binaries.items():
+    path = os.path.join(args.bin_dir, name)
+    if not os.path.exists(path):
+        print(f"skip: {name} is not built")
+        continue
+    for flags in (["--bogus-flag"], out_of_range):
+        rc, out = run([path, *flags])
+        check(rc == 2 and out.strip() != "", f"{name} {' '.join(flags)} exits {rc} (2) with "
+                                             f"{out.strip().splitlines()[-1] if out.strip() else 'nothing'}")
+    rc, out = run([path, "--help"])
+    check(rc == 0 and "--help" in out, f"{name} --help exits {rc} (0)")
+howl = os.path.join(args.bin_dir, "howl")
+if os.path.exists(howl):
+    rc, out = run([howl, "--seek", "5"])
+    check(rc == 2 and "--demo" in out, f"howl --seek without --demo exits {rc} (2): "
+                                       f"{out.strip().splitlines()[-1] if out.strip() else ''}")
 
 with tempfile.TemporaryDirectory() as tmp:
     missing = os.path.join(tmp, "missing.gltf")

@@ -192,7 +192,7 @@ try:
     out = subprocess.run([os.path.join(args.bin_dir, "howl-server"), "--port", str(clash),
                           "--discovery-port", str(clash)], capture_output=True, text=True,
                          timeout=10)
-    check(out.returncode == 1 and "--discovery-port" in out.stderr,
+    check(out.returncode == 2 and "--discovery-port" in out.stderr,
           f"a discovery port equal to the game port is refused ({out.stderr.strip()})")
 
     # The screen itself: howl-check draws the Find games screen over the local match.

@@ -22,6 +22,7 @@
 
 #include <CLI/CLI.hpp>
 
+#include "common/core/flag_parse.hpp"
 #include "link.hpp"
 
 namespace {
@@ -164,7 +165,7 @@ int main(int argc, char** argv) {
   app.add_option("--max-queue", impairment.max_queue,
                  "datagrams in flight per direction; more are dropped")
       ->check(CLI::Range(size_t{1}, size_t{10000000}));
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = howl::ParseFlags(app, argc, argv)) return *exit_code;
 
   std::string error;
   std::string forward_host, forward_port;
