@@ -116,7 +116,10 @@ TickLoopEnd RunTickLoop(Server& server, const std::atomic<bool>& stop,
   if (server.Config().log_to_stdout) {
     LogLine("server", server.StatsLine(wall, CpuSeconds() - cpu_start));
   }
-  server.Shutdown(DisconnectReason::kServerShutdown, kShutdownLinger_ms);
+  // A match that ran its --rounds ended as planned; every other end is a shutdown.
+  server.Shutdown(end == TickLoopEnd::kRoundsDone ? DisconnectReason::kMatchOver
+                                                  : DisconnectReason::kServerShutdown,
+                  kShutdownLinger_ms);
   return end;
 }
 

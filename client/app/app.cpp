@@ -305,6 +305,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       }
     }
     hud_in.feedback = &feedback;
+    if (game->Watching()) hud_in.followed = demo_controls.Followed(view);
     for (const ScorePopup& p : feedback.popups()) {
       ScorePopupPx px{glm::vec2(0.0f), p.age_s};
       if (camera.WorldToScreen(p.world, window_px, fov_deg, &px.pixel)) hud_in.popups.push_back(px);

@@ -33,6 +33,14 @@ void DemoControls::Apply(const InputState& input, float camera_yaw, float dt_s, 
   focus_ += move * kFreeSpeed_mps * dt_s;
 }
 
+const GamePlayer* DemoControls::Followed(const GameView& view) const {
+  if (free_ || !following_any_) return nullptr;
+  for (const GamePlayer& p : view.players) {
+    if (p.id == followed_) return &p;
+  }
+  return nullptr;
+}
+
 glm::vec3 DemoControls::Focus(const GameView& view) {
   if (view.players.empty()) return focus_;
   auto at = std::find_if(view.players.begin(), view.players.end(),

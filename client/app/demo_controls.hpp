@@ -25,6 +25,9 @@ class DemoControls {
   // metres). Follows the first player until Tab picks another; a followed player who left gives
   // way to the first one there.
   glm::vec3 Focus(const GameView& view);
+  // The player the camera follows in `view` (as the last Focus() chose), or null when the
+  // camera is free or nobody is there.
+  const GamePlayer* Followed(const GameView& view) const;
 
  private:
   double speed_ = 1.0;

@@ -202,9 +202,14 @@ std::string FindGamesScreen::Build(double now_s) {
   if (ImGui::Button("Close")) keep_open = false;
   ImGui::End();
 
-  if (!add_favourite.empty() && AddFavourite(&favourites_, add_favourite)) SaveFavourites();
+  // The Favourites section follows at once, without waiting for a Refresh.
+  if (!add_favourite.empty() && AddFavourite(&favourites_, add_favourite)) {
+    SaveFavourites();
+    browser_.QueryFavourite(add_favourite, now_s);
+  }
   if (!remove_favourite.empty() && RemoveFavourite(&favourites_, remove_favourite)) {
     SaveFavourites();
+    browser_.ForgetFavourite(remove_favourite);
   }
   if (!keep_open) open_ = false;
   return join;

@@ -82,7 +82,7 @@ struct GameNet {
   bool online = false;  // true once the game has started a session
   std::string status;   // "local match", "connecting to ...", "refused: server full", ...
   float ping_ms = 0.0f;
-  float loss = 0.0f;  // fraction of snapshots lost, [0, 1]
+  float loss = 0.0f;  // packet loss: of the snapshots sent in the last second, the fraction missed
   float snapshot_hz = 0.0f;
   float prediction_error_m = 0.0f;
 };

@@ -181,7 +181,12 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
   ImGui::Begin("##status", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
                    ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
-  ImGui::Text("Score  %d", local ? local->score : 0);
+  if (in.followed != nullptr) {
+    ImGui::Text("Following  %s", in.followed->name.c_str());
+    ImGui::Text("Score  %d", in.followed->score);
+  } else {
+    ImGui::Text("Score  %d", local ? local->score : 0);
+  }
   ImGui::Text("Targets left  %d / %d", g.round.targets_left, static_cast<int>(g.targets.size()));
   ImGui::Text("Round %d: %s", g.round.number, PhaseName(g.round.phase));
   if (g.round.countdown_s > 0.0f) ImGui::Text("Next in %.0f s", g.round.countdown_s);

@@ -45,6 +45,9 @@ struct HudInput {
   glm::vec2 blocked_px{0.0f};
   // The hit marker, the event feed and the round banner; null shows none of them.
   const MatchFeedback* feedback = nullptr;
+  // Watching a demo: the player the camera follows, whose name and score the status panel
+  // shows in place of the (absent) local player's; null otherwise.
+  const GamePlayer* followed = nullptr;
   std::vector<ScorePopupPx> popups;  // feedback's popups in front of the eye
   bool show_scoreboard = false;      // binding held
   bool debug_view = false;

@@ -176,7 +176,8 @@ bool NetworkGame::InMatch() const {
 
 bool NetworkGame::ServerShutDown() const {
   return session_ && session_->State() == ConnectionState::kRefused &&
-         session_->Reason() == DisconnectReason::kServerShutdown;
+         (session_->Reason() == DisconnectReason::kServerShutdown ||
+          session_->Reason() == DisconnectReason::kMatchOver);
 }
 
 bool NetworkGame::Failed() const {
@@ -320,14 +321,19 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
                                        (now - rate_window_start_s_));
     last_snapshots_ = st.snapshots;
     rate_window_start_s_ = now;
+    // Packet loss over the last second: snapshots missed of those the server sent.
+    const uint64_t arrived = st.snapshots_arrived - last_arrived_;
+    const uint64_t missed = st.snapshots_missed - last_missed_;
+    n.loss = arrived + missed > 0
+                 ? static_cast<float>(missed) / static_cast<float>(arrived + missed)
+                 : 0.0f;
+    last_arrived_ = st.snapshots_arrived;
+    last_missed_ = st.snapshots_missed;
   }
   n.prediction_error_m =
       st.reconciliations > 0
           ? static_cast<float>(st.prediction_error_sum / static_cast<double>(st.reconciliations))
           : 0.0f;
-  // Snapshots that never arrived, from the rate the server promised.
-  const float promised = std::max<float>(s.ServerInfo().snapshot_rate, 1.0f);
-  n.loss = n.snapshot_hz > 0.0f ? std::clamp(1.0f - n.snapshot_hz / promised, 0.0f, 1.0f) : 0.0f;
   switch (s.State()) {
     case ConnectionState::kConnected:
       n.status = replay_ != nullptr  ? DemoStatus()

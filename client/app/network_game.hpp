@@ -102,6 +102,7 @@ class NetworkGame : public Game {
   bool pending_fire_ = false;
   double net_ms_ = 0.0;
   uint64_t last_snapshots_ = 0;
+  uint64_t last_arrived_ = 0, last_missed_ = 0;  // SessionStats' snapshot counts a second ago
   double rate_window_start_s_ = 0.0;
 };
 

@@ -13,34 +13,53 @@ namespace howl {
 
 namespace {
 
-template <typename T>
-void Read(const nlohmann::json& j, const char* key, T* value) {
-  auto it = j.find(key);
-  if (it != j.end() && !it->is_null()) *value = it->get<T>();
-}
-
 std::string Number(double v) {
   char text[32];
   std::snprintf(text, sizeof text, "%g", v);
   return text;
 }
 
-// A number outside [lo, hi] (or not a number at all, such as a huge value that overflowed) is
-// clamped into it, with one warning naming the key and the range.
-template <typename T>
-void ReadClamped(const nlohmann::json& j, const std::string& path, const char* key, T lo, T hi,
-                 T* value, std::vector<std::string>* warnings) {
+// At most 24 characters of the value as written, for a warning.
+std::string Shown(const nlohmann::json& value) {
+  const std::string shown = value.dump();
+  return shown.size() > 24 ? shown.substr(0, 21) + "..." : shown;
+}
+
+// A value of the wrong type keeps the setting as it is, with one warning naming the key: one bad
+// line never costs the others.
+void ReadBool(const nlohmann::json& j, const std::string& path, const char* key, bool* value,
+              std::vector<std::string>* warnings) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return;
-  const double v = it->get<double>();
-  T clamped = *value;
-  if (std::isfinite(v)) clamped = static_cast<T>(std::clamp(v, double(lo), double(hi)));
-  if (!std::isfinite(v) || static_cast<double>(clamped) != v) {
-    const std::string shown = it->dump();
-    warnings->push_back(path + ": " + key + " " + (shown.size() > 24 ? "(too long)" : shown) +
-                        " is outside " + Number(lo) + ".." + Number(hi) + "; using " +
-                        Number(clamped));
+  if (!it->is_boolean()) {
+    warnings->push_back(path + ": " + key + " " + Shown(*it) + " is not true or false; keeping " +
+                        (*value ? "true" : "false"));
+    return;
   }
+  *value = it->get<bool>();
+}
+
+// A number outside [lo, hi] (or too large to be finite) is clamped into it, with one warning
+// naming the key and the range; a value that is not a number keeps the setting, with a warning.
+void ReadClamped(const nlohmann::json& j, const std::string& path, const char* key, float lo,
+                 float hi, float* value, std::vector<std::string>* warnings) {
+  auto it = j.find(key);
+  if (it == j.end() || it->is_null()) return;
+  if (!it->is_number()) {
+    warnings->push_back(path + ": " + key + " " + Shown(*it) + " is not a number; keeping " +
+                        Number(*value));
+    return;
+  }
+  const double v = it->get<double>();
+  // Judged as the float the setting holds: 0.05 is in 0.05f..20 though the two doubles differ.
+  const float f = static_cast<float>(v);
+  if (std::isfinite(f) && f >= lo && f <= hi) {
+    *value = f;
+    return;
+  }
+  const float clamped = std::isnan(v) ? *value : v < double(lo) ? lo : hi;
+  warnings->push_back(path + ": " + key + " " + Shown(*it) + " is outside " + Number(lo) + ".." +
+                      Number(hi) + "; using " + Number(clamped));
   *value = clamped;
 }
 
@@ -49,14 +68,20 @@ void ReadKey(const nlohmann::json& j, const std::string& path, const char* key, 
              std::vector<std::string>* warnings) {
   auto it = j.find(key);
   if (it == j.end() || it->is_null()) return;
-  const double v = it->get<double>();
+  const double v = it->is_number() ? it->get<double>() : -1.0;
   if (v >= kMinKeyCode && v <= kMaxKeyCode && v == std::floor(v)) {
     *value = static_cast<int>(v);
     return;
   }
-  warnings->push_back(path + ": keys." + key + " " + it->dump().substr(0, 24) +
-                      " is not a key code in " + std::to_string(kMinKeyCode) + ".." +
-                      std::to_string(kMaxKeyCode) + "; keeping " + std::to_string(*value));
+  warnings->push_back(path + ": keys." + key + " " + Shown(*it) + " is not a key code in " +
+                      std::to_string(kMinKeyCode) + ".." + std::to_string(kMaxKeyCode) +
+                      "; keeping " + std::to_string(*value));
+}
+
+// Settings are saved to four decimals: what a slider or a hand edit means, without the float's
+// binary noise (0.8f is 0.800000011920929 as a double).
+double Rounded(float v) {
+  return std::round(static_cast<double>(v) * 1e4) / 1e4;
 }
 
 }  // namespace
@@ -76,17 +101,24 @@ bool LoadSettings(const std::string& path, Settings* s, std::string* error,
   if (!in) return true;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.is_object()) {
+      warnings->push_back(path + ": not a JSON object of settings; using the defaults");
+      return true;
+    }
     ReadClamped(j, path, "mouse_sensitivity", kMinSensitivity, kMaxSensitivity,
                 &s->camera.sensitivity, warnings);
     ReadClamped(j, path, "edge_pan_speed", 0.0f, kMaxEdgePanSpeed, &s->camera.edge_pan_speed,
                 warnings);
     ReadClamped(j, path, "fov_deg", kMinFovDeg, kMaxFovDeg, &s->camera.fov_deg, warnings);
-    Read(j, "invert_y", &s->camera.invert_y);
-    Read(j, "fullscreen", &s->fullscreen);
-    Read(j, "vsync", &s->vsync);
+    ReadBool(j, path, "invert_y", &s->camera.invert_y, warnings);
+    ReadBool(j, path, "fullscreen", &s->fullscreen, warnings);
+    ReadBool(j, path, "vsync", &s->vsync, warnings);
     ReadClamped(j, path, "volume", kMinVolume, kMaxVolume, &s->volume, warnings);
-    Read(j, "mute", &s->mute);
-    if (auto k = j.find("keys"); k != j.end() && k->is_object()) {
+    ReadBool(j, path, "mute", &s->mute, warnings);
+    if (auto k = j.find("keys"); k != j.end() && !k->is_null() && !k->is_object()) {
+      warnings->push_back(path + ": keys " + Shown(*k) +
+                          " is not an object of key codes; keeping every binding");
+    } else if (k != j.end() && k->is_object()) {
       ReadKey(*k, path, "forward", &s->keys.forward, warnings);
       ReadKey(*k, path, "back", &s->keys.back, warnings);
       ReadKey(*k, path, "left", &s->keys.left, warnings);
@@ -116,13 +148,13 @@ bool SaveSettings(const std::string& path, const Settings& s, std::string* error
     return false;
   }
   nlohmann::json j;
-  j["mouse_sensitivity"] = s.camera.sensitivity;
-  j["edge_pan_speed"] = s.camera.edge_pan_speed;
-  j["fov_deg"] = s.camera.fov_deg;
+  j["mouse_sensitivity"] = Rounded(s.camera.sensitivity);
+  j["edge_pan_speed"] = Rounded(s.camera.edge_pan_speed);
+  j["fov_deg"] = Rounded(s.camera.fov_deg);
   j["invert_y"] = s.camera.invert_y;
   j["fullscreen"] = s.fullscreen;
   j["vsync"] = s.vsync;
-  j["volume"] = s.volume;
+  j["volume"] = Rounded(s.volume);
   j["mute"] = s.mute;
   j["keys"] = {{"forward", s.keys.forward},
                {"back", s.keys.back},

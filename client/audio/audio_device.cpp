@@ -3,6 +3,10 @@
 #include <AL/al.h>
 #include <AL/alc.h>
 #include <AL/alext.h>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
 
 #include <algorithm>
 #include <array>
@@ -86,9 +90,42 @@ AudioDevice::~AudioDevice() {
   impl_->Close();
 }
 
+namespace {
+
+// Standard error sent to /dev/null while it lives. Opening the default output is the one place
+// the sound libraries print on their own: alsa-lib writes several "ALSA lib ..." lines when a
+// machine has no sound card. howl says what came of it in one line of its own.
+class QuietStderr {
+ public:
+  QuietStderr() {
+    std::fflush(stderr);
+    saved_ = dup(STDERR_FILENO);
+    const int null = open("/dev/null", O_WRONLY | O_CLOEXEC);
+    if (saved_ >= 0 && null >= 0) dup2(null, STDERR_FILENO);
+    if (null >= 0) close(null);
+  }
+  ~QuietStderr() {
+    std::fflush(stderr);
+    if (saved_ >= 0) {
+      dup2(saved_, STDERR_FILENO);
+      close(saved_);
+    }
+  }
+  QuietStderr(const QuietStderr&) = delete;
+  QuietStderr& operator=(const QuietStderr&) = delete;
+
+ private:
+  int saved_ = -1;
+};
+
+}  // namespace
+
 bool AudioDevice::Open(std::string* reason) {
   impl_->Close();
-  impl_->device = alcOpenDevice(nullptr);
+  {
+    const QuietStderr quiet;
+    impl_->device = alcOpenDevice(nullptr);
+  }
   if (impl_->device == nullptr) {
     *reason = "no output device";
     return false;

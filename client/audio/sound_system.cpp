@@ -3,6 +3,7 @@
 #include <cstdio>
 
 #include "client/audio/sound_bank.hpp"
+#include "client/audio/wav_file.hpp"
 
 namespace howl {
 
@@ -11,6 +12,16 @@ void SoundSystem::Start(const SoundSystemOptions& options) {
   std::string reason;
   if (!device_.Open(&reason)) {
     std::printf("howl: audio: %s, playing silently\n", reason.c_str());
+    if (options.log) {
+      silent_start_ = std::chrono::steady_clock::now();
+      for (size_t k = 0; k < kSoundCount; ++k) {
+        WavSound wav;
+        std::string error;
+        if (LoadWav(options.sound_dir + "/" + kSounds[k].name + ".wav", &wav, &error)) {
+          silent_length_s_[k] = wav.DurationS();
+        }
+      }
+    }
     return;
   }
   std::vector<std::string> warnings;
@@ -24,7 +35,16 @@ void SoundSystem::Update(const GameView& view, std::span<const PlayerFeet> feet,
                          const Listener& listener, float volume, bool play) {
   cues_.clear();
   sounds_.Collect(view, feet, listener.position, &cues_);
-  if (!device_.IsOpen()) return;
+  if (!device_.IsOpen()) {
+    if (!play || !options_.log) return;
+    const double clock_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - silent_start_).count();
+    for (const SoundCue& cue : cues_) {
+      Log(clock_s, cue, silent_length_s_[static_cast<size_t>(cue.id)] / cue.pitch,
+          listener.position);
+    }
+    return;
+  }
   device_.SetListener(listener.position, listener.forward, listener.up);
   device_.SetVolume(volume);
   if (!play) return;
@@ -33,11 +53,15 @@ void SoundSystem::Update(const GameView& view, std::span<const PlayerFeet> feet,
     // next update after it.
     const double clock_s = device_.ClockS();
     if (!device_.Play(cue) || !options_.log) continue;
-    const float length_s = device_.DurationS(cue.id) / cue.pitch;
-    const glm::vec3 at = cue.at_listener ? listener.position : cue.position;
-    std::printf("howl: audio: %.4f s %s %.3f s gain %.2f at %.2f %.2f %.2f\n", clock_s,
-                Info(cue.id).name, length_s, cue.gain, at.x, at.y, at.z);
+    Log(clock_s, cue, device_.DurationS(cue.id) / cue.pitch, listener.position);
   }
+}
+
+void SoundSystem::Log(double clock_s, const SoundCue& cue, float length_s,
+                      const glm::vec3& listener) {
+  const glm::vec3 at = cue.at_listener ? listener : cue.position;
+  std::printf("howl: audio: %.4f s %s %.3f s gain %.2f at %.2f %.2f %.2f\n", clock_s,
+              Info(cue.id).name, length_s, cue.gain, at.x, at.y, at.z);
 }
 
 }  // namespace howl

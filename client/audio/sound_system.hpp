@@ -1,8 +1,11 @@
 // The client's sound each frame: the output device, the sounds loaded from their folder, the
 // cues of GameSounds played there, the listener at the camera and the master volume. Without
-// an output device it says so once and every call does nothing. World space, metres.
+// an output device it says so once and plays nothing (with --audio-log it still prints what it
+// would play). World space, metres.
 #pragma once
 
+#include <array>
+#include <chrono>
 #include <span>
 #include <string>
 #include <vector>
@@ -11,13 +14,16 @@
 
 #include "client/audio/audio_device.hpp"
 #include "client/audio/game_sounds.hpp"
+#include "client/audio/sound_id.hpp"
 
 namespace howl {
 
 struct SoundSystemOptions {
   std::string sound_dir;  // <name>.wav for each sound of sound_id.hpp
   // Print each sound as it starts (stdout): "howl: audio: T s NAME D s gain G at X Y Z", T the
-  // output clock (seconds since the device opened), D its length in seconds.
+  // output clock (seconds since the device opened), D its length in seconds. Without an output
+  // device the same lines are printed, T then the seconds since Start() on the steady clock,
+  // and D read from the sound's file.
   bool log = false;
 };
 
@@ -45,8 +51,15 @@ class SoundSystem {
   bool Active() const { return device_.IsOpen(); }
 
  private:
+  // One --audio-log line: the sound starts at `clock_s` and lasts `length_s` seconds.
+  static void Log(double clock_s, const SoundCue& cue, float length_s, const glm::vec3& listener);
+
   SoundSystemOptions options_;
   AudioDevice device_;
+  // Without a device, for the log: when Start() ran, and each sound's length (seconds; 0 for a
+  // file that is missing or bad).
+  std::chrono::steady_clock::time_point silent_start_;
+  std::array<float, kSoundCount> silent_length_s_{};
   GameSounds sounds_;
   std::vector<SoundCue> cues_;
 };

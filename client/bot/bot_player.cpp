@@ -12,7 +12,12 @@ void BotPlayer::Step(double now_s) {
   ClientSession& s = *session_;
   s.Poll(now_s);
   if (s.InMatch()) ever_connected_ = true;
-  if (!lost_ &&
+  if (!lost_ && !match_over_ && ever_connected_ && s.State() == ConnectionState::kRefused &&
+      s.Reason() == DisconnectReason::kMatchOver) {
+    match_over_ = true;
+    return;
+  }
+  if (!lost_ && !match_over_ &&
       (s.State() == ConnectionState::kRefused || s.State() == ConnectionState::kTimedOut)) {
     lost_ = true;
     failure_ = s.State() == ConnectionState::kRefused

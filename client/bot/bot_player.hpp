@@ -42,6 +42,9 @@ class BotPlayer {
 
   bool EverConnected() const { return ever_connected_; }
   bool Lost() const { return lost_; }  // refused, dropped or timed out after starting
+  // The server ended the match it was started for (--rounds) while this bot played in it: the
+  // bot's run is over, and it ended as it should.
+  bool MatchOver() const { return match_over_; }
   const std::string& Failure() const { return failure_; }
 
  private:
@@ -54,6 +57,7 @@ class BotPlayer {
   bool hold_fire_ = false;
   bool ever_connected_ = false;
   bool lost_ = false;
+  bool match_over_ = false;
   std::string failure_;
   double next_fire_s_ = -1.0;  // -1 until the bot is in the match
 };

@@ -192,7 +192,7 @@ int main(int argc, char** argv) {
         if (view_tick > 0.0) anim.Advance(s, static_cast<uint32_t>(view_tick));
         howl::WriteFootfallLines(footfalls, anim.TakeFootfalls());
       }
-      any_alive = any_alive || !bot->Lost();
+      any_alive = any_alive || (!bot->Lost() && !bot->MatchOver());
       if (!bot->Lost() && s.InMatch() && !s.ShotsAnswered()) answered = false;
       for (const howl::ScoreEvent& e : s.TakeScores()) {
         if (e.player == s.PlayerId() && !quiet) {
@@ -238,7 +238,9 @@ int main(int argc, char** argv) {
   for (auto& bot : bots) {
     howl::ClientSession& s = bot->session();
     s.Poll(NowSeconds());
-    const bool connected = bot->EverConnected() && !bot->Lost() && s.InMatch();
+    // A bot whose match the server ended as planned stayed connected as long as there was one.
+    const bool connected =
+        bot->EverConnected() && !bot->Lost() && (s.InMatch() || bot->MatchOver());
     if (!connected) all_ok = false;
     if (connected && !s.ShotsAnswered()) ++unanswered;
     const howl::SessionStats& st = s.Stats();
@@ -247,6 +249,7 @@ int main(int argc, char** argv) {
     b["skill"] = skill;
     b["id"] = s.PlayerId();
     b["connected"] = connected;
+    b["match_over"] = bot->MatchOver();
     if (!connected) {
       b["failure"] = bot->Failure().empty() ? howl::StateText(s.State()) : bot->Failure();
     }

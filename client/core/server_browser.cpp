@@ -156,20 +156,35 @@ void ServerBrowser::Refresh(const std::vector<std::string>& favourites, double n
   if (!direct_.empty()) StartQuery(BrowserSource::kDirect, direct_, now_s);
 }
 
+void ServerBrowser::EraseEntry(size_t i) {
+  entries_.erase(entries_.begin() + static_cast<std::ptrdiff_t>(i));
+  std::erase_if(queries_, [i](const Query& q) { return q.entry == i; });
+  for (Query& q : queries_) {
+    if (q.entry > i) --q.entry;
+  }
+}
+
 void ServerBrowser::QueryDirect(const std::string& address, double now_s) {
   const auto old = std::find_if(entries_.begin(), entries_.end(), [](const BrowserEntry& e) {
     return e.source == BrowserSource::kDirect;
   });
-  if (old != entries_.end()) {
-    const size_t i = static_cast<size_t>(old - entries_.begin());
-    entries_.erase(old);
-    std::erase_if(queries_, [i](const Query& q) { return q.entry == i; });
-    for (Query& q : queries_) {
-      if (q.entry > i) --q.entry;
-    }
-  }
+  if (old != entries_.end()) EraseEntry(static_cast<size_t>(old - entries_.begin()));
   direct_ = address;
   StartQuery(BrowserSource::kDirect, address, now_s);
+}
+
+void ServerBrowser::QueryFavourite(const std::string& address, double now_s) {
+  const bool listed = std::any_of(entries_.begin(), entries_.end(), [&](const BrowserEntry& e) {
+    return e.source == BrowserSource::kFavourite && e.address == address;
+  });
+  if (!listed) StartQuery(BrowserSource::kFavourite, address, now_s);
+}
+
+void ServerBrowser::ForgetFavourite(const std::string& address) {
+  const auto row = std::find_if(entries_.begin(), entries_.end(), [&](const BrowserEntry& e) {
+    return e.source == BrowserSource::kFavourite && e.address == address;
+  });
+  if (row != entries_.end()) EraseEntry(static_cast<size_t>(row - entries_.begin()));
 }
 
 void ServerBrowser::HandleDatagram(std::span<const uint8_t> bytes, const ENetAddress& from,

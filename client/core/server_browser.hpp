@@ -65,6 +65,11 @@ class ServerBrowser {
   void Refresh(const std::vector<std::string>& favourites, double now_s);
   // Queries one typed address, replacing the previous direct entry.
   void QueryDirect(const std::string& address, double now_s);
+  // A favourite added now: listed at once and asked, as Refresh would (nothing when that
+  // address is already a favourite's row).
+  void QueryFavourite(const std::string& address, double now_s);
+  // A favourite forgotten now: its row goes at once.
+  void ForgetFavourite(const std::string& address);
   // Reads the answers that have arrived, sends challenges' follow-ups and resends, and times
   // out what went unanswered.
   void Poll(double now_s);
@@ -92,6 +97,8 @@ class ServerBrowser {
   void SendPings(double now_s);
   void HandleDatagram(std::span<const uint8_t> bytes, const ENetAddress& from, double now_s,
                       double arrival_s);
+  // Removes entries_[i] and its query, keeping the other queries pointed at their entries.
+  void EraseEntry(size_t i);
 
   BrowserOptions options_;
   UdpSocket socket_;

@@ -216,6 +216,15 @@ void ClientSession::HandlePacket(std::span<const uint8_t> bytes, double now_s) {
 
 void ClientSession::HandleSnapshot(const Snapshot& snap, double now_s) {
   if (state_ != ConnectionState::kConnected) return;
+  if (snap.server_tick > newest_snapshot_tick_) {
+    if (newest_snapshot_tick_ > 0) {
+      // Snapshot ticks in [a, b) number floor(b * rate / tick_rate) - floor(a * rate / tick_rate).
+      const uint64_t tr = std::max<uint64_t>(welcome_.tick_rate, 1), sr = welcome_.snapshot_rate;
+      stats_.snapshots_missed += snap.server_tick * sr / tr - (newest_snapshot_tick_ + 1) * sr / tr;
+    }
+    newest_snapshot_tick_ = snap.server_tick;
+    ++stats_.snapshots_arrived;
+  }
   if (!frames_.empty() && snap.server_tick <= frames_.back().tick) return;
   const SnapshotFrame* baseline = nullptr;
   if (snap.baseline_tick != 0) {

@@ -74,6 +74,12 @@ struct SessionStats {
   uint64_t hits_server = 0;         // of those, hits on a target or a player
   uint64_t interpolation_underruns = 0;
   uint64_t snapshots_without_baseline = 0;  // delta against a snapshot we no longer had
+  // Packet loss on the snapshot stream, from gaps in the server ticks that snapshots carry:
+  // every snapshot newer than the newest before it, usable or not, arrived; every snapshot tick
+  // between two that arrived (IsSnapshotTick) was missed. Late ones count as missed, since the
+  // channel is sequenced and drops them.
+  uint64_t snapshots_arrived = 0;
+  uint64_t snapshots_missed = 0;
   uint64_t snapshot_payload_bytes = 0;
   // Hit agreement: shots whose hit-scan on this client's own view hit a target or player, and
   // how many of those the server also resolved as a hit on the same thing.
@@ -192,6 +198,7 @@ class ClientSession {
   std::string name_;
   uint8_t player_id_ = 0;
   Welcome welcome_;
+  uint64_t newest_snapshot_tick_ = 0;  // server tick of the newest snapshot that arrived
   std::map<uint8_t, std::string> names_;
   std::map<uint8_t, uint16_t> pings_;  // round trips, milliseconds, by player id
 

@@ -77,6 +77,8 @@ const char* ReasonText(DisconnectReason reason) {
       return "too many connections from this address";
     case DisconnectReason::kTimedOut:
       return "connection timed out";
+    case DisconnectReason::kMatchOver:
+      return "the match is over";
   }
   return "unknown reason";
 }

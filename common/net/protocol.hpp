@@ -61,7 +61,8 @@ enum class DisconnectReason : uint32_t {
   kIdleTimeout = 8,
   kClientQuit = 9,
   kTooManyConnections = 10,
-  kTimedOut = 11,  // nothing heard from the peer for too long
+  kTimedOut = 11,   // nothing heard from the peer for too long
+  kMatchOver = 12,  // the server played the rounds it was started for (--rounds) and ends
 };
 const char* ReasonText(DisconnectReason reason);
 const char* ReasonText(uint32_t reason);

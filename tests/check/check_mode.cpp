@@ -20,6 +20,14 @@ namespace howl {
 namespace {
 
 constexpr float kScriptFireMinDistance = 4.0f;  // metres: the scripted shot's beam must show
+
+// Within the window, a margin of 2% of its size from each edge (pixels, origin top-left).
+bool InsideWindow(glm::vec2 px, glm::vec2 window_px) {
+  const glm::vec2 margin = 0.02f * window_px;
+  return px.x >= margin.x && px.y >= margin.y && px.x <= window_px.x - margin.x &&
+         px.y <= window_px.y - margin.y;
+}
+
 // Seconds the check mode waits for the match (and a staged scene) before counting frames, both
 // on the game's clock and on the wall clock (a remote server runs on the latter).
 constexpr double kReadyTimeout_s = 30.0;
@@ -131,14 +139,18 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
     // last frame; the cursor (and so the crosshair) follows it.
     const int frames_left = options_.frames - counted_;
     if (frames_left >= options_.fire_lead) {
+      // Chosen again each frame until the shot: the player and the camera move meanwhile.
+      script_target_ = -1;
       float best = 1e9f;
       for (size_t i = 0; i < targets.size(); ++i) {
         glm::vec2 px;
         // A target right beside the player would give a beam hidden under its own spark.
         const bool too_close =
             glm::length(targets[i].position - local->feet) < kScriptFireMinDistance;
+        // In front of the camera is not enough: the crosshair must be able to sit on it.
         if (targets[i].active || too_close ||
-            !camera.WorldToScreen(targets[i].position, steer->window_px, steer->fov_deg, &px)) {
+            !camera.WorldToScreen(targets[i].position, steer->window_px, steer->fov_deg, &px) ||
+            !InsideWindow(px, steer->window_px)) {
           continue;
         }
         const float d = glm::length(px - steer->window_px * 0.5f);

@@ -243,6 +243,12 @@ def rounds_without_agones(level):
         rc = server.wait(timeout=30)
         check(rc == 0, f"without Agones, --rounds 1 ends the server with 0 (got {rc})")
         check(" agones " not in server.stdout(), "and it never spoke to Agones")
+        check('shutdown reason="the match is over" clients=2' in server.stdout(),
+              "it tells its players the match is over")
+        # A match that ended as planned is no failure for the players in it.
+        brc = bots.wait(timeout=15)
+        check(brc == 0, f"howl-bot exits 0 when the server ends the match (got {brc}: "
+                        f"{bots.stderr()[-300:]})")
     finally:
         bots.kill()
         server.kill()

@@ -10,6 +10,7 @@ all in the scene), so no round ends during the run and the red targets are there
 game binary `howl` has none of the check-mode flags."""
 
 import os
+import re
 import shutil
 import struct
 import subprocess
@@ -115,6 +116,10 @@ def run_client(check, xvfb, tmp, name, extra):
     width, height, rows = read_png(shot)
     expect((width, height) == (1280, 720),
            f"{name}: screenshot is {width}x{height}, expected 1280x720")
+    # --script-fire aims the crosshair at a target it sees: inside the window, never off it.
+    m = re.search(r"crosshair at (-?\d+) (-?\d+)", proc.stdout)
+    expect(m is not None and 0 <= int(m.group(1)) < width and 0 <= int(m.group(2)) < height,
+           f"{name}: the scripted crosshair is on screen ({m.group(0) if m else 'not printed'})")
     return proc.stdout, rows
 
 
@@ -204,18 +209,21 @@ def check_game_rejects(howl, tmp):
 
 
 def check_settings_clamped(howl, tmp):
-    """Out-of-range settings are clamped, each with one warning naming the key and the range;
-    the warnings print before any window opens, so no X server is needed."""
+    """Out-of-range settings are clamped, each with one warning naming the key and the range; a
+    value of the wrong type is named and the rest of the file still applies. The warnings print
+    before any window opens, so no X server is needed."""
     conf = os.path.join(tmp, "conf")
     os.makedirs(os.path.join(conf, "howl"), exist_ok=True)
     with open(os.path.join(conf, "howl", "config.json"), "w") as f:
-        f.write('{"fov_deg": 179.9, "mouse_sensitivity": 1e30, "keys": {"forward": -5}}')
+        f.write('{"volume": "loud", "fov_deg": 179.9, "mouse_sensitivity": 1e30, '
+                '"keys": {"forward": -5}}')
     env = dict(os.environ, XDG_CONFIG_HOME=conf)
     env.pop("DISPLAY", None)
     proc = subprocess.run([howl], env=env, capture_output=True, text=True, timeout=30)
     for line in ("fov_deg 179.9 is outside 40..110; using 110",
                  "mouse_sensitivity 1e+30 is outside 0.05..20; using 20",
-                 "keys.forward -5 is not a key code in 32..348; keeping 87"):
+                 "keys.forward -5 is not a key code in 32..348; keeping 87",
+                 'volume "loud" is not a number; keeping 0.8'):
         expect(proc.stderr.count(line) == 1, f"settings: one warning '{line}': {proc.stderr}")
     print("settings: out-of-range values clamped with one warning each")
 

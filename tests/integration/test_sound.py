@@ -102,11 +102,11 @@ def rms(rate, frames, t0, t1):
     return (total / ((b - a) * len(frames[0]))) ** 0.5
 
 
-def run_check(check, xvfb, tmp, name, wav_path, extra, drivers="wave"):
+def run_check(check, xvfb, tmp, name, wav_path, extra, drivers="wave", more_conf=""):
     conf = os.path.join(tmp, f"{name}.alsoft.conf")
     with open(conf, "w") as f:
         f.write(f"[general]\ndrivers = {drivers}\nchannels = stereo\nsample-type = int16\n"
-                f"frequency = 44100\n[wave]\nfile = {wav_path}\n")
+                f"frequency = 44100\n[wave]\nfile = {wav_path}\n{more_conf}")
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=os.path.join(tmp, name),
                ALSOFT_CONF=conf)
     env.pop("ALSOFT_DRIVERS", None)
@@ -201,13 +201,31 @@ def check_muted(check, xvfb, tmp):
 
 
 def check_no_device(check, xvfb, tmp):
-    proc = run_check(check, xvfb, tmp, "nodevice", os.path.join(tmp, "none.wav"),
-                     ["--frames", "5"], drivers="no-such-backend")
+    """Without an output device the game says so once, plays on, and --audio-log still prints
+    each sound it would play (on the steady clock, lengths from the files)."""
+    proc = run_check(check, xvfb, tmp, "nodevice", os.path.join(tmp, "none.wav"), scripted(),
+                     drivers="no-such-backend")
     line = "howl: audio: no output device, playing silently"
     expect(proc.stdout.count(line) == 1, f"no device: '{line}' once: {proc.stdout}")
-    expect("howl: audio: " not in proc.stdout.replace(line, ""),
-           f"no device: nothing else from audio: {proc.stdout}")
-    print("no device: said once, ran silently")
+    rest = [l for l in proc.stdout.splitlines() if l.startswith("howl: audio: ") and l != line]
+    logged = [LOG_LINE.match(l) for l in rest]
+    expect(all(logged), f"no device: nothing from audio but the log: {rest[:5]}")
+    kinds = {m.group(2) for m in logged if m}
+    expect({"shot", "footstep"} <= kinds, f"no device: --audio-log still names the shot and "
+                                          f"the footsteps ({sorted(kinds)})")
+    lengths = {m.group(2): float(m.group(3)) for m in logged if m}
+    expect(all(v > 0.0 for v in lengths.values()), f"no device: lengths from the files {lengths}")
+    clocks = [float(m.group(1)) for m in logged if m]
+    expect(clocks == sorted(clocks), "no device: the log's clock runs forward")
+    print(f"no device: said once, ran silently, logged {len(rest)} sounds {sorted(kinds)}")
+    # ALSA with no card to open, as on a machine without sound: alsa-lib's own complaints stay
+    # out of the player's terminal, and howl's one line says what happened.
+    proc = run_check(check, xvfb, tmp, "nocard", os.path.join(tmp, "none.wav"),
+                     ["--frames", "5"], drivers="alsa",
+                     more_conf="[alsa]\ndevice = howl_no_such_card\n")
+    expect(proc.stdout.count(line) == 1, f"no card: '{line}' once: {proc.stdout}")
+    expect("ALSA lib" not in proc.stderr and "ALSA lib" not in proc.stdout,
+           f"no card: no lines from the sound library: {proc.stderr[-500:]}")
 
 
 def check_volume_clamped(howl, tmp):

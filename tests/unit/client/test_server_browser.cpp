@@ -56,16 +56,21 @@ void Serve(UdpSocket* socket, const std::function<void(std::span<const uint8_t>,
   }
 }
 
-TEST(ServerBrowser, QueriesAnAddressThroughTheChallenge) {
-  UdpSocket server;
+// A stand-in server's socket, and a browser whose discovery pings go where nothing answers them.
+void OpenServerAndBrowser(UdpSocket* server, ServerBrowser* browser) {
   std::string error;
-  ASSERT_TRUE(server.Open(0, false, false, &error)) << error;
-  QueryResponder responder(1, 2, RateLimiter::Limits{});
-  ServerBrowser browser;
+  ASSERT_TRUE(server->Open(0, false, false, &error)) << error;
   BrowserOptions options;
   options.lan_addresses = {"127.255.255.255"};
-  options.discovery_port = server.Port();  // nothing answers pings there
-  ASSERT_TRUE(browser.Open(options, &error)) << error;
+  options.discovery_port = server->Port();
+  ASSERT_TRUE(browser->Open(options, &error)) << error;
+}
+
+TEST(ServerBrowser, QueriesAnAddressThroughTheChallenge) {
+  UdpSocket server;
+  QueryResponder responder(1, 2, RateLimiter::Limits{});
+  ServerBrowser browser;
+  ASSERT_NO_FATAL_FAILURE(OpenServerAndBrowser(&server, &browser));
   browser.QueryDirect("127.0.0.1:" + std::to_string(server.Port()), Now());
   RunUntilIdle(&browser, [&] {
     Serve(&server,
@@ -85,6 +90,39 @@ TEST(ServerBrowser, QueriesAnAddressThroughTheChallenge) {
   EXPECT_LT(e.ping_ms, 1000.0);
   EXPECT_EQ(responder.Stats().challenged, 1u);
   EXPECT_EQ(responder.Stats().answered, 1u);
+}
+
+// Find games' Favourite and Forget: the Favourites section follows at once, with no Refresh.
+TEST(ServerBrowser, ANewFavouriteIsListedAndAskedAtOnceAndAForgottenOneGoes) {
+  UdpSocket server;
+  QueryResponder responder(1, 2, RateLimiter::Limits{});
+  ServerBrowser browser;
+  ASSERT_NO_FATAL_FAILURE(OpenServerAndBrowser(&server, &browser));
+  const std::string address = "127.0.0.1:" + std::to_string(server.Port());
+  const auto serve = [&] {
+    Serve(&server,
+          [&](std::span<const uint8_t> b, const ENetAddress& from, std::vector<uint8_t>* reply) {
+            responder.Handle(
+                b, from.host, from.port, Now(), [] { return Info("den"); }, reply);
+          });
+  };
+  browser.QueryDirect(address, Now());
+  RunUntilIdle(&browser, serve);
+  ASSERT_EQ(browser.Entries().size(), 1u);
+
+  browser.QueryFavourite(address, Now());
+  ASSERT_EQ(browser.Entries().size(), 2u);  // listed before any answer
+  EXPECT_EQ(browser.Entries()[1].source, BrowserSource::kFavourite);
+  RunUntilIdle(&browser, serve);
+  ASSERT_EQ(browser.Entries()[1].state, BrowserState::kAnswered)
+      << StateName(browser.Entries()[1].state);
+  EXPECT_EQ(browser.Entries()[1].info.name, "den");
+  browser.QueryFavourite(address, Now());
+  EXPECT_EQ(browser.Entries().size(), 2u);  // one row an address
+
+  browser.ForgetFavourite(address);
+  ASSERT_EQ(browser.Entries().size(), 1u);
+  EXPECT_EQ(browser.Entries()[0].source, BrowserSource::kDirect);
 }
 
 TEST(ServerBrowser, HearsEveryServerOnTheSharedDiscoveryPort) {
