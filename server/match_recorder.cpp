@@ -41,6 +41,8 @@ bool MatchRecorder::Begin(const std::string& dir, const DemoHeader& header, cons
   connect.kind = NetEvent::Kind::kConnect;
   writer_.Write(0, connect);
   Message(now_s, kChannelReliable, Encode(welcome));
+  writer_.Flush();
+  flushed_s_ = now_s;
   return true;
 }
 
@@ -67,6 +69,12 @@ void MatchRecorder::Snapshot(double now_s, const std::shared_ptr<const SnapshotF
   msg.history.assign(history.begin(), history.end());
   Message(now_s, kChannelUnreliable, Encode(msg));
   last_world_ = world;
+  // At most a second of the match sits in the stdio buffer: a server killed (SIGKILL, a crash)
+  // leaves a demo that plays to within a second of its end. One write a second costs nothing.
+  if (now_s - flushed_s_ >= kFlushInterval_s) {
+    writer_.Flush();
+    flushed_s_ = now_s;
+  }
 }
 
 bool MatchRecorder::End(std::string* error) {

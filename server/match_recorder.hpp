@@ -40,6 +40,8 @@ class MatchRecorder {
   DemoWriter writer_;
   std::string path_;
   double origin_s_ = 0.0;
+  static constexpr double kFlushInterval_s = 0.5;  // half the second a crash may lose
+  double flushed_s_ = 0.0;  // when the file was last handed to the OS (the caller's clock)
   std::shared_ptr<const SnapshotFrame> last_world_;
   SnapshotFanout fanout_;
   std::vector<uint8_t> payload_;

@@ -111,6 +111,11 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       std::fprintf(stderr, "howl: %s\n", error.c_str());
       return 2;
     }
+    // A recording that did not finish plays to its last whole record; the player is told.
+    if (!demo.cut_short.empty()) {
+      std::fprintf(stderr, "howl: %s: %s; playing what it holds\n", opt.demo_path.c_str(),
+                   demo.cut_short.c_str());
+    }
   } else if (!LoadLevel(opt.level_path, &level, &error)) {
     return Fail(error);
   }

@@ -47,6 +47,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "howl-demo: %s\n", error.c_str());
     return kExitBadInput;
   }
+  // A recording that did not finish (its writer was killed) plays to its last whole record.
+  if (!demo.cut_short.empty()) {
+    std::fprintf(stderr, "howl-demo: %s: %s; replaying what it holds\n", path.c_str(),
+                 demo.cut_short.c_str());
+  }
   howl::Level level;
   if (!howl::LoadDemoLevel(demo.header, level_path, &level, &error)) {
     std::fprintf(stderr, "howl-demo: %s\n", error.c_str());
@@ -81,6 +86,8 @@ int main(int argc, char** argv) {
   };
   std::vector<Round> rounds;
   std::map<uint8_t, std::string> names;
+  // Each player's match total, from the last score event: known whether or not a round ended.
+  std::map<uint8_t, int> totals;
   const double step = 1.0 / demo.header.tick_rate;
   for (double t = 0.0;; t += step) {
     replay.SeekTo(std::min(t, replay.Duration()));
@@ -89,7 +96,8 @@ int main(int argc, char** argv) {
       if (e.phase == howl::RoundPhase::kIntermission) rounds.push_back({e.round, e.scores});
     }
     s.TakeShots();
-    s.TakeScores();
+    for (const howl::ScoreEvent& e : s.TakeScores())
+      totals[e.player] = static_cast<int>(e.score);
     for (const auto& [id, name] : s.Names())
       names[id] = name;
     if (s.InMatch()) {
@@ -119,7 +127,8 @@ int main(int argc, char** argv) {
     out["rigs"] = demo.header.rigs;
     out["players"] = nlohmann::json::array();
     for (const auto& [id, name] : names)
-      out["players"].push_back({{"id", id}, {"name", name}});
+      out["players"].push_back({{"id", id}, {"name", name}, {"score", totals[id]}});
+    if (!demo.cut_short.empty()) out["cut_short"] = demo.cut_short;
     out["rounds"] = nlohmann::json::array();
     for (const Round& r : rounds) {
       nlohmann::json round;
@@ -138,6 +147,10 @@ int main(int argc, char** argv) {
               names.size());
   std::printf("animation: %s\n",
               howl::FidelitySummary(howl::FidelityReport(fidelity)["worst"]).c_str());
+  std::string scores = "scores:";
+  for (const auto& [id, name] : names)
+    scores += " " + name + " " + std::to_string(totals[id]);
+  std::printf("%s\n", scores.c_str());
   for (const Round& r : rounds) {
     std::string line = "round " + std::to_string(r.number) + ":";
     for (const howl::RosterEntry& e : r.scores)

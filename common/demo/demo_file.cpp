@@ -198,19 +198,25 @@ bool ParseDemo(std::span<const uint8_t> bytes, Demo* demo, std::string* error) {
              std::to_string(base + start) + ": " + what;
     return false;
   };
+  // The file ends at or inside the record at `start`: keep the records before it.
+  auto cut = [&](size_t start) {
+    const double at_s =
+        demo->records.empty() ? 0.0 : static_cast<double>(demo->records.back().time_us) * 1e-6;
+    char when[32];
+    std::snprintf(when, sizeof when, "%.1f", at_s);
+    demo->cut_short = "cut short at byte " + std::to_string(base + start) + " after " +
+                      std::to_string(demo->records.size()) + " records (" + when +
+                      " s): the recording did not finish";
+    return true;
+  };
   uint64_t last_time = 0;
   while (true) {
     const size_t start = in.Offset();
     uint8_t kind;
-    if (!in.U8(&kind)) {
-      *error = "cut short after " + std::to_string(demo->records.size()) +
-               " records (no end record at byte " + std::to_string(base + start) +
-               "): the recording did not finish";
-      return false;
-    }
+    if (!in.U8(&kind)) return cut(start);
     if (kind == kEnd) {
       uint32_t count;
-      if (!in.U32(&count)) return record_error(start, "end record cut short");
+      if (!in.U32(&count)) return cut(start);
       if (count != demo->records.size()) {
         return record_error(start, "end record counts " + std::to_string(count) +
                                        " records, the file has " +
@@ -222,7 +228,7 @@ bool ParseDemo(std::span<const uint8_t> bytes, Demo* demo, std::string* error) {
       return true;
     }
     DemoRecord r;
-    if (!in.U64(&r.time_us)) return record_error(start, "cut short in its time");
+    if (!in.U64(&r.time_us)) return cut(start);
     if (r.time_us < last_time) return record_error(start, "time goes backwards");
     last_time = r.time_us;
     switch (kind) {
@@ -233,22 +239,19 @@ bool ParseDemo(std::span<const uint8_t> bytes, Demo* demo, std::string* error) {
         r.event.kind = NetEvent::Kind::kReceive;
         uint8_t channel;
         uint32_t length;
-        if (!in.U8(&channel) || !in.U32(&length)) return record_error(start, "cut short");
+        if (!in.U8(&channel) || !in.U32(&length)) return cut(start);
         if (channel >= kChannelCount) return record_error(start, "bad channel");
         if (length > kMaxPacketBytes) {
           return record_error(start, "packet of " + std::to_string(length) + " bytes (limit " +
                                          std::to_string(kMaxPacketBytes) + ")");
         }
         r.event.channel = channel;
-        if (!in.Bytes(&r.event.bytes, length)) {
-          return record_error(start, "cut short: its packet needs " + std::to_string(length) +
-                                         " bytes, " + std::to_string(in.Left()) + " left");
-        }
+        if (!in.Bytes(&r.event.bytes, length)) return cut(start);
         break;
       }
       case kDisconnect:
         r.event.kind = NetEvent::Kind::kDisconnect;
-        if (!in.U32(&r.event.data)) return record_error(start, "cut short");
+        if (!in.U32(&r.event.data)) return cut(start);
         break;
       default:
         return record_error(start, "unknown record kind " + std::to_string(kind));
@@ -346,6 +349,10 @@ void DemoWriter::Write(uint64_t time_us, const NetEvent& event) {
   if (!AppendRecord(last_time_us_, event, &bytes)) return;
   Put(bytes);
   ++records_;
+}
+
+void DemoWriter::Flush() {
+  if (file_ != nullptr && std::fflush(file_) != 0) failed_ = true;
 }
 
 bool DemoWriter::Close(std::string* error) {

@@ -9,8 +9,9 @@
 //   records u8 kind | u64 time (microseconds since the recording began) | payload
 //           kConnect: nothing; kReceive: u8 channel | u32 length | bytes; kDisconnect: u32 reason
 //   end     u8 kEnd | u32 record count
-// str is u16 length | bytes. The end record is written on a clean close; a file without it was
-// cut short and is refused, so a playback never shows a match that ends early without saying so.
+// str is u16 length | bytes. The end record is written on a clean close. A file without it was
+// cut short (a server or client killed mid-match): it is read up to its last whole record, and
+// Demo::cut_short says where, so a playback never ends early without saying so.
 #pragma once
 
 #include <cstdint>
@@ -53,13 +54,17 @@ struct DemoRecord {
 struct Demo {
   DemoHeader header;
   std::vector<DemoRecord> records;  // by time, never decreasing
+  // Empty for a whole file; else one line saying where the file ends before its end record
+  // (the records before that point are all here).
+  std::string cut_short;
   double DurationS() const {
     return records.empty() ? 0.0 : static_cast<double>(records.back().time_us) * 1e-6;
   }
 };
 
-// Parses a whole demo. False with a one-line *error saying what is wrong and where: not a demo,
-// another format or protocol version, a field out of its bounds, or a file cut short.
+// Parses a demo. False with a one-line *error saying what is wrong and where: not a demo, another
+// format or protocol version, a header cut short, or a record out of its bounds. A file that
+// ends inside or after a record without its end record parses, with demo->cut_short set.
 bool ParseDemo(std::span<const uint8_t> bytes, Demo* demo, std::string* error);
 // Reads and parses `path` (at most kMaxDemoBytes); *error starts with the path.
 bool LoadDemo(const std::string& path, Demo* demo, std::string* error);
@@ -83,6 +88,9 @@ class DemoWriter {
   // Appends one transport event (kNone is ignored). `time_us` earlier than the previous
   // record's is written as the previous one's, so the file stays in order.
   void Write(uint64_t time_us, const NetEvent& event);
+  // Hands what is written so far to the operating system, so a process killed after this loses
+  // none of it.
+  void Flush();
   // Writes the end record and closes; false when a write failed along the way.
   bool Close(std::string* error);
   uint32_t Records() const { return records_; }

@@ -27,8 +27,20 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
     return 0;
   }
   const std::vector<uint8_t> again = howl::SerializeDemo(demo);
-  if (again.size() != size || std::memcmp(again.data(), data, size) != 0) {
-    std::fprintf(stderr, "fuzz_demo: a parsed demo does not serialize to its bytes\n");
+  if (demo.cut_short.empty()) {
+    if (again.size() != size || std::memcmp(again.data(), data, size) != 0) {
+      std::fprintf(stderr, "fuzz_demo: a parsed demo does not serialize to its bytes\n");
+      std::abort();
+    }
+    return 0;
+  }
+  // Cut short: what was kept, without the end record SerializeDemo adds (u8 kind, u32 count),
+  // is the file's beginning, and the message is one line.
+  constexpr size_t kEndRecordBytes = 5;
+  const size_t kept = again.size() - kEndRecordBytes;
+  if (kept > size || std::memcmp(again.data(), data, kept) != 0 ||
+      demo.cut_short.find('\n') != std::string::npos) {
+    std::fprintf(stderr, "fuzz_demo: a demo cut short keeps other bytes than its beginning\n");
     std::abort();
   }
   return 0;

@@ -42,11 +42,13 @@ with tempfile.TemporaryDirectory() as tmp:
         logged = {r["round"]: r for r in map(json.loads, f.read().splitlines())}
     server_demos = sorted(os.listdir(record_dir))
     check(len(server_demos) == 1, f"the server recorded one match ({server_demos})")
+    durations = {}
     for path, source, by in ((demo_path, "client", "bot-0"),
                              (os.path.join(record_dir, server_demos[0]), "server", "server")):
         result = run_demo(path, "--report", "json")
         check(result.returncode == 0, f"howl-demo plays the {source}'s recording: {result.stderr}")
         report = json.loads(result.stdout)
+        durations[source] = report["duration_s"]
         check(report["level"] == "arena.gltf" and report["recorded_by"] == by
               and report["source"] == source,
               f"{source}: the header names the level and the recorder: {report['level']}, "
@@ -67,14 +69,29 @@ with tempfile.TemporaryDirectory() as tmp:
 
     with open(demo_path, "rb") as f:
         data = f.read()
+    # Cut short, as a killed writer leaves it: replayed to its last whole record, with one
+    # line saying where it ends.
+    cut_path = os.path.join(tmp, "cut_short.howldemo")
+    with open(cut_path, "wb") as f:
+        f.write(data[: len(data) * 2 // 3])
+    whole_duration = durations["client"]
+    result = run_demo(cut_path, "--report", "json")
+    lines = result.stderr.strip().splitlines()
+    check(result.returncode == 0, f"cut short: replayed, exit 0 ({result.returncode}: "
+                                  f"{result.stderr.strip()[-300:]})")
+    check(len(lines) == 1 and lines[0].startswith("howl-demo: ") and "cut short at byte" in lines[0],
+          f"cut short: one line saying where: {result.stderr.strip()!r}")
+    if result.returncode == 0:
+        cut = json.loads(result.stdout)
+        check(0 < cut["duration_s"] < whole_duration and "cut_short" in cut,
+              f"cut short: {cut['duration_s']:.1f} s of the {whole_duration:.1f} s")
     bad = {}
-    bad["cut short"] = data[: len(data) * 2 // 3]
     # The protocol version is the u16 after the 8-byte magic and the u16 format version.
     old = bytearray(data)
     old[10] = (old[10] - 1) & 0xFF
     bad["older protocol"] = bytes(old)
     bad["garbage"] = bytes((i * 131 + 7) & 0xFF for i in range(5000))
-    expect = {"cut short": "cut short", "older protocol": "protocol version",
+    expect = {"older protocol": "protocol version",
               "garbage": "not a howl demo"}
     for name, content in bad.items():
         path = os.path.join(tmp, name.replace(" ", "_") + ".howldemo")

@@ -1,8 +1,8 @@
 """howl --demo in the real client under Xvfb (howl-check, fixed 1/60 s steps): a demo recorded
 by a bot watching four playing bots is played back from two seek positions. Both runs exit 0,
 --stats reports the playback's animation of every recorded player with no non-finite tick, and
-the two pictures differ (the players moved between the two moments). A garbage file and a demo
-cut short given to --demo each give one line on stderr and exit 2.
+the two pictures differ (the players moved between the two moments). A garbage file given to
+--demo gives one line on stderr and exit 2; a demo cut short plays, saying where it ends.
 HOWL_KEEP_SCREENSHOT=DIR keeps the pictures (demo_seek_3.png, demo_seek_9.png)."""
 
 import os
@@ -60,8 +60,7 @@ with tempfile.TemporaryDirectory() as tmp:
 
     with open(demo, "rb") as f:
         data = f.read()
-    bad = {"garbage": bytes((i * 37 + 11) & 0xFF for i in range(3000)),
-           "cut short": data[: len(data) // 2]}
+    bad = {"garbage": bytes((i * 37 + 11) & 0xFF for i in range(3000))}
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
     for name, content in bad.items():
         path = os.path.join(tmp, name.replace(" ", "_") + ".howldemo")
@@ -74,4 +73,15 @@ with tempfile.TemporaryDirectory() as tmp:
         expect(proc.returncode == 2, f"{name}: exit 2 ({proc.returncode}): {proc.stderr}")
         expect(len(lines) == 1, f"{name}: one line on stderr: {proc.stderr!r}")
         print(f"ok: {name}: exit 2, {lines[0]}")
+    # Cut short, as a killed writer leaves it: played to its last whole record, saying so once.
+    path = os.path.join(tmp, "cut_short.howldemo")
+    with open(path, "wb") as f:
+        f.write(data[: len(data) // 2])
+    proc = subprocess.run([xvfb, "-a", "-s", "-screen 0 640x360x24", check, "--demo", path,
+                           "--frames", "5"], env=env, capture_output=True, text=True, timeout=60)
+    lines = [line for line in proc.stderr.splitlines() if line.startswith("howl")]
+    expect(proc.returncode == 0, f"cut short: played, exit 0 ({proc.returncode}): {proc.stderr}")
+    expect(len(lines) == 1 and "cut short at byte" in lines[0] and "playing what it holds" in lines[0],
+           f"cut short: one line saying where: {proc.stderr!r}")
+    print(f"ok: cut short: played, {lines[0] if lines else ''}")
     print("demo playback: ok")

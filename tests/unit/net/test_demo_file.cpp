@@ -77,22 +77,47 @@ TEST(DemoFile, WriterWritesWhatParseReads) {
   std::filesystem::remove(path);
 }
 
-TEST(DemoFile, EveryTruncationIsRefusedWithItsPlace) {
-  const std::vector<uint8_t> bytes = SerializeDemo(SampleDemo());
-  // Every strict prefix, including the one that only lacks the end record's count.
+// A recording whose writer was killed: every prefix of a demo that holds the header parses, keeps
+// the records it holds whole, and says where it was cut; a shorter one is refused.
+TEST(DemoFile, ATruncatedFileKeepsItsWholeRecordsAndSaysWhereItWasCut) {
+  const Demo whole = SampleDemo();
+  const std::vector<uint8_t> bytes = SerializeDemo(whole);
+  // Where the header and then each record end: SerializeDemo's bytes of the first k records,
+  // without the end record it adds (u8 kind, u32 count).
+  constexpr size_t kEndRecordBytes = 5;
+  std::vector<size_t> ends;
+  Demo partial = whole;
+  partial.records.clear();
+  ends.push_back(SerializeDemo(partial).size() - kEndRecordBytes);
+  for (const DemoRecord& r : whole.records) {
+    partial.records.push_back(r);
+    ends.push_back(SerializeDemo(partial).size() - kEndRecordBytes);
+  }
   for (size_t n = 0; n < bytes.size(); ++n) {
     Demo demo;
     std::string error;
-    const std::span<const uint8_t> prefix(bytes.data(), n);
-    ASSERT_FALSE(ParseDemo(prefix, &demo, &error)) << "prefix of " << n << " bytes";
-    EXPECT_FALSE(error.empty());
-    EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+    const bool ok = ParseDemo(std::span<const uint8_t>(bytes.data(), n), &demo, &error);
+    if (n < ends[0]) {
+      ASSERT_FALSE(ok) << "a header of " << n << " bytes";
+      EXPECT_FALSE(error.empty());
+      EXPECT_EQ(error.find('\n'), std::string::npos) << error;
+      continue;
+    }
+    ASSERT_TRUE(ok) << "prefix of " << n << " bytes: " << error;
+    size_t kept = 0;
+    while (kept + 1 < ends.size() && ends[kept + 1] <= n)
+      ++kept;
+    EXPECT_EQ(demo.records.size(), kept) << "prefix of " << n << " bytes";
+    EXPECT_NE(demo.cut_short.find("cut short at byte " + std::to_string(ends[kept]) + " after " +
+                                  std::to_string(kept) + " records"),
+              std::string::npos)
+        << demo.cut_short;
+    EXPECT_EQ(demo.cut_short.find('\n'), std::string::npos);
   }
   Demo demo;
   std::string error;
-  // Cut inside the last packet: the message names the record and what is missing.
-  ASSERT_FALSE(ParseDemo(std::span<const uint8_t>(bytes.data(), bytes.size() - 20), &demo, &error));
-  EXPECT_NE(error.find("record"), std::string::npos) << error;
+  ASSERT_TRUE(ParseDemo(bytes, &demo, &error)) << error;
+  EXPECT_TRUE(demo.cut_short.empty()) << demo.cut_short;
 }
 
 TEST(DemoFile, GarbageIsNotADemo) {
