@@ -37,6 +37,7 @@ class AnimWolf : public CharacterSet {
     for (const SkinnedTexture& t : m.textures) {
       mesh_.textures.push_back({t.width, t.height, t.rgba, t.wrap_s, t.wrap_t});
     }
+    head_joint_ = TopJoint(*rig_);
   }
 
   const SkinnedMeshData& mesh() const override { return mesh_; }
@@ -107,11 +108,33 @@ class AnimWolf : public CharacterSet {
   }
 
  private:
+  // The joint standing highest in the rest pose, the tail's aside: the top of the head for a
+  // biped or a quadruped alike, whatever the rig's height. -1 for a skeleton without joints.
+  static int TopJoint(const CharacterRig& rig) {
+    std::vector<bool> tail(rig.rest_character().size(), false);
+    if (const ChainRuntime* t = rig.tail()) {
+      for (int j : t->joints) {
+        if (j >= 0 && static_cast<size_t>(j) < tail.size()) tail[static_cast<size_t>(j)] = true;
+      }
+    }
+    int top = -1;
+    for (size_t j = 0; j < rig.rest_character().size(); ++j) {
+      if (tail[j]) continue;
+      if (top < 0 ||
+          rig.rest_character()[j][3].y > rig.rest_character()[static_cast<size_t>(top)][3].y)
+        top = static_cast<int>(j);
+    }
+    return top;
+  }
+
   // Everything of the pose but the skinning matrices, from the animator's latest update.
-  static void Describe(const CharacterAnimator& anim, CharacterPose* pose) {
+  void Describe(const CharacterAnimator& anim, CharacterPose* pose) const {
     pose->model = glm::mat4(1.0f);  // skinning matrices are already in world space
     pose->muzzle = glm::vec3(anim.MuzzleWorld()[3]);
-    pose->head = glm::vec3(anim.CharacterToWorld() * glm::vec4(0.0f, 1.75f, 0.0f, 1.0f));
+    const auto joints = anim.JointWorldMatrices();
+    pose->head = head_joint_ >= 0 && static_cast<size_t>(head_joint_) < joints.size()
+                     ? glm::vec3(joints[static_cast<size_t>(head_joint_)][3])
+                     : glm::vec3(anim.CharacterToWorld()[3]);
     pose->feet.assign(anim.Feet().begin(), anim.Feet().end());
     const AnimDebug& d = anim.Debug();
     pose->ik_targets.clear();
@@ -128,6 +151,7 @@ class AnimWolf : public CharacterSet {
   }
 
   std::unique_ptr<CharacterRig> rig_;
+  int head_joint_ = -1;  // TopJoint: where name tags sit
   const CollisionWorld* world_;
   SkinnedMeshData mesh_;
   std::map<uint32_t, std::unique_ptr<CharacterAnimator>> animators_;
