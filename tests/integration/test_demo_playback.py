@@ -62,6 +62,10 @@ with tempfile.TemporaryDirectory() as tmp:
         data = f.read()
     bad = {"garbage": bytes((i * 37 + 11) & 0xFF for i in range(3000))}
     env = dict(os.environ, LIBGL_ALWAYS_SOFTWARE="1", XDG_CONFIG_HOME=tmp)
+    if "ASAN_OPTIONS" in env:
+        # As in run_client: Mesa's driver leaves two small allocations LeakSanitizer cannot
+        # attribute; the playback that opens a window (the demo cut short) would trip on them.
+        env["ASAN_OPTIONS"] += ":detect_leaks=0"
     for name, content in bad.items():
         path = os.path.join(tmp, name.replace(" ", "_") + ".howldemo")
         with open(path, "wb") as f:
