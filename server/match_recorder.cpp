@@ -70,7 +70,7 @@ void MatchRecorder::Snapshot(double now_s, const std::shared_ptr<const SnapshotF
   Message(now_s, kChannelUnreliable, Encode(msg));
   last_world_ = world;
   // At most a second of the match sits in the stdio buffer: a server killed (SIGKILL, a crash)
-  // leaves a demo that plays to within a second of its end. One write a second costs nothing.
+  // leaves a demo that plays to within a second of its end; two writes a second cost nothing.
   if (now_s - flushed_s_ >= kFlushInterval_s) {
     writer_.Flush();
     flushed_s_ = now_s;
