@@ -22,6 +22,7 @@ struct MatchEvent {
   uint8_t player = 0;
   uint8_t target = 0;
   uint16_t round = 0;
+  float distance_m = 0.0f;  // kScored: muzzle to the hit on the target, metres (for the log)
 };
 
 class Match {

@@ -2,6 +2,8 @@
 // cooldown, hit-scan against the world as the shooter saw it (lag compensation), and the match
 // events a hit produces, logged, persisted and broadcast.
 #include <algorithm>
+#include <cstdio>
+#include <string>
 
 #include <nlohmann/json.hpp>
 
@@ -11,6 +13,16 @@
 #include "server/server.hpp"
 
 namespace howl {
+
+namespace {
+
+std::string Fixed1(float value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.1f", static_cast<double>(value));
+  return text;
+}
+
+}  // namespace
 
 void Server::SimulateInput(Client& client, const InputCmd& cmd) {
   StepPlayer(world_, move_params_, cmd, &client.move);
@@ -63,7 +75,11 @@ void Server::Fire(Client& client, const InputCmd& cmd) {
   shot.hit = result.hit;
   shot.hit_index = result.index;
   Broadcast(Encode(shot), kChannelReliable);
-  if (result.hit == HitKind::kTarget) match_->OnTargetHit(client.id, result.index, Now(), &events_);
+  if (result.hit == HitKind::kTarget) {
+    const size_t first = events_.size();
+    match_->OnTargetHit(client.id, result.index, Now(), &events_);
+    if (events_.size() > first) events_[first].distance_m = result.distance;
+  }
 }
 
 void Server::ApplyMatchEvents() {
@@ -75,7 +91,7 @@ void Server::ApplyMatchEvents() {
         Log("score id=" + std::to_string(e.player) + " name=" + c.name +
             " target=" + level_.targets[e.target].name + " total=" + std::to_string(score.total) +
             " round_score=" + std::to_string(score.round) +
-            " round=" + std::to_string(match_->Round()));
+            " round=" + std::to_string(match_->Round()) + " distance=" + Fixed1(e.distance_m));
         ScoreEvent msg;
         msg.player = e.player;
         msg.target = e.target;

@@ -23,6 +23,7 @@ uniform vec3 u_fog_color;
 uniform float u_fog_density;      // per metre
 uniform sampler2DShadow u_shadow_map;
 uniform float u_shadow_texel;     // 1 / shadow map size
+uniform float u_opacity;          // 1 solid; less drops that share of pixels (a near character)
 
 out vec4 frag_color;
 
@@ -41,6 +42,13 @@ float Shadow(vec3 n) {
 }
 
 void main() {
+  if (u_opacity < 1.0) {
+    // Screen-door fade on a 4x4 ordered dither: no sorting, and what is behind shows through.
+    const float kBayer[16] = float[16](0.0, 8.0, 2.0, 10.0, 12.0, 4.0, 14.0, 6.0, 3.0, 11.0, 1.0,
+                                       9.0, 15.0, 7.0, 13.0, 5.0);
+    ivec2 cell = ivec2(gl_FragCoord.xy) & 3;
+    if ((kBayer[cell.y * 4 + cell.x] + 0.5) / 16.0 >= u_opacity) discard;
+  }
   vec3 n = normalize(v_normal);
   if (!gl_FrontFacing) n = -n;
   vec3 albedo = texture(u_base_color_texture, v_uv).rgb * u_color.rgb;

@@ -27,6 +27,7 @@
 #include "client/core/demo_replay.hpp"
 #include "client/core/favourites.hpp"
 #include "client/core/session.hpp"
+#include "common/sim/aim_point.hpp"
 #include "common/sim/gun_pose.hpp"
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
@@ -35,7 +36,6 @@ namespace howl {
 
 namespace {
 
-constexpr float kAimRange = 100.0f;           // metres, matches the shot range
 constexpr float kFixedStep_s = 1.0f / 60.0f;  // seconds a frame advances when the hook fixes steps
 constexpr double kMaxStep_s = 0.1;            // longer wall-clock frames are clamped to this
 
@@ -56,6 +56,20 @@ void PrintFidelity(const std::vector<PlayerFidelity>& players) {
                 p["slide_max_mm"].get<double>(), p["penetration_max_mm"].get<double>(),
                 p["roll_max_deg"].get<double>());
   }
+}
+
+// What the crosshair covers in the frame on screen (the view drawn last, which the player
+// clicked on): a target or another player where it is drawn, else the level.
+glm::vec3 CrosshairAimPoint(const Ray& ray, const CollisionWorld& world, const GameView& view) {
+  std::vector<ShotTarget> targets;
+  targets.reserve(view.targets.size());
+  for (const GameTarget& t : view.targets)
+    targets.push_back({t.position, t.radius});
+  std::vector<ShotPlayer> players;
+  for (const GamePlayer& p : view.players) {
+    if (!p.is_local && p.id <= 255) players.push_back({static_cast<uint8_t>(p.id), p.feet});
+  }
+  return AimPointOnRay(world, MoveParams{}, ray.origin, ray.dir, targets, players);
 }
 
 int Fail(const std::string& error) {
@@ -242,8 +256,13 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     steer.cursor_px = &cursor;
     hook->Steer(&steer);
     command.aim_point =
-        steer.aim_point ? *steer.aim_point
-                        : AimPoint(camera.ScreenRay(cursor, window_px, fov_deg), &world, kAimRange);
+        steer.aim_point
+            ? *steer.aim_point
+            : CrosshairAimPoint(camera.ScreenRay(cursor, window_px, fov_deg), world, game->view());
+    // A target beside the player is beyond the gun's turn from the camera's facing: the body
+    // turns to it, and the keys still move along the camera.
+    if (steer.local != nullptr)
+      FaceBody(FacingForAim(steer.local->feet, command.yaw, command.aim_point), &command);
 
     if (game->Watching() && playing) demo_controls.Apply(input, camera.yaw(), dt, game.get());
     Clock::time_point t0 = Clock::now();

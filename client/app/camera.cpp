@@ -169,10 +169,4 @@ bool OrbitCamera::WorldToScreen(const glm::vec3& world, glm::vec2 window_px, flo
   return true;
 }
 
-glm::vec3 AimPoint(const Ray& ray, const CollisionWorld* world, float max_distance) {
-  RayHit hit;
-  if (world && world->Raycast(ray.origin, ray.dir, max_distance, &hit)) return hit.point;
-  return ray.origin + ray.dir * max_distance;
-}
-
 }  // namespace howl

@@ -74,7 +74,4 @@ class OrbitCamera {
   float hold_yaw_ = 0.0f, hold_pitch_ = 0.0f, hold_distance_ = 0.0f;
 };
 
-// Aim point for a ray: the first level hit, or `max_distance` along the ray.
-glm::vec3 AimPoint(const Ray& ray, const CollisionWorld* world, float max_distance);
-
 }  // namespace howl

@@ -14,6 +14,10 @@ namespace {
 
 constexpr float kLaserFade_s = 0.2f;   // seconds a laser takes to fade out
 constexpr float kNameTagLift = 0.35f;  // metres above the top of the head
+// The local player fades out as the camera comes closer to its head than this (metres), and is
+// gone inside kHideDistance: pressed against a wall, the camera still shows the aim.
+constexpr float kFadeDistance = 1.6f;
+constexpr float kHideDistance = 0.7f;
 
 // Fur tints (multiplying the model's colours). The local player is a saturated fox orange that
 // nothing in the arena shares, so you find yourself at a glance; the others wear natural wolf
@@ -88,6 +92,12 @@ void BuildRenderFrame(const GameView& view, const std::vector<CharacterPose>& po
     frame->characters[i].model = poses[i].model;
     frame->characters[i].joints = poses[i].joints;
     frame->characters[i].tint = PlayerTint(view.players[i]);
+    frame->characters[i].opacity = 1.0f;
+    if (view.players[i].is_local) {
+      const float near = glm::distance(camera.eye(), poses[i].head);
+      frame->characters[i].opacity =
+          std::clamp((near - kHideDistance) / (kFadeDistance - kHideDistance), 0.0f, 1.0f);
+    }
   }
   frame->spheres.clear();
   frame->glows.clear();

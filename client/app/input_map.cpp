@@ -1,5 +1,9 @@
 #include "client/app/input_map.hpp"
 
+#include <cmath>
+
+#include "common/sim/movement.hpp"
+
 namespace howl {
 
 namespace {
@@ -30,6 +34,18 @@ PlayerCommand MapCommand(const InputState& input, const KeyBindings& keys, float
     command.fire = input.mouse_pressed[kMouseLeft] && mouse_free;
   }
   return command;
+}
+
+void FaceBody(float body_yaw, PlayerCommand* command) {
+  glm::vec3 wish =
+      YawForward(command->yaw) * command->forward + YawRight(command->yaw) * command->right;
+  // The movement code takes each axis in -1..1: a diagonal is made unit before it is turned, so
+  // no axis is cut off.
+  const float len = std::sqrt(wish.x * wish.x + wish.z * wish.z);
+  if (len > 1.0f) wish /= len;
+  command->forward = wish.x * YawForward(body_yaw).x + wish.z * YawForward(body_yaw).z;
+  command->right = wish.x * YawRight(body_yaw).x + wish.z * YawRight(body_yaw).z;
+  command->yaw = body_yaw;
 }
 
 }  // namespace howl

@@ -26,4 +26,8 @@ ToggleKeys MapToggleKeys(const InputState& input, const KeyBindings& keys);
 PlayerCommand MapCommand(const InputState& input, const KeyBindings& keys, float camera_yaw,
                          bool keys_live, bool mouse_free);
 
+// Turns the body to `body_yaw` (radians) with the keys still moving along the camera: the
+// movement axes are rotated into the new facing, so the world direction of travel is kept.
+void FaceBody(float body_yaw, PlayerCommand* command);
+
 }  // namespace howl

@@ -104,6 +104,7 @@ struct Renderer::Impl {
     s.Set("u_tint", glm::vec3(1.0f));
     s.Set("u_shadow_texel", 1.0f / static_cast<float>(kShadowMapSize));
     s.Set("u_emissive", 0.0f);
+    s.Set("u_opacity", 1.0f);
     s.Set("u_grid", 0.0f);
     s.Set("u_use_vertex_color", 0);
   }
@@ -343,6 +344,7 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
     for (const CharacterDraw& c : f.characters) {
       r.skinned.Set("u_model", c.model);
       r.skinned.Set("u_tint", c.tint);
+      r.skinned.Set("u_opacity", c.opacity);
       r.skinned.SetArray("u_joints", c.joints.data(), joint_count(c));
       for (const SkinnedPartData& part : r.character_parts) {
         r.skinned.Set("u_color", part.base_color);
@@ -356,6 +358,7 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
       }
     }
     r.white.Bind(kBaseColorUnit);
+    r.skinned.Set("u_opacity", 1.0f);
   }
 
   // Glowing things: depth-tested against the scene, not writing depth, added on top.

@@ -54,6 +54,9 @@ struct CharacterDraw {
   // The player's coat, linear RGB: multiplies the model's own albedo (texture, base colour and
   // vertex colours), so its pattern still shows through.
   glm::vec3 tint{1.0f};
+  // 1 solid; less drops that share of its pixels (the local player when the camera is pressed
+  // close to it), so what it would hide shows through. Its shadow stays whole.
+  float opacity = 1.0f;
 };
 
 struct SphereDraw {

@@ -34,4 +34,17 @@ GunPose ComputeGunPose(const glm::vec3& feet, float yaw, const glm::vec3& aim_po
   return g;
 }
 
+float FacingForAim(const glm::vec3& feet, float yaw, const glm::vec3& aim_point,
+                   const GunMount& mount, float margin) {
+  // From the pivot's height over the feet; the pivot's own offset in the yaw frame is small
+  // beside the margin.
+  const glm::vec3 to = aim_point - feet;
+  if (!Finite(to) || !std::isfinite(yaw) || to.x * to.x + to.z * to.z < 1e-4f) return yaw;
+  const float aim_yaw = std::atan2(to.x, to.z);
+  const float off = std::remainder(aim_yaw - yaw, 6.283185307179586f);
+  const float limit = std::max(mount.max_yaw - margin, 0.0f);
+  if (std::abs(off) <= limit) return yaw;
+  return aim_yaw - std::copysign(limit, off);
+}
+
 }  // namespace howl

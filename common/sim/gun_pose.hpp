@@ -32,4 +32,10 @@ struct GunPose {
 GunPose ComputeGunPose(const glm::vec3& feet, float yaw, const glm::vec3& aim_point,
                        const GunMount& mount = kPlayerGunMount);
 
+// The body's facing (radians about +Y) that lets the gun reach `aim_point`: `yaw` while the aim
+// lies within the mount's turn of it, else turned toward the aim just far enough that it lies
+// `margin` radians inside the mount's turn, so a target beside the player is still hit.
+float FacingForAim(const glm::vec3& feet, float yaw, const glm::vec3& aim_point,
+                   const GunMount& mount = kPlayerGunMount, float margin = 0.2617994f);
+
 }  // namespace howl

@@ -3,8 +3,9 @@ by a bot watching four playing bots is played back from two seek positions. Both
 --stats reports the playback's animation of every recorded player with no non-finite tick, and
 the two pictures differ (the players moved between the two moments). A garbage file given to
 --demo gives one line on stderr and exit 2; a demo cut short plays, saying where it ends.
-HOWL_KEEP_SCREENSHOT=DIR keeps the pictures (demo_seek_3.png, demo_seek_9.png)."""
+HOWL_KEEP_SCREENSHOT=DIR keeps the pictures (demo_seek_S.png for each seek S)."""
 
+import json
 import os
 import re
 import shutil
@@ -40,8 +41,18 @@ with tempfile.TemporaryDirectory() as tmp:
     finally:
         server.kill()
 
+    # The seek positions come from the demo's own length: a watcher starved on a loaded machine
+    # records less than its --duration, and a seek past the last packet shows a view that no
+    # longer moves.
+    report = subprocess.run([os.path.join(args.bin_dir, "howl-demo"), demo, "--report", "json"],
+                            capture_output=True, text=True, timeout=120)
+    expect(report.returncode == 0, f"howl-demo read the demo: {report.stderr}")
+    duration = json.loads(report.stdout)["duration_s"]
+    expect(duration >= 8.0, f"the watcher recorded {duration:.1f} s (at least 8 s)")
+    early, late = 3, int(duration * 0.75)
+    print(f"ok: the demo lasts {duration:.1f} s; seeking to {early} s and {late} s")
     rows = {}
-    for seek in (3, 9):
+    for seek in (early, late):
         out, rows[seek] = run_client(check, xvfb, tmp, f"demo_seek_{seek}",
                                      ["--demo", demo, "--seek", str(seek), "--frames", "30"])
         m = re.search(r"animation fidelity over (\d+) players, (\d+) ticks: .* (\d+) non-finite",
@@ -51,12 +62,12 @@ with tempfile.TemporaryDirectory() as tmp:
                f"seek {seek}: {m.group(1)} players animated (at least the four playing), "
                f"{m.group(3)} non-finite ticks")
         print(f"ok: seek {seek}: {m.group(1)} players, {m.group(2)} ticks animated")
-    a, b = rows[3], rows[9]
+    a, b = rows[early], rows[late]
     changed = sum(1 for ra, rb in zip(a, b) for pa, pb in zip(ra, rb)
                   if max(abs(pa[i] - pb[i]) for i in range(3)) > 30)
     share = changed / (1280 * 720)
     expect(share > 0.002, f"the two seek positions show different moments ({share:.2%} changed)")
-    print(f"ok: the pictures at 3 s and 9 s differ in {share:.2%} of pixels")
+    print(f"ok: the pictures at {early} s and {late} s differ in {share:.2%} of pixels")
 
     with open(demo, "rb") as f:
         data = f.read()
