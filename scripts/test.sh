@@ -11,6 +11,8 @@
 #   scripts/test.sh --quick  the first stage only
 #   scripts/test.sh --soak   the normal build, then the long soaks (CTest label "soak"): 64
 #                            players with animating watchers for minutes
+#   scripts/test.sh --person the normal build, then the client played as a person with real X
+#                            input (CTest label "person"), one part at a time
 # Exit status is non-zero if any test fails.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -19,8 +21,9 @@ case "${1:-}" in
   "") ;;
   --quick) mode=quick ;;
   --soak) mode=soak ;;
+  --person) mode=person ;;
   *)
-    echo "usage: scripts/test.sh [--quick | --soak]" >&2
+    echo "usage: scripts/test.sh [--quick | --soak | --person]" >&2
     exit 2
     ;;
 esac
@@ -40,8 +43,14 @@ if [ "$mode" = soak ]; then
   stage_done "soak tests"
   exit 0
 fi
+if [ "$mode" = person ]; then
+  # One at a time: the player's timing follows the client's frame rate.
+  (cd "$root/build" && ctest --output-on-failure -L person --timeout 600)
+  stage_done "person tests"
+  exit 0
+fi
 
-(cd "$root/build" && ctest --output-on-failure -j "$jobs" -LE soak --timeout 600)
+(cd "$root/build" && ctest --output-on-failure -j "$jobs" -LE 'soak|person' --timeout 600)
 stage_done "normal tests"
 
 if [ "$mode" = quick ]; then
@@ -54,5 +63,5 @@ CC=clang CXX=clang++ HOWL_BUILD_DIR="$root/build-asan" "$root/scripts/build.sh" 
 stage_done "sanitized build"
 export ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1
 export UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
-(cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE 'soak|bench' --timeout 900)
+(cd "$root/build-asan" && ctest --output-on-failure -j "$jobs" -LE 'soak|bench|person' --timeout 900)
 stage_done "sanitized tests"

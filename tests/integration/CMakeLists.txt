@@ -6,6 +6,10 @@
 # its X server on a display Xvfb picks, so none needs a RESOURCE_LOCK.
 set(HOWL_INTEGRATION_LABELS_rig rig)
 set(HOWL_INTEGRATION_LABELS_sound audio)
+# Played as a person (real X input, the screen read back): label "person", left out of the
+# default run until its pass rate over many runs is measured (scripts/test.sh --person).
+set(HOWL_INTEGRATION_LABELS_play_as_person person)
+set(HOWL_INTEGRATION_PARTS_play_as_person clean lag)
 set(HOWL_INTEGRATION_PARTS_hostile garbage-udp malformed no-hello idle speed invalid-input flood
   per-address)
 set(HOWL_INTEGRATION_PARTS_tick_rates 30 60 128)
