@@ -9,6 +9,7 @@
 #include "client/anim/fidelity_report.hpp"
 #include "client/app/camera.hpp"
 #include "client/app/character_set.hpp"
+#include "client/app/connection_screen.hpp"
 #include "client/app/demo_controls.hpp"
 #include "client/app/find_games.hpp"
 #include "client/app/frame_builder.hpp"
@@ -22,6 +23,7 @@
 #include "client/app/network_game.hpp"
 #include "client/app/platform.hpp"
 #include "client/app/renderer.hpp"
+#include "client/app/screens.hpp"
 #include "client/app/settings.hpp"
 #include "client/audio/sound_system.hpp"
 #include "client/core/demo_replay.hpp"
@@ -63,23 +65,21 @@ int Fail(const std::string& error) {
   return 1;
 }
 
-// What the player chose in the HUD this frame: quit, disconnect, or new settings to apply and
-// save.
-void ApplyHudActions(const HudActions& actions, const Settings& settings,
-                     const std::string& settings_path, Platform* platform, Game* game) {
-  if (actions.quit) platform->RequestClose();
-  if (actions.disconnect) {
-    game->Disconnect();
-    platform->RequestClose();
+// New settings from the Settings screen: applied and saved.
+void ApplySettings(const Settings& settings, const std::string& settings_path, Platform* platform) {
+  platform->SetFullscreen(settings.fullscreen);
+  platform->SetVsync(settings.vsync);
+  std::string error;
+  if (!SaveSettings(settings_path, settings, &error)) {
+    std::fprintf(stderr, "howl: %s\n", error.c_str());
   }
-  if (actions.settings_changed) {
-    platform->SetFullscreen(settings.fullscreen);
-    platform->SetVsync(settings.vsync);
-    std::string error;
-    if (!SaveSettings(settings_path, settings, &error)) {
-      std::fprintf(stderr, "howl: %s\n", error.c_str());
-    }
-  }
+}
+
+// The screen's log line, for a player's log and for the tests that drive the screens.
+void LogScreen(const ShownScreen& shown) {
+  std::printf("howl: screen %s%s%s\n", ScreenName(shown.screen), shown.detail.empty() ? "" : " ",
+              shown.detail.c_str());
+  std::fflush(stdout);
 }
 
 }  // namespace
@@ -125,6 +125,36 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   std::unique_ptr<CharacterSet> characters = LoadWolf(opt.character_path, &world, &error);
   if (!characters) return Fail(error);
 
+  // The game starts before the window opens: a bad --connect fails without one, and the
+  // server hears from us while the window and the renderer start.
+  OrbitCamera camera;
+  NetworkGameConfig net;
+  net.connect = opt.connect;
+  net.name = opt.name;
+  net.bots = opt.bots;
+  net.bot_fire_interval_s = opt.bot_fire_interval_s;
+  net.bot_skill = opt.bot_skill;
+  net.level_path = opt.level_path;
+  net.record_path = opt.record_path;
+  net.record_rigs = {DemoRigName(opt.character_path)};
+  if (!opt.demo_path.empty()) net.demo = &demo;
+  hook->Prepare(world, &net, &camera);
+  auto game = std::make_unique<NetworkGame>(level, world);
+  if (!game->Start(net, &error)) {
+    return Fail(net.connect.empty() ? error : "cannot connect: " + net.connect + ": " + error);
+  }
+  // The launch --connect: until its match is reached, its end is the process's (exit 1, one
+  // line), as a script that starts howl expects; later ends show the connection screen.
+  bool launch_connect = !net.connect.empty();
+  NetworkGameConfig current = net;  // the game playing, for Reconnect
+  bool game_over = false;           // it ended; the connection screen says how
+  ScreenStack screens;
+  ConnectionScreen connection;
+  ShownScreen logged;  // the top screen last logged
+  DemoControls demo_controls;
+  if (game->Watching()) game->SeekDemo(opt.demo_seek_s);
+  if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
+
   Platform platform;
   WindowConfig window;
   window.width = opt.width;
@@ -150,29 +180,15 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   sound.Start(sound_options);
   std::vector<PlayerFeet> feet;
 
-  OrbitCamera camera;
-  NetworkGameConfig net;
-  net.connect = opt.connect;
-  net.name = opt.name;
-  net.bots = opt.bots;
-  net.bot_fire_interval_s = opt.bot_fire_interval_s;
-  net.bot_skill = opt.bot_skill;
-  net.level_path = opt.level_path;
-  net.record_path = opt.record_path;
-  net.record_rigs = {DemoRigName(opt.character_path)};
-  if (!opt.demo_path.empty()) net.demo = &demo;
-  hook->Prepare(world, &net, &camera);
-  auto game = std::make_unique<NetworkGame>(level, world);
-  if (!game->Start(net, &error)) return Fail(error);
-  DemoControls demo_controls;
-  if (game->Watching()) game->SeekDemo(opt.demo_seek_s);
-  if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
   FindGamesScreen find_games;
   BrowserOptions browser;
   browser.discovery_port = opt.discovery_port;
   browser.lan_addresses = opt.lan_addresses;
   find_games.Init(browser, FavouritesPath());
-  if (opt.find_games) find_games.Open(platform.TimeS());
+  if (opt.find_games) {
+    find_games.Open(platform.TimeS());
+    screens.Push(Screen::kFindGames);
+  }
 
   const glm::vec3 arena_middle = (level.bounds_min + level.bounds_max) * 0.5f;
   bool debug_view = opt.debug_view;
@@ -206,26 +222,27 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       hud.OfferKey(input.last_key_pressed);
     } else {
       const ToggleKeys toggles = MapToggleKeys(input, settings.keys);
-      // Esc backs out of the Find games screen before it opens the menu.
-      if (toggles.menu && find_games.IsOpen()) {
-        find_games.Close();
-      } else if (toggles.menu) {
-        hud.SetMenuOpen(!hud.menu_open());
+      // Esc closes the top screen; over the game alone it opens the menu.
+      if (toggles.menu) {
+        if (screens.Top() == Screen::kNone)
+          screens.Push(Screen::kMenu);
+        else if (screens.Top() == Screen::kSettings) {
+          ApplySettings(settings, settings_path, &platform);  // as its Back button does
+          screens.Pop();
+        } else {
+          if (screens.Top() == Screen::kFindGames) find_games.Close();
+          screens.Pop();
+        }
       }
       if (toggles.debug_view) debug_view = !debug_view;
       if (toggles.net_graph) hud.ToggleNetGraph();
       if (toggles.fidelity) hud.ToggleFidelity();
       if (toggles.swap_shoulder) camera.SwapShoulder();
     }
-    const bool playing = !hud.menu_open() && !find_games.IsOpen();
+    const bool playing = screens.Empty();
     const bool mouse_free = playing && !hud.WantsMouse();
     camera.Update(input, settings.camera, window_px, mouse_free, dt);
 
-    if (game->ServerShutDown()) {
-      // An orderly end of the game, not an error.
-      std::printf("howl: server shut down\n");
-      break;
-    }
     const FrameGate gate = hook->Gate(*game, now, dt);
     if (gate == FrameGate::kStop) break;
 
@@ -251,6 +268,20 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     times.net_ms = static_cast<float>(game->LastNetMs());
     times.simulation_ms = MsSince(t0) - times.net_ms;
     feedback.Update(game->view().events, dt);
+    if (!game_over && game->End() != GameEnd::kPlaying) {
+      const EndWords words = DescribeEnd(game->End(), game->Address(), game->RefusalText());
+      if (launch_connect && !game->ReachedMatch()) {
+        std::fprintf(stderr, "howl: cannot connect: %s\n", words.message.c_str());
+        return 1;
+      }
+      // The game is over, not the program: the player chooses what comes next.
+      std::printf("howl: %s\n", EndLine(words).c_str());
+      game_over = true;
+      connection.Show(words);
+      find_games.Close();
+      screens.Reset(Screen::kConnection);
+    }
+    if (game->ReachedMatch()) launch_connect = false;
 
     t0 = Clock::now();
     const GameView& view = game->view();
@@ -324,33 +355,66 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     }
     fidelity_refresh_s -= dt;
     hud_in.fidelity = &fidelity;
-    hud_in.screen_open = find_games.IsOpen();
+    hud_in.screen = screens.Top();
     hud_in.times = times;
     hud_in.tags = BuildNameTags(view, poses, camera, window_px, fov_deg);
-    const HudActions actions = hud.Build(hud_in, &settings);
-    const std::string join = find_games.Build(now);
+    HudActions actions = hud.Build(hud_in, &settings);
+    ShownScreen shown = std::move(actions.shown);
+    std::string join;
+    ConnectionChoice choice = ConnectionChoice::kNone;
+    if (screens.Top() == Screen::kFindGames) join = find_games.Build(now, &shown);
+    if (screens.Top() == Screen::kConnection) choice = connection.Build(&shown);
     hud.Render();
     times.render_ms = MsSince(t0);
-    ApplyHudActions(actions, settings, settings_path, &platform, game.get());
-    if (actions.find_games) find_games.Open(now);
-    if (!join.empty()) {
-      // The new game starts before the old one is left, so a join that cannot start keeps the
-      // player where they were.
-      NetworkGameConfig remote = net;
-      remote.connect = join;
-      remote.bot_steering = nullptr;
+    if (shown.screen != logged.screen || shown.detail != logged.detail) LogScreen(shown);
+    logged = shown;
+
+    // What the player chose on the screens this frame.
+    if (actions.settings_changed) ApplySettings(settings, settings_path, &platform);
+    if (actions.resume || actions.close_settings) screens.Pop();
+    if (actions.open_settings) screens.Push(Screen::kSettings);
+    if (actions.quit || choice == ConnectionChoice::kQuit) platform.RequestClose();
+    if (actions.disconnect) {
+      game->Disconnect();
+      launch_connect = false;
+      game_over = true;
+      const EndWords words = DescribeEnd(GameEnd::kLeft, game->Address(), "");
+      std::printf("howl: %s\n", EndLine(words).c_str());
+      connection.Show(words);
+      screens.Reset(Screen::kConnection);
+    }
+    if (actions.find_games || actions.disconnect || choice == ConnectionChoice::kFindGames) {
+      find_games.Open(now);
+      screens.Push(Screen::kFindGames);
+    }
+    if (screens.Top() == Screen::kFindGames && !find_games.IsOpen()) screens.Pop();  // its Close
+    // A join or a reconnect starts the new game before the old one is left, so one that cannot
+    // start keeps the player where they were.
+    if (!join.empty() || choice == ConnectionChoice::kReconnect) {
+      NetworkGameConfig next_config = current;
+      if (!join.empty()) {
+        next_config.connect = join;
+        next_config.bot_steering = nullptr;
+      }
       auto next = std::make_unique<NetworkGame>(level, world);
-      if (next->Start(remote, &error)) {
+      if (next->Start(next_config, &error)) {
         game->Disconnect();
         game = std::move(next);
+        current = next_config;
+        game_over = false;
+        launch_connect = false;
         feedback = MatchFeedback{};
         stats.AddUndrawn(game->EmbeddedServerCpuMs());  // the new game's server CPU starts at 0
         find_games.Close();
-      } else {
+        screens.Reset(Screen::kNone);
+      } else if (!join.empty()) {
         find_games.SetError("cannot join " + join + ": " + error);
+      } else {
+        connection.SetError("cannot reconnect: " + error);
       }
     }
 
+    hook->Shown(shown);
     const FrameEnd end = hook->AfterDraw(fb);
     if (end == FrameEnd::kAbort) return hook->ExitCode();
     t0 = Clock::now();

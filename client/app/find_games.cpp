@@ -1,5 +1,6 @@
 #include "client/app/find_games.hpp"
 
+#include <algorithm>
 #include <cstdio>
 
 #include <imgui.h>
@@ -78,7 +79,7 @@ void FindGamesScreen::SaveFavourites() {
   if (!howl::SaveFavourites(favourites_path_, favourites_, &error)) error_ = error;
 }
 
-std::string FindGamesScreen::Build(double now_s) {
+std::string FindGamesScreen::Build(double now_s, ShownScreen* shown) {
   if (!open_) return {};
   if (ready_) browser_.Poll(now_s);
   if (ready_ && !reported_ && !browser_.Busy()) Report();
@@ -86,7 +87,13 @@ std::string FindGamesScreen::Build(double now_s) {
   const ImGuiIO& io = ImGui::GetIO();
   ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
                           ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-  ImGui::SetNextWindowSize(ImVec2(720, 440), ImGuiCond_Always);
+  // 720x440, or what a smaller window leaves: the server table gives up rows (it scrolls), the
+  // buttons stay in view.
+  constexpr float kMargin_px = 8.0f;
+  ImGui::SetNextWindowSize(ImVec2(std::min(720.0f, io.DisplaySize.x - 2.0f * kMargin_px),
+                                  std::min(440.0f, io.DisplaySize.y - 2.0f * kMargin_px)),
+                           ImGuiCond_Always);
+  ImGui::SetNextWindowFocus();  // over every HUD window, whichever appeared last
   bool keep_open = true;
   ImGui::Begin("Find games", &keep_open,
                ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_NoSavedSettings |
@@ -199,7 +206,8 @@ std::string FindGamesScreen::Build(double now_s) {
   if (ImGui::Button("Join") && chosen != nullptr) join = chosen->address;
   if (chosen == nullptr) ImGui::EndDisabled();
   ImGui::SameLine();
-  if (ImGui::Button("Close")) keep_open = false;
+  if (ScreenButton("Close", 0.0f, shown)) keep_open = false;
+  RecordScreen(Screen::kFindGames, shown);
   ImGui::End();
 
   // The Favourites section follows at once, without waiting for a Refresh.

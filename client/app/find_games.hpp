@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "client/app/screens.hpp"
 #include "client/core/server_browser.hpp"
 
 namespace howl {
@@ -23,8 +24,9 @@ class FindGamesScreen {
   void SetError(const std::string& error) { error_ = error; }
 
   // Polls the search and builds the window in the current ImGui frame (between Hud::Build and
-  // Hud::Render). Returns the HOST:PORT the player chose to join, else empty.
-  std::string Build(double now_s);
+  // Hud::Render), recording where it is in *shown. Returns the HOST:PORT the player chose to
+  // join, else empty.
+  std::string Build(double now_s, ShownScreen* shown);
 
  private:
   void Refresh(double now_s);

@@ -9,6 +9,7 @@
 #include <glm/vec3.hpp>
 
 #include "client/app/game_view.hpp"
+#include "client/app/screens.hpp"
 
 namespace howl {
 
@@ -62,6 +63,8 @@ class FrameHook {
   }
   // Before each update, after Gate.
   virtual void Steer(FrameSteer* /*steer*/) {}
+  // Each drawn frame, before AfterDraw: the top screen as drawn.
+  virtual void Shown(const ShownScreen& /*shown*/) {}
   // After a drawn frame, with the scene and the HUD in the back buffer (`framebuffer_px`
   // pixels), before the swap.
   virtual FrameEnd AfterDraw(glm::ivec2 /*framebuffer_px*/) { return FrameEnd::kContinue; }

@@ -80,7 +80,10 @@ struct GameRound {
 // Connection and the figures of the net graph.
 struct GameNet {
   bool online = false;  // true once the game has started a session
-  std::string status;   // "local match", "connecting to ...", "refused: server full", ...
+  // The local player is in the match: the targets, round and scores are the server's. Before
+  // the Welcome and after the connection ends they are not, and the HUD shows none of them.
+  bool in_match = false;
+  std::string status;  // "local match", "connecting to ...", "refused: server full", ...
   float ping_ms = 0.0f;
   float loss = 0.0f;  // packet loss: of the snapshots sent in the last second, the fraction missed
   float snapshot_hz = 0.0f;

@@ -102,6 +102,27 @@ void DrawScorePopup(ImDrawList* dl, const ScorePopupPx& p) {
   dl->AddText(font, kSize_px, at, IM_COL32(255, 240, 100, static_cast<int>(255 * alpha)), text);
 }
 
+// The HUD's own windows never come to the front: the screens (menu, Settings, Find games, the
+// connection screen) stay over them whichever appeared last.
+constexpr ImGuiWindowFlags kOverlay =
+    ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoBringToFrontOnFocus;
+
+// A screen window: centred, over the HUD, never larger than the display (what does not fit is
+// reported as overflowing rather than drawn off screen).
+void BeginScreen(const char* name) {
+  const ImGuiIO& io = ImGui::GetIO();
+  constexpr float kMargin_px = 8.0f;
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
+                          ImGuiCond_Always, ImVec2(0.5f, 0.5f));
+  ImGui::SetNextWindowSizeConstraints(
+      ImVec2(0.0f, 0.0f),
+      ImVec2(io.DisplaySize.x - 2.0f * kMargin_px, io.DisplaySize.y - 2.0f * kMargin_px));
+  ImGui::SetNextWindowFocus();
+  ImGui::Begin(name, nullptr,
+               ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize |
+                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove);
+}
+
 // Text centred in the current window's width.
 void CentredText(const ImVec4& colour, const std::string& text) {
   const float width = ImGui::CalcTextSize(text.c_str()).x;
@@ -162,7 +183,9 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
 
   ImDrawList* fg = ImGui::GetForegroundDrawList();
   ImDrawList* bg = ImGui::GetBackgroundDrawList();
+  const bool in_match = g.net.in_match;
   for (const NameTag& tag : in.tags) {
+    if (!in_match) break;
     const ImVec2 size = ImGui::CalcTextSize(tag.text.c_str());
     const ImVec2 p(tag.pixel.x - size.x * 0.5f, tag.pixel.y - size.y);
     bg->AddRectFilled(ImVec2(p.x - 4, p.y - 1), ImVec2(p.x + size.x + 4, p.y + size.y + 1),
@@ -176,28 +199,38 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
   for (const GamePlayer& p : g.players) {
     if (p.is_local) local = &p;
   }
-  ImGui::SetNextWindowPos(ImVec2(12, 12));
-  ImGui::SetNextWindowBgAlpha(0.45f);
-  ImGui::Begin("##status", nullptr,
-               ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
-  if (in.followed != nullptr) {
-    ImGui::Text("Following  %s", in.followed->name.c_str());
-    ImGui::Text("Score  %d", in.followed->score);
-  } else {
-    ImGui::Text("Score  %d", local ? local->score : 0);
+  // The connection screen says what became of the game; the panel has nothing to add.
+  const bool status_shown = in.screen != Screen::kConnection;
+  if (status_shown) {
+    ImGui::SetNextWindowPos(ImVec2(12, 12));
+    ImGui::SetNextWindowBgAlpha(0.45f);
+    ImGui::Begin("##status", nullptr,
+                 ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
+                     ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings | kOverlay);
   }
-  ImGui::Text("Targets left  %d / %d", g.round.targets_left, static_cast<int>(g.targets.size()));
-  ImGui::Text("Round %d: %s", g.round.number, PhaseName(g.round.phase));
-  if (g.round.countdown_s > 0.0f) ImGui::Text("Next in %.0f s", g.round.countdown_s);
+  // Before the server's Welcome there is no match to show: only the connection's status.
+  if (status_shown && in_match) {
+    if (in.followed != nullptr) {
+      ImGui::Text("Following  %s", in.followed->name.c_str());
+      ImGui::Text("Score  %d", in.followed->score);
+    } else {
+      ImGui::Text("Score  %d", local ? local->score : 0);
+    }
+    ImGui::Text("Targets left  %d / %d", g.round.targets_left, static_cast<int>(g.targets.size()));
+    ImGui::Text("Round %d: %s", g.round.number, PhaseName(g.round.phase));
+    if (g.round.countdown_s > 0.0f) ImGui::Text("Next in %.0f s", g.round.countdown_s);
+  }
   // Light blue-grey on the dark panel: readable, and still set apart from the score lines.
-  if (!g.net.status.empty()) {
-    ImGui::TextColored(ImVec4(0.70f, 0.85f, 1.0f, 1.0f), "%s", g.net.status.c_str());
+  if (status_shown) {
+    if (!g.net.status.empty()) {
+      ImGui::TextColored(ImVec4(0.70f, 0.85f, 1.0f, 1.0f), "%s", g.net.status.c_str());
+    }
+    if (in.debug_view) ImGui::TextColored(ImVec4(1, 0.5f, 0.5f, 1), "IK debug view (F1)");
+    ImGui::End();
   }
-  if (in.debug_view) ImGui::TextColored(ImVec4(1, 0.5f, 0.5f, 1), "IK debug view (F1)");
-  ImGui::End();
 
-  if (in.show_scoreboard || g.round.phase == GameRound::Phase::kEnded) {
+  const bool intermission = in_match && g.round.phase == GameRound::Phase::kEnded;
+  if (in_match && (in.show_scoreboard || intermission)) {
     std::vector<const GamePlayer*> sorted;
     for (const GamePlayer& p : g.players)
       sorted.push_back(&p);
@@ -208,7 +241,7 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
     ImGui::SetNextWindowBgAlpha(0.75f);
     ImGui::Begin("Scoreboard", nullptr,
                  ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize |
-                     ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
+                     ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings | kOverlay);
     if (ImGui::BeginTable("scores", 3, ImGuiTableFlags_RowBg | ImGuiTableFlags_SizingFixedFit)) {
       ImGui::TableSetupColumn("Name", ImGuiTableColumnFlags_WidthFixed, 180.0f);
       ImGui::TableSetupColumn("Score", ImGuiTableColumnFlags_WidthFixed, 60.0f);
@@ -236,14 +269,16 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
     ImGui::End();
   }
 
-  if (g.round.phase == GameRound::Phase::kEnded) BuildRoundBanner(g, in.feedback);
+  if (intermission) BuildRoundBanner(g, in.feedback);
   if (net_graph_) BuildNetGraph(in);
   if (fidelity_ && in.fidelity != nullptr) BuildFidelity(*in.fidelity);
-  if (in.feedback) BuildFeed(*in.feedback);
-  for (const ScorePopupPx& p : in.popups)
-    DrawScorePopup(bg, p);
-  if (menu_open_) BuildMenu(&actions, settings);
-  if (!menu_open_ && !in.screen_open) {
+  if (in.feedback && in_match) BuildFeed(*in.feedback);
+  for (const ScorePopupPx& p : in.popups) {
+    if (in_match) DrawScorePopup(bg, p);
+  }
+  if (in.screen == Screen::kMenu) BuildMenu(&actions);
+  if (in.screen == Screen::kSettings) BuildSettings(&actions, settings);
+  if (in.screen == Screen::kNone && in_match) {
     DrawCrosshair(fg, in.cursor_px, !in.shot_blocked);
     if (in.feedback && in.feedback->HitMarkerShown()) {
       DrawHitMarker(fg, in.cursor_px, in.feedback->HitMarkerStrength());
@@ -260,7 +295,7 @@ void Hud::BuildNetGraph(const HudInput& in) {
   ImGui::SetNextWindowBgAlpha(0.55f);
   ImGui::Begin("Net", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings | kOverlay);
   ImGui::Text("ping %.0f ms  loss %.1f%%  snapshots %.0f Hz", g.net.ping_ms, g.net.loss * 100.0f,
               g.net.snapshot_hz);
   ImGui::Text("prediction error %.3f m", g.net.prediction_error_m);
@@ -282,7 +317,7 @@ void Hud::BuildFidelity(const std::vector<PlayerFidelity>& players) {
   ImGui::SetNextWindowBgAlpha(0.6f);
   ImGui::Begin("Fidelity", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings);
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings | kOverlay);
   ImGui::Text("animation fidelity (worst per player)");
   ImGui::Text("%-16s %6s %8s %8s %7s %7s %7s %4s", "player", "ticks", "slide", "penetr", "roll",
               "aim", "grip", "nan");
@@ -312,8 +347,8 @@ void Hud::BuildFeed(const MatchFeedback& feedback) {
   ImGui::SetNextWindowBgAlpha(0.6f * panel_alpha);
   ImGui::Begin("##feed", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings | kOverlay |
+                   ImGuiWindowFlags_NoNav);
   for (const FeedLine& line : feedback.feed()) {
     const float a = FeedLineAlpha(line);
     ImVec4 colour(0.95f, 0.95f, 0.95f, a);
@@ -335,8 +370,8 @@ void Hud::BuildRoundBanner(const GameView& g, const MatchFeedback* feedback) {
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin("##round_banner", nullptr,
                ImGuiWindowFlags_NoDecoration | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings |
-                   ImGuiWindowFlags_NoFocusOnAppearing | ImGuiWindowFlags_NoNav);
+                   ImGuiWindowFlags_NoInputs | ImGuiWindowFlags_NoSavedSettings | kOverlay |
+                   ImGuiWindowFlags_NoNav);
   const ImVec4 white(1.0f, 1.0f, 1.0f, 1.0f), gold(1.0f, 0.9f, 0.45f, 1.0f);
   const ImVec4 grey(0.8f, 0.8f, 0.8f, 1.0f);
   ImGui::SetWindowFontScale(2.0f);
@@ -365,30 +400,25 @@ void Hud::BuildRoundBanner(const GameView& g, const MatchFeedback* feedback) {
   ImGui::End();
 }
 
-void Hud::BuildMenu(HudActions* actions, Settings* s) {
-  const ImGuiIO& io = ImGui::GetIO();
-  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.5f),
-                          ImGuiCond_Always, ImVec2(0.5f, 0.5f));
-  ImGui::Begin("howl", nullptr,
-               ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize |
-                   ImGuiWindowFlags_NoSavedSettings | ImGuiWindowFlags_NoMove);
-  const ImVec2 button(240, 0);
-  if (!settings_open_) {
-    if (ImGui::Button("Resume", button)) {
-      menu_open_ = false;
-      actions->resume = true;
-    }
-    if (ImGui::Button("Find games", button)) {
-      menu_open_ = false;
-      actions->find_games = true;
-    }
-    if (ImGui::Button("Settings", button)) settings_open_ = true;
-    if (ImGui::Button("Disconnect", button)) actions->disconnect = true;
-    if (ImGui::Button("Quit", button)) actions->quit = true;
-    ImGui::End();
-    return;
-  }
+void Hud::BuildMenu(HudActions* actions) {
+  BeginScreen("howl");
+  ShownScreen* shown = &actions->shown;
+  if (ScreenButton("Resume", 240, shown)) actions->resume = true;
+  if (ScreenButton("Find games", 240, shown)) actions->find_games = true;
+  if (ScreenButton("Settings", 240, shown)) actions->open_settings = true;
+  if (ScreenButton("Disconnect", 240, shown)) actions->disconnect = true;
+  if (ScreenButton("Quit", 240, shown)) actions->quit = true;
+  RecordScreen(Screen::kMenu, shown);
+  ImGui::End();
+}
+
+void Hud::BuildSettings(HudActions* actions, Settings* s) {
+  BeginScreen("Settings");
   bool changed = false;
+  // Two columns, so the whole screen and its Back button fit a 640x360 window unscrolled:
+  // the camera, display and sound on the left, the key bindings on the right.
+  ImGui::BeginGroup();
+  ImGui::PushItemWidth(150.0f);
   changed |= ImGui::SliderFloat("Mouse sensitivity", &s->camera.sensitivity, 0.1f, 5.0f, "%.2f");
   changed |=
       ImGui::SliderFloat("Edge-pan speed", &s->camera.edge_pan_speed, 0.0f, 5.0f, "%.2f rad/s");
@@ -400,8 +430,10 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
   // Sound: the master volume and mute, applied by the audio system each frame.
   changed |= ImGui::SliderFloat("Volume", &s->volume, kMinVolume, kMaxVolume, "%.2f");
   changed |= ImGui::Checkbox("Mute", &s->mute);
-  ImGui::Separator();
-  ImGui::TextUnformatted("Keys");
+  ImGui::PopItemWidth();
+  ImGui::EndGroup();
+  ImGui::SameLine(0.0f, 24.0f);
+  ImGui::BeginGroup();
   struct Binding {
     const char* label;
     int* key;
@@ -417,19 +449,23 @@ void Hud::BuildMenu(HudActions* actions, Settings* s) {
                               {"Fidelity", &s->keys.fidelity}};
   for (const Binding& b : bindings) {
     ImGui::PushID(b.label);
-    ImGui::Text("%-12s", b.label);
-    ImGui::SameLine(120);
+    ImGui::AlignTextToFramePadding();
+    ImGui::TextUnformatted(b.label);
+    ImGui::SameLine(105.0f);  // from the group's left
     const std::string text =
         rebinding_ == b.key ? std::string("press a key...") : Platform::KeyName(*b.key);
-    if (ImGui::Button(text.c_str(), ImVec2(140, 0))) rebinding_ = b.key;
+    const std::string name = std::string("key ") + b.label;
+    if (ScreenButton(text.c_str(), 120.0f, &actions->shown, name.c_str())) rebinding_ = b.key;
     ImGui::PopID();
   }
+  ImGui::EndGroup();
   ImGui::Separator();
-  if (ImGui::Button("Back", button)) {
-    settings_open_ = false;
+  if (ScreenButton("Back", 240, &actions->shown)) {
+    actions->close_settings = true;
     rebinding_ = nullptr;
     changed = true;  // saves bindings changed in this visit
   }
+  RecordScreen(Screen::kSettings, &actions->shown);
   ImGui::End();
   actions->settings_changed = changed;
 }

@@ -12,6 +12,7 @@
 #include "client/anim/tick_animator.hpp"
 #include "client/app/game_view.hpp"
 #include "client/app/match_feedback.hpp"
+#include "client/app/screens.hpp"
 #include "client/app/settings.hpp"
 
 namespace howl {
@@ -51,18 +52,24 @@ struct HudInput {
   std::vector<ScorePopupPx> popups;  // feedback's popups in front of the eye
   bool show_scoreboard = false;      // binding held
   bool debug_view = false;
-  bool screen_open = false;  // another screen (Find games) has the mouse: no crosshair
+  // The top screen (ScreenStack::Top): the HUD draws the menu and Settings itself; any screen
+  // has the mouse, so no crosshair shows under one.
+  Screen screen = Screen::kNone;
   FrameTimes times;
   // The other players' live animation fidelity (the F3 overlay); null: none to show.
   const std::vector<PlayerFidelity>* fidelity = nullptr;
 };
 
 struct HudActions {
-  bool resume = false;
+  bool resume = false;  // close the menu
   bool disconnect = false;
   bool quit = false;
   bool find_games = false;        // open the Find games screen
+  bool open_settings = false;     // from the menu
+  bool close_settings = false;    // Settings' Back
   bool settings_changed = false;  // apply (fullscreen, vsync) and save
+  // The menu or Settings as drawn this frame (Screen::kNone when neither was).
+  ShownScreen shown;
 };
 
 class Hud {
@@ -75,8 +82,8 @@ class Hud {
   // Draws the built frame over the scene.
   void Render();
 
-  bool menu_open() const { return menu_open_; }
-  void SetMenuOpen(bool open) { menu_open_ = open; }
+  // Settings closed by Esc: a key binding waiting for a key is abandoned.
+  void CancelRebinding() { rebinding_ = nullptr; }
   void ToggleNetGraph() { net_graph_ = !net_graph_; }
   void ToggleFidelity() { fidelity_ = !fidelity_; }
   bool FidelityShown() const { return fidelity_; }
@@ -88,7 +95,8 @@ class Hud {
   void OfferKey(int key);
 
  private:
-  void BuildMenu(HudActions* actions, Settings* settings);
+  void BuildMenu(HudActions* actions);
+  void BuildSettings(HudActions* actions, Settings* settings);
   void BuildNetGraph(const HudInput& in);
   void BuildFidelity(const std::vector<PlayerFidelity>& players);
   void BuildFeed(const MatchFeedback& feedback);
@@ -96,8 +104,6 @@ class Hud {
 
   Platform* platform_ = nullptr;
   bool initialised_ = false;
-  bool menu_open_ = false;
-  bool settings_open_ = false;
   bool net_graph_ = false;
   bool fidelity_ = false;
   float net_graph_height_px_ = 0.0f;  // the net graph window's height last frame, pixels

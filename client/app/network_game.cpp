@@ -51,6 +51,10 @@ double NetworkGame::WallNow() const {
 
 bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
   address_ = config.connect;
+  // As ParseAddress reads it: a missing port is the default one, and the screens say which.
+  if (!address_.empty() && address_.find(':') == std::string::npos) {
+    address_ += ":" + std::to_string(kDefaultPort);
+  }
   if (config.demo != nullptr) {
     replay_ = std::make_unique<DemoReplay>(config.demo, &world_, &level_);
     session_ = &replay_->session();
@@ -64,9 +68,13 @@ bool NetworkGame::Start(const NetworkGameConfig& config, std::string* error) {
     session_->RecordTo(std::make_unique<DemoRecorder>(config.record_path, config.record_rigs));
   }
   if (!address_.empty()) {
-    if (!session_->Connect(address_, config.name, ConnectOptions{}, WallNow(), error)) {
+    ConnectOptions options;
+    options.connect_timeout_s = kConnectTimeout_s;
+    options.silence_timeout_s = kSilenceTimeout_s;
+    if (!session_->Connect(address_, config.name, options, WallNow(), error)) {
       return false;
     }
+    session_->Poll(WallNow());  // sends the connection request now, not on the first frame
     view_.net.status = "connecting to " + address_;
   } else {
     LocalMatchConfig lc;
@@ -174,19 +182,40 @@ bool NetworkGame::InMatch() const {
   return session_ && session_->InMatch();
 }
 
+GameEnd NetworkGame::End() const {
+  if (replay_ != nullptr) return GameEnd::kPlaying;  // a demo's end is where it stops
+  if (!session_) return GameEnd::kNoAnswer;
+  switch (session_->State()) {
+    case ConnectionState::kDisconnected:
+      return GameEnd::kLeft;
+    case ConnectionState::kTimedOut:
+      return reached_match_ ? GameEnd::kLost : GameEnd::kNoAnswer;
+    case ConnectionState::kRefused:
+      if (session_->Reason() == DisconnectReason::kServerShutdown) return GameEnd::kShutDown;
+      if (session_->Reason() == DisconnectReason::kMatchOver) return GameEnd::kMatchOver;
+      // A link that died under us is a lost connection, whoever noticed first.
+      if (session_->Reason() == DisconnectReason::kTimedOut && reached_match_) {
+        return GameEnd::kLost;
+      }
+      return GameEnd::kRefused;
+    default:
+      return GameEnd::kPlaying;
+  }
+}
+
+std::string NetworkGame::RefusalText() const {
+  return session_ ? ReasonText(session_->Reason()) : "";
+}
+
 bool NetworkGame::ServerShutDown() const {
-  return session_ && session_->State() == ConnectionState::kRefused &&
-         (session_->Reason() == DisconnectReason::kServerShutdown ||
-          session_->Reason() == DisconnectReason::kMatchOver);
+  const GameEnd end = End();
+  return end == GameEnd::kShutDown || end == GameEnd::kMatchOver;
 }
 
 bool NetworkGame::Failed() const {
-  if (replay_ != nullptr) return false;  // a demo's end is where it stops, not a failure
-  if (!session_) return true;
-  if (ServerShutDown()) return false;
-  const ConnectionState s = session_->State();
-  return s == ConnectionState::kRefused || s == ConnectionState::kTimedOut ||
-         s == ConnectionState::kDisconnected;
+  const GameEnd end = End();
+  return end == GameEnd::kLeft || end == GameEnd::kNoAnswer || end == GameEnd::kLost ||
+         end == GameEnd::kRefused;
 }
 
 double NetworkGame::EmbeddedServerCpuMs() const {
@@ -213,6 +242,7 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     session_->Poll(now);
   }
   ClientSession& s = *session_;
+  if (s.InMatch()) reached_match_ = true;
   view_.events.clear();
   for (const ShotEvent& e : s.TakeShots()) {
     if (e.shooter != s.PlayerId()) {
@@ -314,6 +344,7 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   view_.round.countdown_s = static_cast<float>(w.phase_time_left_s);
 
   GameNet& n = view_.net;
+  n.in_match = s.InMatch();
   n.ping_ms = static_cast<float>(s.RttMs());
   const SessionStats& st = s.Stats();
   if (now - rate_window_start_s_ >= 1.0) {

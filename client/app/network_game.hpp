@@ -48,8 +48,26 @@ struct NetworkGameConfig {
   std::function<BotSteering(int slot)> bot_steering;
 };
 
+// How a game stands, for the client's connection screen.
+enum class GameEnd {
+  kPlaying,    // connecting, joining or in the match
+  kLeft,       // the player disconnected
+  kNoAnswer,   // never reached the match: no answer within kConnectTimeout_s
+  kLost,       // was in the match, then nothing heard for kSilenceTimeout_s (or the link died)
+  kShutDown,   // the server said it is shutting down
+  kMatchOver,  // the server's last round is done (--rounds)
+  kRefused,    // refused or dropped with a reason: RefusalText()
+};
+
 class NetworkGame : public Game {
  public:
+  // A remote server must welcome us within this long, seconds: a --connect to nothing fails
+  // in a few seconds rather than ENet's half a minute.
+  static constexpr double kConnectTimeout_s = 3.0;
+  // In the match, this long without a packet from a remote server means it is gone, seconds
+  // (ClientSession's silence timeout).
+  static constexpr double kSilenceTimeout_s = 2.0;
+
   NetworkGame(const Level& level, const CollisionWorld& world);
   ~NetworkGame() override;
   // Starts the local match (when asked) and connects; false with *error.
@@ -65,6 +83,13 @@ class NetworkGame : public Game {
   bool ServerShutDown() const override;
   double EmbeddedServerCpuMs() const override;
   const ClientSession* Session() const override { return session_; }
+  GameEnd End() const;
+  // Why the server refused or dropped us (GameEnd::kRefused).
+  std::string RefusalText() const;
+  // True once the local player has been in the match, even if it has since ended.
+  bool ReachedMatch() const { return reached_match_; }
+  // HOST:PORT of the remote server; empty for the local match.
+  const std::string& Address() const { return address_; }
 
   // Demo playback: the demo's clock runs at `speed` times real time (0.25 to 4) unless paused;
   // seeking jumps to `time_s` (seconds since the recording began; back means playing it again
@@ -100,6 +125,7 @@ class NetworkGame : public Game {
   double local_clock_s_ = 0.0;  // the local match's clock, advanced by Update's dt
   TickClock ticks_;
   bool pending_fire_ = false;
+  bool reached_match_ = false;
   double net_ms_ = 0.0;
   uint64_t last_snapshots_ = 0;
   uint64_t last_arrived_ = 0, last_missed_ = 0;  // SessionStats' snapshot counts a second ago

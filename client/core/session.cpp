@@ -130,12 +130,20 @@ void ClientSession::Poll(double now_s) {
         break;
       case NetEvent::Kind::kReceive:
         if (state_ == ConnectionState::kJoining || state_ == ConnectionState::kConnected) {
+          last_heard_s_ = now_s;
           HandlePacket(event.bytes, now_s);
         }
         break;
       case NetEvent::Kind::kNone:
         break;
     }
+  }
+  // Checked after the receive loop: a client that stalled itself finds the server's packets
+  // waiting, and is not fooled into calling a live server dead.
+  if (state_ == ConnectionState::kConnected && options_.silence_timeout_s > 0.0 &&
+      now_s - last_heard_s_ > options_.silence_timeout_s) {
+    transport_->Reset();
+    Fail(ConnectionState::kTimedOut, DisconnectReason::kNone);
   }
   const TransportStats net = transport_->Stats();
   stats_.bytes_in = net.bytes_in;

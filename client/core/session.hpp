@@ -53,6 +53,10 @@ struct ConnectOptions {
   // Announced in the Hello (kHelloBot): the server reports bots apart from people in queries.
   bool bot = false;
   double connect_timeout_s = 10.0;
+  // Once in the match, a server heard from for no packet in this long is gone (killed, or the
+  // link cut), seconds; 0 leaves it to the transport's own timeout (ENet's: 10 to 20 s). The
+  // server sends a snapshot many times a second, so a few seconds of silence is no hiccup.
+  double silence_timeout_s = 0.0;
   double interpolation_delay_s = 0.1;  // remote players are shown this far behind
   double max_extrapolation_s = 0.1;    // past the newest snapshot, then they stop
   // Ticks per input packet (each carries several inputs); 0 picks by tick rate: every tick up
@@ -195,6 +199,7 @@ class ClientSession {
   ConnectionState state_ = ConnectionState::kIdle;
   DisconnectReason reason_ = DisconnectReason::kNone;
   double connect_started_s_ = 0.0;
+  double last_heard_s_ = 0.0;  // caller's clock, seconds: the newest packet from the server
   std::string name_;
   uint8_t player_id_ = 0;
   Welcome welcome_;

@@ -87,7 +87,7 @@ FrameGate CheckMode::Gate(const Game& game, double now_s, float dt_s) {
     ready_deadline_s_ = now_s + timeout_s;
     started_ = true;
   }
-  if (game.Failed()) {
+  if (game.Failed() && !counting_) {
     std::fprintf(stderr, "howl: %s\n", game.view().net.status.c_str());
     failed_ = true;
     return FrameGate::kStop;
@@ -184,7 +184,37 @@ void CheckMode::ScriptFire(FrameSteer* steer) {
   }
 }
 
+void CheckMode::Shown(const ShownScreen& shown) {
+  std::string key = ScreenName(shown.screen);
+  if (!shown.detail.empty()) key += "-" + shown.detail;
+  if (key != shown_key_) shown_frames_ = 0;
+  shown_key_ = key;
+  shown_ = shown;
+  ++shown_frames_;
+}
+
 FrameEnd CheckMode::AfterDraw(glm::ivec2 framebuffer_px) {
+  // An auto-sized window takes a couple of frames to reach its size; the third is settled.
+  constexpr int kSettleFrames = 3;
+  if (!options_.screen_shots.empty() && shown_frames_ == kSettleFrames) {
+    const std::string path =
+        options_.screen_shots + "/" + std::to_string(++screen_shots_) + "-" + shown_key_ + ".png";
+    std::string error;
+    if (!WritePng(path, framebuffer_px.x, framebuffer_px.y, &error)) {
+      std::fprintf(stderr, "howl: %s\n", error.c_str());
+      failed_ = true;
+      return FrameEnd::kAbort;
+    }
+    std::printf("howl: wrote %s (%dx%d), screen %s at %.0f %.0f %.0f %.0f%s\n", path.c_str(),
+                framebuffer_px.x, framebuffer_px.y, shown_key_.c_str(), shown_.pos_px.x,
+                shown_.pos_px.y, shown_.size_px.x, shown_.size_px.y,
+                shown_.overflows ? ", overflows" : "");
+    for (const ShownButton& b : shown_.buttons) {
+      std::printf("howl:   button %s at %.0f %.0f %.0f %.0f\n", b.label.c_str(), b.pos_px.x,
+                  b.pos_px.y, b.size_px.x, b.size_px.y);
+    }
+    std::fflush(stdout);
+  }
   const bool last = counting_ && counted_ + 1 >= options_.frames;
   if (last && !options_.screenshot.empty()) {
     std::string error;

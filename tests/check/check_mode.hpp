@@ -4,6 +4,7 @@
 // the picture and ends the loop. Exit code 0, or 1 when the game fails, the picture cannot be
 // written, or the match (or the scene, or a round's end) is not ready within 30 s (120 s for a
 // round's end) on both the game's clock and the wall clock (the frames are then counted anyway).
+// A game that ends once its frames count is no failure: the loop shows the connection screen.
 #pragma once
 
 #include <memory>
@@ -36,6 +37,9 @@ struct CheckOptions {
   // kRoundTimeout_s.
   bool after_round_end = false;
   int bots = 0;  // embedded bots in the match (the scene's actors are the player and these)
+  // A folder: each time the top screen changes (the game itself included), its picture once
+  // it has settled, as N-NAME.png, with a line giving its window and buttons. Empty: none.
+  std::string screen_shots;
 };
 
 class CheckMode : public FrameHook {
@@ -48,6 +52,7 @@ class CheckMode : public FrameHook {
                OrbitCamera* camera) override;
   FrameGate Gate(const Game& game, double now_s, float dt_s) override;
   void Steer(FrameSteer* steer) override;
+  void Shown(const ShownScreen& shown) override;
   FrameEnd AfterDraw(glm::ivec2 framebuffer_px) override;
   int ExitCode() const override { return failed_ || ready_timed_out_ ? 1 : 0; }
 
@@ -65,6 +70,10 @@ class CheckMode : public FrameHook {
   bool failed_ = false;        // the game failed or the picture could not be written
   int script_target_ = -1;     // index into the view's targets the scripted shot aims at
   glm::vec2 cursor_px_{0.0f};  // the crosshair of the frame being drawn, window pixels
+  ShownScreen shown_;          // the top screen of the frame being drawn
+  std::string shown_key_;      // its name and detail
+  int shown_frames_ = 0;       // drawn frames it has been on top
+  int screen_shots_ = 0;       // pictures written to options_.screen_shots
 };
 
 }  // namespace howl

@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
       ->check(CLI::NonNegativeNumber);
   cli.add_flag("--after-round-end", check.after_round_end,
                "count --frames from the first intermission (the embedded bots clear a round)");
+  cli.add_option("--screen-shots", check.screen_shots,
+                 "a folder: a picture of each screen as it shows (N-NAME.png), with a line "
+                 "giving its window and buttons")
+      ->check(CLI::ExistingDirectory);
   std::string scene = "none";
   cli.add_option(
          "--scene", scene,
