@@ -9,7 +9,7 @@ packages=(
   libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev
   libglfw3-dev libepoxy-dev libimgui-dev libgl-dev libopenal-dev libopenal1 libopenal-data
   libcpp-httplib-dev qstat
-  xvfb xauth libgl1-mesa-dri mesa-utils python3
+  xvfb xauth xdotool libgl1-mesa-dri mesa-utils python3
 )
 
 missing=()

@@ -35,8 +35,9 @@ for sig in (signal.SIGTERM, signal.SIGINT):
         server.kill()
         bots.kill()
 
-# The graphical client under Xvfb: a server that shuts down ends the game in order, with
-# "server shut down" and exit 0.
+# The graphical client under Xvfb: a server that shuts down ends the game in order: the client
+# says "server shut down" and stays open on the screen that says so (its picture and buttons:
+# integration.connection_lifecycle.shutdown).
 xvfb = howl_testlib.xvfb_run()
 check_bin = os.path.join(args.bin_dir, "howl-check")
 if xvfb and os.path.exists(check_bin):
@@ -52,10 +53,11 @@ if xvfb and os.path.exists(check_bin):
         server.wait_for_line(r" join id=\d+ name=", timeout=60)
         server.proc.send_signal(signal.SIGTERM)
         check(server.wait(timeout=5) == 0, "server exit code 0")
-        rc = client.wait(timeout=30)
-        check(rc == 0, f"the client exits 0 when the server shuts down (got {rc})")
-        check("howl: server shut down" in client.stdout(),
-              f"and says the server shut down: {client.stdout()[-300:]} {client.stderr()[-300:]}")
+        client.wait_for_line(r"^howl: server shut down: ", timeout=10)
+        client.wait_for_line(r"^howl: screen connection shut-down", timeout=10)
+        time.sleep(0.5)
+        check(client.proc.poll() is None,
+              "the client stays open on the server-shut-down screen instead of closing")
     finally:
         server.kill()
         client.kill()
