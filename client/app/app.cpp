@@ -224,9 +224,9 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
       const ToggleKeys toggles = MapToggleKeys(input, settings.keys);
       // Esc closes the top screen; over the game alone it opens the menu.
       if (toggles.menu) {
-        if (screens.Top() == Screen::kNone)
+        if (screens.Top() == Screen::kNone) {
           screens.Push(Screen::kMenu);
-        else if (screens.Top() == Screen::kSettings) {
+        } else if (screens.Top() == Screen::kSettings) {
           ApplySettings(settings, settings_path, &platform);  // as its Back button does
           screens.Pop();
         } else {

@@ -63,7 +63,7 @@ class NetworkGame : public Game {
  public:
   // A remote server must welcome us within this long, seconds: a --connect to nothing fails
   // in a few seconds rather than ENet's half a minute.
-  static constexpr double kConnectTimeout_s = 3.0;
+  static constexpr double kConnectTimeout_s = 2.5;
   // In the match, this long without a packet from a remote server means it is gone, seconds
   // (ClientSession's silence timeout).
   static constexpr double kSilenceTimeout_s = 2.0;

@@ -3,7 +3,6 @@
 // has ended (nothing to go back to), so Esc leaves it where it is.
 #pragma once
 
-#include <algorithm>
 #include <string>
 #include <vector>
 
@@ -41,9 +40,6 @@ class ScreenStack {
  public:
   Screen Top() const { return stack_.empty() ? Screen::kNone : stack_.back(); }
   bool Empty() const { return stack_.empty(); }
-  bool Contains(Screen s) const {
-    return std::find(stack_.begin(), stack_.end(), s) != stack_.end();
-  }
   void Push(Screen s) {
     if (Top() != s) stack_.push_back(s);
   }

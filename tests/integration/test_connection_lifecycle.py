@@ -200,12 +200,15 @@ def part_connect_fail(args, tmp):
     else:
         print("skip: the no-port case (something holds UDP port 7777 here)")
     for what, address, says in cases:
-        start = time.time()
+        # Timed from howl's own start, once its X server is up.
+        started = os.path.join(tmp, "started")
         proc = subprocess.run(
-            [lib.xvfb_run(), "-a", "-s", f"-screen 0 {WIDTH}x{HEIGHT}x24", howl, "--connect",
-             address, "--width", str(WIDTH), "--height", str(HEIGHT)],
+            [lib.xvfb_run(), "-a", "-s", f"-screen 0 {WIDTH}x{HEIGHT}x24", "sh", "-c",
+             'date +%s.%N > "$0"; exec "$@"', started, howl, "--connect", address, "--width",
+             str(WIDTH), "--height", str(HEIGHT)],
             env=client_env(tmp), capture_output=True, text=True, timeout=60)
-        elapsed = time.time() - start
+        with open(started) as f:
+            elapsed = time.time() - float(f.read())
         lines = proc.stderr.strip().splitlines()
         print(f"{what}: exit {proc.returncode} after {elapsed:.2f} s: {lines}")
         expect(proc.returncode == 1, f"{what} ({address}): exit 1 (got {proc.returncode})")
