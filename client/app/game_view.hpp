@@ -57,10 +57,11 @@ struct GameEvent {
   bool local = false;   // `player` is the local player
   glm::vec3 from{0.0f};
   glm::vec3 to{0.0f};
-  bool hit = false;  // kShot: stopped on something
-  int target = -1;   // kScore: target index
-  int score = 0;     // kScore: the player's match total
-  int round = 0;     // kRoundStart, kRoundEnd
+  bool hit = false;        // kShot: stopped on something
+  bool on_target = false;  // kShot: stopped on a target, as the shot was resolved
+  int target = -1;         // kScore: target index
+  int score = 0;           // kScore: the player's match total
+  int round = 0;           // kRoundStart, kRoundEnd
   struct RoundScore {
     std::string name;
     int score = 0;

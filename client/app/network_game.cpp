@@ -114,6 +114,7 @@ void NetworkGame::SeekDemo(double time_s) {
   // behind.
   view_.lasers.clear();
   pending_lasers_.clear();
+  pending_scores_.clear();
   drop_events_ = true;
 }
 
@@ -138,12 +139,14 @@ void NetworkGame::Disconnect() {
   if (session_) session_->Disconnect();
 }
 
-void NetworkGame::AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, bool hit) {
-  view_.lasers.push_back({shooter, from, to, 0.0f, hit});
+void NetworkGame::AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to,
+                           HitKind hit) {
+  view_.lasers.push_back({shooter, from, to, 0.0f, hit != HitKind::kNothing});
   GameEvent e = PlayerEvent(GameEvent::Kind::kShot, shooter);
   e.from = from;
   e.to = to;
-  e.hit = hit;
+  e.hit = hit != HitKind::kNothing;
+  e.on_target = hit == HitKind::kTarget;
   view_.events.push_back(std::move(e));
 }
 
@@ -172,7 +175,7 @@ void NetworkGame::Tick(const PlayerCommand& command, double now) {
       targets.push_back({t.position, t.radius});
     ShotResult result;
     if (ResolveShot(world_, MoveParams{}, gun, targets, {}, &result)) {
-      AddLaser(s.PlayerId(), gun.muzzle, result.end, result.hit != HitKind::kNothing);
+      AddLaser(s.PlayerId(), gun.muzzle, result.end, result.hit);
     }
   }
   if (fire) pending_fire_ = false;
@@ -261,7 +264,27 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     pending_lasers_.erase(pending_lasers_.begin(),
                           pending_lasers_.end() - static_cast<std::ptrdiff_t>(kMaxPendingLasers));
   }
-  for (const ScoreEvent& e : s.TakeScores()) {
+  for (const ScoreEvent& e : s.TakeScores())
+    pending_scores_.push_back(e);
+  if (pending_scores_.size() > kMaxPendingLasers) {
+    pending_scores_.erase(pending_scores_.begin(),
+                          pending_scores_.end() - static_cast<std::ptrdiff_t>(kMaxPendingLasers));
+  }
+  // A score comes on the reliable channel after the shot that made it; another player's shot
+  // shows only when the view reaches its tick, so the point waits for it (its chime never comes
+  // before the shot's sound).
+  const auto shot_pending = [&](const ScoreEvent& e) {
+    return std::any_of(pending_lasers_.begin(), pending_lasers_.end(), [&](const ShotEvent& shot) {
+      return shot.shooter == e.player && shot.hit == HitKind::kTarget && shot.hit_index == e.target;
+    });
+  };
+  std::vector<ScoreEvent> due;
+  std::erase_if(pending_scores_, [&](const ScoreEvent& e) {
+    if (shot_pending(e)) return false;
+    due.push_back(e);
+    return true;
+  });
+  for (const ScoreEvent& e : due) {
     GameEvent score = PlayerEvent(GameEvent::Kind::kScore, e.player);
     score.target = e.target;
     // Where the target shows now (targets on rails move).
@@ -303,7 +326,7 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
   // the beam leaves the gun as it is drawn; it starts where the server's ray did.
   std::erase_if(pending_lasers_, [&](const ShotEvent& e) {
     if (static_cast<double>(e.server_tick) > w.render_tick) return false;
-    AddLaser(e.shooter, e.origin, e.end, e.hit != HitKind::kNothing);
+    AddLaser(e.shooter, e.origin, e.end, e.hit);
     return true;
   });
   view_.players.clear();
@@ -383,6 +406,7 @@ void NetworkGame::Update(const PlayerCommand& command, double dt_s) {
     view_.events.clear();
     view_.lasers.clear();
     pending_lasers_.clear();
+    pending_scores_.clear();
     drop_events_ = false;
   }
   for (GameLaser& l : view_.lasers)

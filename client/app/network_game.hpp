@@ -103,7 +103,7 @@ class NetworkGame : public Game {
  private:
   double WallNow() const;
   void Tick(const PlayerCommand& command, double now_s);
-  void AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, bool hit);
+  void AddLaser(uint32_t shooter, const glm::vec3& from, const glm::vec3& to, HitKind hit);
   std::string DemoStatus() const;
   // An event about `player`, with its name and whether it is the local player.
   GameEvent PlayerEvent(GameEvent::Kind kind, uint32_t player) const;
@@ -121,6 +121,8 @@ class NetworkGame : public Game {
   std::string address_;
   GameView view_;
   std::vector<ShotEvent> pending_lasers_;  // others' shots the view has not reached yet
+  // Points whose shot is still pending: announced once the view shows the shot that scored.
+  std::vector<ScoreEvent> pending_scores_;
   double wall_start_s_ = 0.0;
   double local_clock_s_ = 0.0;  // the local match's clock, advanced by Update's dt
   TickClock ticks_;

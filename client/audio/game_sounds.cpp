@@ -13,16 +13,6 @@ constexpr float kHitGain = 0.9f;
 constexpr float kActivateGain = 0.8f;
 constexpr float kJingleGain = 0.6f;
 constexpr float kFootstepGain = 0.7f;
-// A shot that stops within this many metres of a target's surface stopped on it.
-constexpr float kOnTargetSlack_m = 0.05f;
-
-bool OnTarget(const GameView& view, const glm::vec3& point) {
-  for (const GameTarget& t : view.targets) {
-    if (glm::length(point - t.position) <= t.radius + kOnTargetSlack_m) return true;
-  }
-  return false;
-}
-
 }  // namespace
 
 void GameSounds::Collect(const GameView& view, std::span<const PlayerFeet> feet,
@@ -31,7 +21,8 @@ void GameSounds::Collect(const GameView& view, std::span<const PlayerFeet> feet,
     switch (e.kind) {
       case GameEvent::Kind::kShot:
         out->push_back({SoundId::kShot, e.from, false, kShotGain, 1.0f});
-        if (e.hit && OnTarget(view, e.to)) {
+        // As the shot was resolved: a rail target has moved on since the shooter's view.
+        if (e.on_target) {
           out->push_back({SoundId::kHit, e.to, false, kHitGain, 1.0f});
         }
         break;

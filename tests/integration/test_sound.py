@@ -102,7 +102,7 @@ def rms(rate, frames, t0, t1):
     return (total / ((b - a) * len(frames[0]))) ** 0.5
 
 
-def run_check(check, xvfb, tmp, name, wav_path, extra, drivers="wave", more_conf=""):
+def run_check(check, xvfb, tmp, name, wav_path, extra, drivers="wave", more_conf="", bots=0):
     conf = os.path.join(tmp, f"{name}.alsoft.conf")
     with open(conf, "w") as f:
         f.write(f"[general]\ndrivers = {drivers}\nchannels = stereo\nsample-type = int16\n"
@@ -112,7 +112,7 @@ def run_check(check, xvfb, tmp, name, wav_path, extra, drivers="wave", more_conf
     env.pop("ALSOFT_DRIVERS", None)
     if "ASAN_OPTIONS" in env:
         env["ASAN_OPTIONS"] += ":detect_leaks=0"
-    cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", check, "--bots", "0", "--audio-log",
+    cmd = [xvfb, "-a", "-s", "-screen 0 1280x720x24", check, "--bots", str(bots), "--audio-log",
            "--width", "320", "--height", "180"] + extra
     proc = subprocess.run(cmd, env=env, capture_output=True, text=True, timeout=180)
     if proc.returncode != 0:
@@ -228,6 +228,32 @@ def check_no_device(check, xvfb, tmp):
            f"no card: no lines from the sound library: {proc.stderr[-500:]}")
 
 
+def check_chimes_follow_shots(check, xvfb, tmp):
+    """Bots shooting targets, heard through --audio-log without a device: every target's chime
+    (activate) comes after the hit sound of the shot that lit it, at that target, never before:
+    another player's shot sounds when the view reaches its tick, and so does its point."""
+    proc = run_check(check, xvfb, tmp, "chimes", os.path.join(tmp, "none.wav"),
+                     ["--frames", "1500"], drivers="no-such-backend", bots=4)
+    events = []
+    for line in proc.stdout.splitlines():
+        m = re.match(r"^howl: audio: (\d+\.\d+) s (\w+) .* at (\S+) (\S+) (\S+)$", line)
+        if m and m.group(2) in ("hit", "activate"):
+            events.append((float(m.group(1)), m.group(2),
+                           tuple(float(m.group(k)) for k in (3, 4, 5))))
+    chimes = [e for e in events if e[1] == "activate"]
+    expect(len(chimes) >= 3, f"chimes: the bots lit {len(chimes)} targets (at least 3)")
+    used = set()
+    for t, _, at in chimes:
+        # The hit before it at that target (within a rail target's travel in the delay between
+        # the shooter's view and ours), not yet matched to an earlier chime.
+        before = [i for i, (th, kind, ph) in enumerate(events)
+                  if kind == "hit" and th <= t and i not in used and
+                  sum((a - b) ** 2 for a, b in zip(at, ph)) <= 1.5 ** 2]
+        expect(before, f"chimes: the chime at {t:.3f} s at {at} follows a hit there")
+        used.add(before[-1])
+    print(f"chimes: {len(chimes)} chimes, each after its shot's hit sound")
+
+
 def check_volume_clamped(howl, tmp):
     conf = os.path.join(tmp, "volume")
     os.makedirs(os.path.join(conf, "howl"))
@@ -252,6 +278,7 @@ def main():
     with tempfile.TemporaryDirectory() as tmp:
         check_volume_clamped(howl, tmp)
         check_no_device(check, xvfb, tmp)
+        check_chimes_follow_shots(check, xvfb, tmp)
         check_shot_and_footsteps(check, xvfb, tmp, args.source_dir)
         check_muted(check, xvfb, tmp)
     print("PASS")

@@ -8,12 +8,13 @@
 namespace howl {
 namespace {
 
-GameEvent Shot(glm::vec3 from, glm::vec3 to, bool hit) {
+GameEvent Shot(glm::vec3 from, glm::vec3 to, bool hit, bool on_target = false) {
   GameEvent e;
   e.kind = GameEvent::Kind::kShot;
   e.from = from;
   e.to = to;
   e.hit = hit;
+  e.on_target = on_target;
   return e;
 }
 
@@ -37,8 +38,8 @@ TEST(GameSounds, EventsBecomeTheirSounds) {
   target.position = glm::vec3(5.0f, 1.0f, 0.0f);
   target.radius = 0.4f;
   view.targets.push_back(target);
-  view.events.push_back(Shot({0, 1, 0}, {4.6f, 1.0f, 0.0f}, true));  // on the target's surface
-  view.events.push_back(Shot({0, 1, 0}, {0.0f, 1.0f, 9.0f}, true));  // stopped on a wall
+  view.events.push_back(Shot({0, 1, 0}, {4.6f, 1.0f, 0.0f}, true, true));  // on the target
+  view.events.push_back(Shot({0, 1, 0}, {0.0f, 1.0f, 9.0f}, true));        // stopped on a wall
   view.events.push_back(Shot({0, 1, 0}, {0.0f, 1.0f, 9.0f}, false));
   GameEvent score;
   score.kind = GameEvent::Kind::kScore;
@@ -54,10 +55,17 @@ TEST(GameSounds, EventsBecomeTheirSounds) {
   end.kind = GameEvent::Kind::kRoundEnd;
   view.events.push_back(end);
 
+  // A rail target's hit, resolved where the shooter saw it, which the view has left behind: its
+  // hit sound still plays.
+  view.events.push_back(Shot({0, 1, 0}, {-3.0f, 2.0f, 1.0f}, true, true));
+
   GameSounds sounds;
   std::vector<SoundCue> cues;
   sounds.Collect(view, {}, glm::vec3(0.0f), &cues);
-  ASSERT_EQ(cues.size(), 7u);
+  ASSERT_EQ(cues.size(), 9u);
+  EXPECT_EQ(cues[7].id, SoundId::kShot);
+  EXPECT_EQ(cues[8].id, SoundId::kHit);
+  EXPECT_EQ(cues[8].position, glm::vec3(-3.0f, 2.0f, 1.0f));
   EXPECT_EQ(cues[0].id, SoundId::kShot);
   EXPECT_EQ(cues[0].position, glm::vec3(0, 1, 0));  // at the gun
   EXPECT_EQ(cues[1].id, SoundId::kHit);
