@@ -135,6 +135,8 @@ class AnimWolf : public CharacterSet {
     pose->head = head_joint_ >= 0 && static_cast<size_t>(head_joint_) < joints.size()
                      ? glm::vec3(joints[static_cast<size_t>(head_joint_)][3])
                      : glm::vec3(anim.CharacterToWorld()[3]);
+    pose->holds_gun = rig_->profile().has_aim_arm;
+    pose->body = joints.empty() ? glm::vec3(anim.CharacterToWorld()[3]) : glm::vec3(joints[0][3]);
     pose->feet.assign(anim.Feet().begin(), anim.Feet().end());
     const AnimDebug& d = anim.Debug();
     pose->ik_targets.clear();

@@ -27,6 +27,10 @@ struct CharacterPose {
   std::vector<glm::mat4> joints;
   glm::vec3 muzzle{0.0f};  // gun muzzle, world metres
   glm::vec3 head{0.0f};    // top of the head, world metres (name tags)
+  // False for a rig with no aim arm: its model holds no gun, and the frame draws one at the
+  // simulation's gun pose, on a post from `body` (the root joint, world metres).
+  bool holds_gun = true;
+  glm::vec3 body{0.0f};
   // The gait's feet, one per leg (where each last landed, world metres, and how many times).
   std::vector<FootState> feet;
   // IK debug view, world metres.

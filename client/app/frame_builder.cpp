@@ -7,6 +7,8 @@
 #include <glm/geometric.hpp>
 
 #include "client/app/camera.hpp"
+#include "common/sim/gun_pose.hpp"
+#include "common/sim/movement.hpp"
 
 namespace howl {
 
@@ -28,6 +30,37 @@ glm::vec3 PlayerTint(const GamePlayer& p) {
                                      {1.2f, 1.25f, 1.45f}, {1.3f, 1.15f, 1.0f}};
   if (p.is_local) return glm::vec3(2.3f, 1.0f, 0.3f);
   return kCoats[p.id % std::size(kCoats)];
+}
+
+// A box from `a` to `b` (world metres), `width` across and `height` along `up`.
+glm::mat4 BoxBetween(const glm::vec3& a, const glm::vec3& b, const glm::vec3& up, float width,
+                     float height) {
+  const glm::vec3 along = b - a;
+  const float length = glm::length(along);
+  const glm::vec3 z = length > 1e-5f ? along / length : glm::vec3(0.0f, 0.0f, 1.0f);
+  glm::vec3 x = glm::cross(up, z);
+  x = glm::length(x) > 1e-5f ? glm::normalize(x) : glm::vec3(1.0f, 0.0f, 0.0f);
+  const glm::vec3 y = glm::cross(z, x);
+  glm::mat4 m(1.0f);
+  m[0] = glm::vec4(x * width, 0.0f);
+  m[1] = glm::vec4(y * height, 0.0f);
+  m[2] = glm::vec4(z * std::max(length, 1e-4f), 0.0f);
+  m[3] = glm::vec4((a + b) * 0.5f, 1.0f);
+  return m;
+}
+
+// A rig without arms carries the gun on a post from its back: drawn where the simulation's gun
+// is (ComputeGunPose, as the server fires from it), so its beam leaves this muzzle.
+void AddMountedGun(const GamePlayer& p, const CharacterPose& pose, RenderFrame* frame) {
+  const GunPose gun = ComputeGunPose(p.feet, p.yaw, p.aim_point);
+  const glm::vec4 metal(0.16f, 0.17f, 0.19f, 1.0f), emitter(0.9f, 0.9f, 0.95f, 1.0f);
+  const glm::vec3 breech = gun.pivot - gun.forward * 0.12f;
+  frame->boxes.push_back({BoxBetween(breech, gun.muzzle, gun.up, 0.07f, 0.09f), metal});
+  frame->boxes.push_back(
+      {BoxBetween(gun.muzzle - gun.forward * 0.03f, gun.muzzle, gun.up, 0.05f, 0.05f), emitter});
+  // The post: from the body's root joint up to under the pivot.
+  const glm::vec3 seat = gun.pivot - gun.up * 0.05f;
+  frame->boxes.push_back({BoxBetween(pose.body, seat, YawForward(p.yaw), 0.05f, 0.05f), metal});
 }
 
 void AddTargets(const GameView& view, RenderFrame* frame) {
@@ -98,6 +131,10 @@ void BuildRenderFrame(const GameView& view, const std::vector<CharacterPose>& po
       frame->characters[i].opacity =
           std::clamp((near - kHideDistance) / (kFadeDistance - kHideDistance), 0.0f, 1.0f);
     }
+  }
+  frame->boxes.clear();
+  for (size_t i = 0; i < view.players.size(); ++i) {
+    if (!poses[i].holds_gun) AddMountedGun(view.players[i], poses[i], frame);
   }
   frame->spheres.clear();
   frame->glows.clear();

@@ -74,11 +74,31 @@ void MakeSphere(int rings, int segments, std::vector<LitVertex>* vertices,
   }
 }
 
+// The unit cube centred on the origin, each face with its own normal.
+void MakeBox(std::vector<LitVertex>* vertices, std::vector<uint32_t>* indices) {
+  for (int axis = 0; axis < 3; ++axis) {
+    for (float sign : {-1.0f, 1.0f}) {
+      glm::vec3 n(0.0f);
+      n[axis] = sign;
+      glm::vec3 u(0.0f), v(0.0f);
+      u[(axis + 1) % 3] = 1.0f;
+      v[(axis + 2) % 3] = 1.0f;
+      if (sign < 0.0f) std::swap(u, v);  // counter-clockwise seen from outside
+      const uint32_t first = static_cast<uint32_t>(vertices->size());
+      for (const glm::vec2 c :
+           {glm::vec2(-1, -1), glm::vec2(1, -1), glm::vec2(1, 1), glm::vec2(-1, 1)}) {
+        vertices->push_back({(n + u * c.x + v * c.y) * 0.5f, n, glm::vec3(1.0f)});
+      }
+      indices->insert(indices->end(), {first, first + 1, first + 2, first, first + 2, first + 3});
+    }
+  }
+}
+
 }  // namespace
 
 struct Renderer::Impl {
   gl::Shader lit, skinned, shadow, skinned_shadow, beam, sky;
-  gl::Mesh level_mesh, sphere_mesh, character_mesh, beam_mesh;
+  gl::Mesh level_mesh, sphere_mesh, box_mesh, character_mesh, beam_mesh;
   gl::DepthTarget shadow_map;
   gl::Texture white;  // 1x1, for whatever has no base colour texture
   std::vector<std::unique_ptr<gl::Texture>> character_textures;
@@ -165,6 +185,11 @@ bool Renderer::Init(const std::string& dir, std::string* error) {
   std::vector<uint32_t> si;
   MakeSphere(12, 20, &sv, &si);
   r.sphere_mesh.Update(sv.data(), sv.size(), si.data(), si.size());
+  r.box_mesh.Create(sizeof(LitVertex), LitLayout(), false);
+  sv.clear();
+  si.clear();
+  MakeBox(&sv, &si);
+  r.box_mesh.Update(sv.data(), sv.size(), si.data(), si.size());
   r.character_mesh.Create(sizeof(SkinnedVertex),
                           {{0, 3, gl::AttribType::kFloat, offsetof(SkinnedVertex, position)},
                            {1, 3, gl::AttribType::kFloat, offsetof(SkinnedVertex, normal)},
@@ -283,6 +308,11 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
       r.sphere_mesh.Draw(gl::Primitive::kTriangles);
       count(r.sphere_mesh.index_count());
     }
+    for (const BoxDraw& b : f.boxes) {
+      r.shadow.Set("u_model", b.model);
+      r.box_mesh.Draw(gl::Primitive::kTriangles);
+      count(r.box_mesh.index_count());
+    }
   }
   if (r.has_character) {
     r.skinned_shadow.Use();
@@ -337,6 +367,15 @@ void Renderer::Draw(const RenderFrame& f, int width, int height) {
     }
   };
   if (!f.spheres.empty()) draw_spheres(f.spheres);
+  if (!f.boxes.empty()) {
+    r.SetCommonLit(r.lit, f);
+    for (const BoxDraw& b : f.boxes) {
+      r.lit.Set("u_model", b.model);
+      r.lit.Set("u_color", b.color);
+      r.box_mesh.Draw(gl::Primitive::kTriangles);
+      count(r.box_mesh.index_count());
+    }
+  }
   if (r.has_character && !f.characters.empty()) {
     r.SetCommonLit(r.skinned, f);
     r.skinned.Set("u_use_vertex_color", 1);

@@ -59,6 +59,13 @@ struct CharacterDraw {
   float opacity = 1.0f;
 };
 
+// A lit box: the unit cube (-0.5..0.5 on each axis) placed by `model` (scale, rotation and
+// position to world metres).
+struct BoxDraw {
+  glm::mat4 model{1.0f};
+  glm::vec4 color{1.0f};  // linear RGBA
+};
+
 struct SphereDraw {
   glm::vec3 center{0.0f};  // world metres
   float radius = 0.1f;     // metres
@@ -91,6 +98,7 @@ struct RenderFrame {
   glm::vec3 eye{0.0f};  // camera position, world metres
   std::vector<CharacterDraw> characters;
   std::vector<SphereDraw> spheres;  // lit, depth-tested (targets)
+  std::vector<BoxDraw> boxes;       // lit, depth-tested, casting shadows (guns on armless rigs)
   std::vector<GlowDraw> glows;
   std::vector<BeamDraw> beams;
   // Debug overlay, drawn over everything so it shows through bodies.

@@ -261,7 +261,29 @@ def main():
               f"{wolf_stripes:.2f}")
         expect(stripes >= 1.5, f"quadruped: its coat is flat ({stripes:.2f} light-dark switches "
                "per column, the striped texture gives several)")
+        # A rig without arms carries the gun the simulation fires from, and the beam leaves it.
+        found, dark, end = beam_leaves_a_gun(rows)
+        print(f"quadruped: the beam starts at {end} with {dark} dark gun pixels round it")
+        expect(found, f"quadruped: the beam starts at {end} with a gun there ({dark} dark "
+               "pixels round it, at least 20)")
     print("client screenshot: ok")
+
+
+def beam_leaves_a_gun(rows):
+    """The scripted shot's beam starts at a gun: its end nearest the bottom of the picture (the
+    player's end: the shot goes forward and up from the player) has the gun's dark metal beside
+    it, rather than the arena's light floor or air. Returns (found, dark pixels, beam end)."""
+    cyan = [(x, y) for y, row in enumerate(rows) for x, (r, g, b) in enumerate(row)
+            if is_laser_cyan(r, g, b)]
+    if not cyan:
+        return False, 0, None
+    ex, ey = max(cyan, key=lambda p: p[1])
+    dark = 0
+    for y in range(max(ey - 20, 0), min(ey + 21, len(rows))):
+        for x in range(max(ex - 20, 0), min(ex + 21, len(rows[0]))):
+            r, g, b = rows[y][x]
+            dark += max(r, g, b) < 95 and max(r, g, b) - min(r, g, b) < 30
+    return dark >= 20, dark, (ex, ey)
 
 
 if __name__ == "__main__":
