@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <vector>
@@ -166,6 +167,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
   ConnectionScreen connection;
   ShownScreen logged;  // the top screen last logged
   DemoControls demo_controls;
+  int64_t demo_followed_id = -1;  // the player the demo camera last followed; -1 none
   if (game->Watching()) game->SeekDemo(opt.demo_seek_s);
   if (!level.spawns.empty()) camera.SetYaw(level.spawns[0].yaw);
 
@@ -317,7 +319,14 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     if (const GamePlayer* local = LocalPlayer(view)) {
       camera.FollowPlayer(local->feet, arena_middle, fov_deg, &world);
     } else if (game->Watching()) {
-      camera.FollowPlayer(demo_controls.Focus(view), arena_middle, fov_deg, &world);
+      const glm::vec3 focus = demo_controls.Focus(view);
+      // A newly followed player is seen from behind, along its facing: the way it came is open
+      // ground, where the camera's old angle could put a platform between them.
+      const GamePlayer* followed = demo_controls.Followed(view);
+      const int64_t followed_id = followed != nullptr ? followed->id : -1;
+      if (followed != nullptr && followed_id != demo_followed_id) camera.SetYaw(followed->yaw);
+      demo_followed_id = followed_id;
+      camera.FollowPlayer(focus, arena_middle, fov_deg, &world);
     }
 
     // Sound hears from the camera. A frame that is only advanced plays none (the check mode's
