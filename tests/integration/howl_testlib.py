@@ -166,8 +166,19 @@ def compare_footfalls(a, b, what, min_players=4):
     players = {f["player"] for f in a} & {f["player"] for f in b}
     check(len(players) >= min_players,
           f"{what}: both saw at least {min_players} players ({sorted(players)})")
-    ka = {k: v for k, v in by_key(a).items() if k[0] in players}
-    kb = {k: v for k, v in by_key(b).items() if k[0] in players}
+    # A player first seen mid-stride plants its feet where it is seen: each side's first second
+    # of a player (60 ticks at the default rate) depends on when that side began to see it, so
+    # the comparison starts once both have seen it that long.
+    def first_ticks(side):
+        ticks = {}
+        for f in side:
+            ticks[f["player"]] = min(ticks.get(f["player"], f["tick"]), f["tick"])
+        return ticks
+
+    first_a, first_b = first_ticks(a), first_ticks(b)
+    settled = {p: max(first_a[p], first_b[p]) + 60 for p in players}
+    ka = {k: v for k, v in by_key(a).items() if k[0] in players and k[2] >= settled[k[0]]}
+    kb = {k: v for k, v in by_key(b).items() if k[0] in players and k[2] >= settled[k[0]]}
     worst = 0.0
     unmatched = []
     for key, pos in ka.items():
