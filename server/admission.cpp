@@ -57,7 +57,9 @@ void Server::HandleConnect(PeerId peer, uint32_t data) {
     }
   }
   Client& client = clients_[peer];
+  const bool spawn_parity = client.spawn_parity;  // the slot's, across its players
   client = Client{};
+  client.spawn_parity = spawn_parity;
   client.state = SlotState::kGreeting;
   client.peer = peer;
   client.id = static_cast<uint8_t>(peer);
@@ -157,6 +159,7 @@ void Server::HandleHello(Client& client, const Hello& hello) {
   const SpawnPoint& spawn = level_.spawns[client.id % level_.spawns.size()];
   client.move = MoveState{};
   client.move.position = spawn.position;
+  client.spawn_parity = !client.spawn_parity;
   client.yaw = spawn.yaw;
   client.aim_point = ComputeGunPose(spawn.position, spawn.yaw, spawn.position).pivot +
                      YawForward(spawn.yaw) * 10.0f;

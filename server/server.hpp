@@ -131,6 +131,7 @@ class Server {
     std::string address;
     bool bot = false;  // its Hello said kHelloBot
     MoveState move;
+    bool spawn_parity = false;  // kSnapSpawnParity: flipped at each spawn in this slot
     float yaw = 0.0f;
     glm::vec3 aim_point{0.0f};
     uint32_t last_input = 0;  // last simulated input sequence

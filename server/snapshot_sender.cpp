@@ -34,7 +34,8 @@ SnapshotFrame Server::WorldFrame() const {
       e.aim[i] = QuantizeAim(c.aim_point[i]);
     }
     e.yaw = QuantizeYaw(c.yaw);
-    e.flags = c.move.grounded ? kSnapGrounded : 0;
+    e.flags = static_cast<uint8_t>((c.move.grounded ? kSnapGrounded : 0) |
+                                   (c.spawn_parity ? kSnapSpawnParity : 0));
     const PlayerScore score = match_->ScoreOf(c.id);
     e.score = score.total;
     e.round_score = score.round;

@@ -18,9 +18,13 @@ bool AnimateTick(const CharacterRig& rig, const CollisionWorld& world, const Pla
   AnimatedPlayer& p = *player;
   CharacterAnimator& anim = p.animator;
   const bool fresh = p.current_world.empty();
+  // A new placement in the slot (kSnapSpawnParity) is a teleport however near it lands: the
+  // planted feet, the tail and the figures belong to the player that was there before.
   const bool teleported =
       !fresh &&
-      glm::length(v.position - glm::vec3(anim.CharacterToWorld()[3])) > TickAnimator::kTeleport_m;
+      (v.spawn_parity != p.spawn_parity ||
+       glm::length(v.position - glm::vec3(anim.CharacterToWorld()[3])) > TickAnimator::kTeleport_m);
+  p.spawn_parity = v.spawn_parity;
   const bool boundary = tick % TickAnimator::kSyncTicks == 0;
   const bool resync = tick % TickAnimator::ResyncTicks(tick_rate) == 0;
   if (teleported || (!p.synced && boundary) || resync || fresh) {
@@ -130,6 +134,13 @@ void TickAnimator::Step(const WorldView& view, int tick_rate) {
   const uint32_t tick = static_cast<uint32_t>(view.render_tick);
   for (const PlayerView& v : view.players) {
     auto it = players_.find(v.id);
+    if (it != players_.end() && !it->second->current_world.empty() &&
+        it->second->spawn_parity != v.spawn_parity) {
+      // Another player in the slot: the one before it has left.
+      Depart(*it->second);
+      players_.erase(it);
+      it = players_.end();
+    }
     if (it == players_.end()) {
       auto p = std::make_unique<AnimatedPlayer>(rig_, world_);
       p->id = v.id;
@@ -150,12 +161,15 @@ void TickAnimator::Step(const WorldView& view, int tick_rate) {
       ++it;
       continue;
     }
-    const AnimatedPlayer& p = *it->second;
-    if (p.ticks > 0) departed_.push_back({p.id, p.name, p.ticks, p.meter.Result()});
+    Depart(*it->second);
     it = players_.erase(it);
   }
   tick_ = std::max(tick_, tick);
   started_ = true;
+}
+
+void TickAnimator::Depart(const AnimatedPlayer& p) {
+  if (p.ticks > 0) departed_.push_back({p.id, p.name, p.ticks, p.meter.Result()});
 }
 
 bool TickAnimator::BlendedSkin(uint8_t id, double tick, std::vector<glm::mat4>* skin) const {

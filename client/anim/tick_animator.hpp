@@ -46,9 +46,10 @@ struct AnimatedPlayer {
   std::string name;
   CharacterAnimator animator;
   RigMeter meter;
-  uint32_t tick = 0;    // the newest tick animated
-  bool synced = false;  // started on a kSyncTicks boundary: agrees with every other client
-  uint32_t ticks = 0;   // ticks animated since it synced
+  uint32_t tick = 0;          // the newest tick animated
+  bool spawn_parity = false;  // the newest tick's PlayerView::spawn_parity
+  bool synced = false;        // started on a kSyncTicks boundary: agrees with every other client
+  uint32_t ticks = 0;         // ticks animated since it synced
   std::vector<uint32_t> landings;  // per leg, FootState::landings at the newest tick
   // The animation from before the last start-over while the shown pose fades from it (only
   // when the player was already shown in place: not on its first tick, not after a teleport).
@@ -140,6 +141,8 @@ class TickAnimator {
   std::vector<PlayerFidelity> Fidelity() const;
 
  private:
+  void Depart(const AnimatedPlayer& p);  // keeps its figures
+
   const CharacterRig* rig_;
   const CollisionWorld* world_;
   TickPlayers which_;

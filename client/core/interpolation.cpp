@@ -69,7 +69,10 @@ void Interpolator::Sample(const InterpolationInput& in, WorldView* view) {
     if (eb.id == in.own_id) continue;
     const EntityState* ea = &eb;
     for (const EntityState& candidate : a->entities) {
-      if (candidate.id == eb.id) ea = &candidate;
+      // Not across a new placement (another player in the slot): the newer state alone.
+      if (candidate.id == eb.id && ((candidate.flags ^ eb.flags) & kSnapSpawnParity) == 0) {
+        ea = &candidate;
+      }
     }
     PlayerView p;
     p.id = eb.id;
@@ -89,6 +92,7 @@ void Interpolator::Sample(const InterpolationInput& in, WorldView* view) {
                           DequantizeAim(eb.aim[2]));
     p.aim_point = glm::mix(aim_a, aim_b, tf);
     p.grounded = (eb.flags & kSnapGrounded) != 0;
+    p.spawn_parity = (eb.flags & kSnapSpawnParity) != 0;
     p.score = eb.score;
     p.round_score = eb.round_score;
     view->players.push_back(p);

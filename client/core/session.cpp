@@ -493,6 +493,8 @@ void ClientSession::PredictedTicks(std::vector<PlayerView>* out) const {
     if (e.id == player_id_) start.entities.push_back(e);
   }
   if (start.entities.empty()) return;
+  // The placement the predicted ticks continue.
+  const uint8_t spawn_parity = start.entities.front().flags & kSnapSpawnParity;
   grid.push_back(std::move(start));
   std::vector<EntityState> states;
   for (const Prediction::Pending& p : prediction_.Unacknowledged()) {
@@ -508,7 +510,7 @@ void ClientSession::PredictedTicks(std::vector<PlayerView>* out) const {
       e.aim[i] = QuantizeAim(aim[i]);
     }
     e.yaw = QuantizeYaw(DequantizeYaw(p.cmd.yaw));
-    e.flags = p.after.grounded ? kSnapGrounded : 0;
+    e.flags = static_cast<uint8_t>((p.after.grounded ? kSnapGrounded : 0) | spawn_parity);
     // The server simulates one input a tick: the k-th after the snapshot's lands on the k-th
     // tick after it.
     const uint32_t tick = grid.front().tick + static_cast<uint32_t>(states.size()) + 1;
@@ -550,6 +552,7 @@ void ClientSession::PredictedTicks(std::vector<PlayerView>* out) const {
       }
       v.yaw = DequantizeYaw(e.yaw);
       v.grounded = (e.flags & kSnapGrounded) != 0;
+      v.spawn_parity = (e.flags & kSnapSpawnParity) != 0;
     }
     v.name = name_;
     v.is_local = true;

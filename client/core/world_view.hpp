@@ -21,6 +21,7 @@ struct PlayerView {
   float yaw = 0.0f;          // radians
   glm::vec3 aim_point{0.0f};
   bool grounded = true;
+  bool spawn_parity = false;  // kSnapSpawnParity: a flip is a new placement, never motion
   bool is_local = false;
   uint16_t score = 0;
   uint16_t round_score = 0;

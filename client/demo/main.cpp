@@ -24,6 +24,24 @@ const char* SourceText(howl::DemoSource source) {
   return source == howl::DemoSource::kServer ? "server" : "client";
 }
 
+// Each player's state on the ticks after `from` up to `to`, as the animator sampled them. Nine
+// significant digits: a float read back is the float written, so a replay is exact.
+void WriteStateLines(std::FILE* out, const howl::ClientSession& session, uint32_t from,
+                     uint32_t to) {
+  if (out == nullptr) return;
+  howl::WorldView view;
+  for (uint32_t t = from + 1; t <= to; ++t) {
+    if (!session.SampleTick(t, &view)) continue;
+    for (const howl::PlayerView& v : view.players) {
+      std::fprintf(out,
+                   "{\"tick\":%u,\"player\":%u,\"feet\":[%.9g,%.9g,%.9g],\"velocity\":[%.9g,"
+                   "%.9g,%.9g],\"yaw\":%.9g,\"aim\":[%.9g,%.9g,%.9g]}\n",
+                   t, v.id, v.position.x, v.position.y, v.position.z, v.velocity.x, v.velocity.y,
+                   v.velocity.z, v.yaw, v.aim_point.x, v.aim_point.y, v.aim_point.z);
+    }
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -39,6 +57,10 @@ int main(int argc, char** argv) {
                  "rig profile to animate the players with, instead of the one the demo names");
   std::string footfalls_path;
   app.add_option("--footfalls", footfalls_path, "write every footfall, a JSON line each");
+  std::string states_path;
+  app.add_option("--states", states_path,
+                 "write every player's state on every animated tick, a JSON line each: what "
+                 "the animation was given, to replay a tick in a test");
   if (const auto exit_code = howl::ParseFlags(app, argc, argv)) return *exit_code;
 
   howl::Demo demo;
@@ -76,6 +98,11 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "howl-demo: %s: cannot create\n", footfalls_path.c_str());
     return kExitBadInput;
   }
+  std::FILE* states = nullptr;
+  if (!states_path.empty() && (states = std::fopen(states_path.c_str(), "w")) == nullptr) {
+    std::fprintf(stderr, "howl-demo: %s: cannot create\n", states_path.c_str());
+    return kExitBadInput;
+  }
   howl::TickAnimator animator(&rig, &world);
   animator.RecordFootfalls(footfalls != nullptr);
 
@@ -104,15 +131,20 @@ int main(int argc, char** argv) {
       // As live: the animation runs at the view's tick.
       const double view_tick =
           s.EstimatedServerTick(replay.Time()) - s.InterpolationDelay() * s.TickRate();
+      const uint32_t before = animator.Tick();
       if (view_tick > 0.0) animator.Advance(s, static_cast<uint32_t>(view_tick));
+      WriteStateLines(states, s, before, animator.Tick());
       howl::WriteFootfallLines(footfalls, animator.TakeFootfalls());
     }
     if (replay.Finished()) break;
   }
   // The ticks the view had not reached when the recording ended.
+  const uint32_t before = animator.Tick();
   animator.Advance(replay.session(), replay.session().NewestSnapshotTick());
+  WriteStateLines(states, replay.session(), before, animator.Tick());
   howl::WriteFootfallLines(footfalls, animator.TakeFootfalls());
   if (footfalls != nullptr) std::fclose(footfalls);
+  if (states != nullptr) std::fclose(states);
   const std::vector<howl::PlayerFidelity> fidelity = animator.Fidelity();
 
   if (report == "json") {

@@ -20,8 +20,8 @@ namespace howl {
 
 // Rides in ENet's connect data as (kProtocolMagic << 16) | kProtocolVersion, and again in Hello.
 constexpr uint16_t kProtocolMagic = 0x484C;  // "HL"
-// 2: Hello carries flags (kHelloBot).
-constexpr uint16_t kProtocolVersion = 4;
+// 2: Hello carries flags (kHelloBot). 5: snapshot entities carry kSnapSpawnParity.
+constexpr uint16_t kProtocolVersion = 5;
 constexpr uint32_t ConnectData() {
   return (uint32_t{kProtocolMagic} << 16) | kProtocolVersion;
 }
@@ -206,6 +206,12 @@ bool DecodeInputs(std::span<const uint8_t> payload, std::vector<InputCmd>* input
                   const char** error);
 
 constexpr uint8_t kSnapGrounded = 1;
+// Flips each time a player is placed anew in its slot: a new player taking a slot that was just
+// freed (ids are slots, and a slot is reused at once) spawns in it with the bit flipped. However
+// close the new place is to the old player's last, a client neither blends between the two nor
+// carries the old player's animation onto the new one (as Quake 3's EF_TELEPORT_BIT).
+constexpr uint8_t kSnapSpawnParity = 2;
+constexpr uint8_t kSnapFlags = kSnapGrounded | kSnapSpawnParity;
 
 struct TargetSnap {
   int16_t pos[3] = {0, 0, 0};  // centre, QuantizeCoord units

@@ -150,13 +150,13 @@ bool SerializeEntity(S& s, EntityState& e, const SnapshotFrame* baseline, uint32
     if (own && !SameVec(e.normal, base.normal)) mask |= 1u << kFieldNormal;
   }
   if (!s.Bits(mask, own ? 6 : 5)) return false;
-  uint8_t grounded = e.flags & kSnapGrounded;
-  if (!SerializeBits(s, grounded, 1)) return false;
+  uint8_t flags = e.flags & kSnapFlags;
+  if (!SerializeBits(s, flags, 2)) return false;
   if (kReading) {
     const uint8_t id = e.id;
     e = base;
     e.id = id;
-    e.flags = grounded;
+    e.flags = flags;
     for (int i = 0; i < 3; ++i)
       e.pos[i] = predicted[i];
   }

@@ -27,7 +27,7 @@ struct EntityState {
   int16_t normal[3] = {0, 32767, 0};  // only sent for the recipient's own player
   uint16_t yaw = 0;
   int16_t aim[3] = {0, 0, 0};
-  uint8_t flags = 0;  // kSnapGrounded
+  uint8_t flags = 0;  // kSnapGrounded, kSnapSpawnParity
   uint16_t score = 0;
   uint16_t round_score = 0;
   bool operator==(const EntityState&) const = default;

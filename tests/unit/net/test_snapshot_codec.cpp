@@ -109,7 +109,8 @@ TEST(SnapshotCodec, JoinLeaveAndChangedFields) {
   next.entities.push_back(joined);
   next.entities[0].yaw += 30000;
   next.entities[1].score += 1;
-  next.entities[3].normal[0] = 1200;  // sent only for the own player (id 7)
+  next.entities[3].normal[0] = 1200;           // sent only for the own player (id 7)
+  next.entities[4].flags ^= kSnapSpawnParity;  // a new player in that slot
   next.phase = RoundPhase::kIntermission;
   next.phase_ms_left = 4321;
   next.active_targets = 0x3FF;
