@@ -9,10 +9,10 @@ set(HOWL_UNIT_LIBS_server howl_server howl_agones PkgConfig::HTTPLIB howl_common
 set(HOWL_UNIT_LIBS_anim howl_rig_check howl_anim howl_common)
 # The client's core without GL: favourites and the server browser (over loopback sockets).
 set(HOWL_UNIT_LIBS_client howl_client_core)
-# The HUD's match feedback and the settings file (client/app, but plain data without GL) are
-# tested with the client's core.
+# The HUD's match feedback, the settings file and the follow camera (client/app, but without GL)
+# are tested with the client's core.
 set(HOWL_UNIT_EXTRA_SOURCES_client ${CMAKE_SOURCE_DIR}/client/app/match_feedback.cpp
-  ${CMAKE_SOURCE_DIR}/client/app/settings.cpp)
+  ${CMAKE_SOURCE_DIR}/client/app/settings.cpp ${CMAKE_SOURCE_DIR}/client/app/camera.cpp)
 # Netcode in-process and deterministic: the real server and bots over the in-memory network.
 set(HOWL_UNIT_LIBS_netcode howl_local_match howl_tick_anim)
 # Sound (client/audio): the WAV reader, the events-to-sounds choice and OpenAL on a loopback
