@@ -2,6 +2,7 @@
 // wolf with digitigrade legs, arms holding a laser gun in the right hand, an eight-joint tail and
 // a head with snout and ears. Model space is character space: +Y up, +Z forward, metres, feet
 // on the origin; +X is the wolf's left. Usage: howl-gen-wolf <output-dir>
+#include <cmath>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -59,11 +60,15 @@ int main(int argc, char** argv) {
     paw[s] = b.Add("paw" + side, hock[s], {0.12f * x, 0.05f, 0.0f});
     toe[s] = b.Add("toe" + side, paw[s], {0.12f * x, 0.025f, 0.12f});
   }
+  // The tail leaves the rump rising, arches out behind and curves down toward its tip, as a
+  // wolf carries it: each 0.1 m segment points 0.15 rad further below the horizontal than the
+  // one before, the first 0.4 rad above it.
   int tail[8];
+  glm::vec3 tail_at(0.0f, 0.93f, -0.12f);
   for (int i = 0; i < 8; ++i) {
-    const float t = static_cast<float>(i);
-    tail[i] = b.Add("tail_" + std::to_string(i), i == 0 ? pelvis : tail[i - 1],
-                    {0, 0.93f - 0.035f * t - 0.003f * t * t, -0.12f - 0.095f * t});
+    tail[i] = b.Add("tail_" + std::to_string(i), i == 0 ? pelvis : tail[i - 1], tail_at);
+    const float below = -0.4f + 0.15f * static_cast<float>(i);  // radians below the horizon
+    tail_at += glm::vec3(0.0f, -std::sin(below), -std::cos(below)) * 0.1f;
   }
 
   MeshBuilder m({{"fur", {0.40f, 0.40f, 0.45f, 1}},

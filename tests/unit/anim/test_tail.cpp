@@ -140,8 +140,79 @@ TEST_P(EveryTail, KeepsItsModelledCurveAtRest) {
   }
 }
 
+// How the tail carries itself in the body's frame (character space, facing +Z): how far the tip
+// is behind the tail's root and how far below it, metres.
+struct Carriage {
+  float behind = 0.0f;
+  float drop = 0.0f;
+};
+
+Carriage Carried(const std::vector<glm::vec3>& tail) {
+  return {tail.front().z - tail.back().z, tail.front().y - tail.back().y};
+}
+
+float ChainLength(const std::vector<glm::vec3>& tail) {
+  float length = 0.0f;
+  for (size_t i = 1; i < tail.size(); ++i)
+    length += glm::length(tail[i] - tail[i - 1]);
+  return length;
+}
+
+// Standing for 2 s, then walking at 1.5 m/s and running at 5 m/s for 3 s each on a flat floor:
+// from 2 s into each, the tip stays behind the root by at least half the tail's length and
+// below it by at most the bind pose's drop plus 5 cm. A tail is carried out behind, not hung.
+TEST_P(EveryTail, IsCarriedOutBehindStandingWalkingAndRunning) {
+  const CharacterRig& rig = anim_test::CommittedRig(GetParam());
+  ASSERT_NE(rig.tail(), nullptr);
+  std::vector<glm::vec3> bind;
+  for (int j : rig.tail()->joints)
+    bind.push_back(glm::vec3(rig.rest_character()[j][3]));
+  const float length = ChainLength(bind);
+  const Carriage rest = Carried(bind);
+  CollisionWorld floor;
+  floor.Build({{-50, 0, -50}, {50, 0, -50}, {50, 0, 50}, {-50, 0, 50}}, {0, 2, 1, 0, 3, 2});
+  const float dt = 1.0f / 60.0f;
+  for (float speed : {0.0f, 1.5f, 5.0f}) {
+    CharacterAnimator anim(&rig);
+    glm::vec3 root(0.0f, 0.0f, -40.0f);
+    Carriage worst{1e9f, -1e9f};
+    for (int f = 0; f < 240; ++f) {
+      const glm::vec3 v(0.0f, 0.0f, speed);
+      root += v * dt;
+      ASSERT_TRUE(anim.Update(Pose(root, 0.0f, v, dt, &floor)));
+      if (f < 120) continue;
+      const Carriage c = Carried(TailCharacter(anim));
+      worst.behind = std::min(worst.behind, c.behind);
+      worst.drop = std::max(worst.drop, c.drop);
+    }
+    std::printf(
+        "%s at %.1f m/s: tail %.2f m, tip behind the root %.2f m (bind %.2f), below it "
+        "%.2f m (bind %.2f)\n",
+        GetParam().c_str(), speed, length, worst.behind, rest.behind, worst.drop, rest.drop);
+    EXPECT_GE(worst.behind, 0.5f * length) << speed << " m/s";
+    EXPECT_LE(worst.drop, rest.drop + 0.05f) << speed << " m/s";
+  }
+}
+
 INSTANTIATE_TEST_SUITE_P(Rigs, EveryTail,
                          ::testing::Values("wolf", "quadruped", "badger", "hexapod"));
+
+// The default character's tail is modelled as a wolf carries it: it leaves the rump rising and
+// its tip hangs less than a third of its length below its root, so from the camera behind and
+// above it reads as a tail held out, not a stick hanging toward the floor.
+TEST(Tail, TheWolfsBindPoseRisesFromTheRumpAndCurvesOutBehind) {
+  const CharacterRig& rig = anim_test::CommittedRig("wolf");
+  ASSERT_NE(rig.tail(), nullptr);
+  std::vector<glm::vec3> bind;
+  for (int j : rig.tail()->joints)
+    bind.push_back(glm::vec3(rig.rest_character()[j][3]));
+  ASSERT_GE(bind.size(), 3u);
+  const float length = ChainLength(bind);
+  const Carriage c = Carried(bind);
+  EXPECT_GT(bind[1].y, bind[0].y) << "the first segment rises from the rump";
+  EXPECT_LT(c.drop, length / 3.0f);
+  EXPECT_GT(c.behind, 0.8f * length);
+}
 
 // A quarter turn on the spot in 0.25 s, then standing: the tip is left behind by more than
 // 5 cm, then settles back to within 2 cm of its bind pose.
