@@ -117,6 +117,9 @@ void BeginScreen(const char* name) {
   ImGui::SetNextWindowSizeConstraints(
       ImVec2(0.0f, 0.0f),
       ImVec2(io.DisplaySize.x - 2.0f * kMargin_px, io.DisplaySize.y - 2.0f * kMargin_px));
+  // Opaque: the scoreboard and the round banner, up during the intermission, would otherwise
+  // read through the default background's 6% and clutter the screen's text.
+  ImGui::SetNextWindowBgAlpha(1.0f);
   ImGui::SetNextWindowFocus();
   ImGui::Begin(name, nullptr,
                ImGuiWindowFlags_NoCollapse | ImGuiWindowFlags_AlwaysAutoResize |
