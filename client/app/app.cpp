@@ -393,6 +393,7 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     if (screens.Top() == Screen::kFindGames) join = find_games.Build(now, &shown);
     if (screens.Top() == Screen::kConnection) choice = connection.Build(&shown);
     hud.Render();
+    RecordWindows(&shown);
     times.render_ms = MsSince(t0);
     if (shown.screen != logged.screen || shown.detail != logged.detail) LogScreen(shown);
     logged = shown;

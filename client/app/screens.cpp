@@ -1,6 +1,7 @@
 #include "client/app/screens.hpp"
 
 #include <imgui.h>
+#include <imgui_internal.h>
 
 namespace howl {
 
@@ -17,6 +18,19 @@ void RecordScreen(Screen screen, ShownScreen* shown) {
   shown->pos_px = {ImGui::GetWindowPos().x, ImGui::GetWindowPos().y};
   shown->size_px = {ImGui::GetWindowSize().x, ImGui::GetWindowSize().y};
   shown->overflows = ImGui::GetScrollMaxY() > 0.0f || ImGui::GetScrollMaxX() > 0.0f;
+}
+
+void RecordWindows(ShownScreen* shown) {
+  shown->windows.clear();
+  // After EndFrame the context's window list is in display order, back to front; child windows,
+  // popups and tooltips sit inside or over their root and are left out.
+  for (const ImGuiWindow* w : ImGui::GetCurrentContext()->Windows) {
+    if (!w->Active || w->Hidden || w->ParentWindow != nullptr) continue;
+    if (w->Flags &
+        (ImGuiWindowFlags_ChildWindow | ImGuiWindowFlags_Popup | ImGuiWindowFlags_Tooltip))
+      continue;
+    shown->windows.push_back({w->Name, {w->Pos.x, w->Pos.y}, {w->Size.x, w->Size.y}});
+  }
 }
 
 }  // namespace howl

@@ -64,6 +64,13 @@ struct ShownButton {
   glm::vec2 size_px{0.0f};
 };
 
+// A window drawn this frame (HUD panels and screens alike), window pixels (origin top-left).
+struct ShownWindow {
+  std::string name;  // its ImGui name, "##" ids included
+  glm::vec2 pos_px{0.0f};
+  glm::vec2 size_px{0.0f};
+};
+
 // The top screen as drawn this frame, for the check mode: its window in window pixels (origin
 // top-left; zero size for kNone) and whether its content overflows the window (it would need
 // scrolling to reach all of it).
@@ -74,6 +81,8 @@ struct ShownScreen {
   glm::vec2 size_px{0.0f};
   bool overflows = false;
   std::vector<ShownButton> buttons;
+  // Every top-level window drawn this frame, in the order drawn (the last is on top).
+  std::vector<ShownWindow> windows;
 };
 
 // Dear ImGui's Button, with the button's place recorded in *shown under `name` (null: the
@@ -82,5 +91,8 @@ bool ScreenButton(const char* label, float width_px, ShownScreen* shown,
                   const char* name = nullptr);
 // Records the current ImGui window as the screen `screen` in *shown.
 void RecordScreen(Screen screen, ShownScreen* shown);
+// Records in shown->windows the top-level windows of the frame ImGui::Render just ended, in
+// the order they were drawn.
+void RecordWindows(ShownScreen* shown);
 
 }  // namespace howl

@@ -213,6 +213,10 @@ FrameEnd CheckMode::AfterDraw(glm::ivec2 framebuffer_px) {
       std::printf("howl:   button %s at %.0f %.0f %.0f %.0f\n", b.label.c_str(), b.pos_px.x,
                   b.pos_px.y, b.size_px.x, b.size_px.y);
     }
+    for (const ShownWindow& w : shown_.windows) {
+      std::printf("howl:   window %s at %.0f %.0f %.0f %.0f\n", w.name.c_str(), w.pos_px.x,
+                  w.pos_px.y, w.size_px.x, w.size_px.y);
+    }
     std::fflush(stdout);
   }
   const bool last = counting_ && counted_ + 1 >= options_.frames;

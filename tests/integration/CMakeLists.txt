@@ -14,7 +14,8 @@ set(HOWL_INTEGRATION_PARTS_hostile garbage-udp malformed no-hello idle speed inv
   per-address)
 set(HOWL_INTEGRATION_PARTS_tick_rates 30 60 128)
 set(HOWL_INTEGRATION_PARTS_netcode loss5 loss25)
-set(HOWL_INTEGRATION_PARTS_connection_lifecycle connect-fail lost shutdown disconnect menus)
+set(HOWL_INTEGRATION_PARTS_connection_lifecycle connect-fail lost shutdown disconnect menus
+  intermission)
 file(GLOB scripts CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.py)
 foreach(script ${scripts})
   get_filename_component(name ${script} NAME_WE)

@@ -13,9 +13,13 @@ there goes back to the connection screen that says the player left.
 menus: at 640x360, Esc opens the menu, Settings opens over it, Esc closes Settings back to the
 menu, Esc closes the menu, and the next Esc opens the menu again (not Settings); every screen's
 window lies inside the 640x360 window with nothing to scroll to, and every button on screen.
+intermission: once three skilled bots have cleared a round, with the scoreboard up, Esc opens
+the menu drawn over the scoreboard and Settings opens with no window drawn over it; each
+picture's window list (in the order drawn) says so and its pixels show the screen's window.
 
 howl-check --screen-shots writes each screen's picture once it settles, with a line naming its
-window and buttons; the test clicks those buttons and checks those pictures' pixels.
+window, buttons and every window drawn (last on top); the test clicks those buttons and checks
+those pictures' pixels.
 HOWL_KEEP_SCREENSHOT=DIR keeps the pictures."""
 
 import os
@@ -36,6 +40,7 @@ WIDTH, HEIGHT = 640, 360
 SHOT = re.compile(r"howl: wrote (\S+) \((\d+)x(\d+)\), screen (\S+) at (-?\d+) (-?\d+) (\d+) (\d+)"
                   r"(, overflows)?$")
 BUTTON = re.compile(r"howl:   button (.+) at (-?\d+) (-?\d+) (\d+) (\d+)$")
+WINDOW = re.compile(r"howl:   window (.+) at (-?\d+) (-?\d+) (\d+) (\d+)$")
 
 
 def expect(condition, message):
@@ -65,6 +70,7 @@ class Client:
         line = self.proc.wait_for_line(r"^display :\d+", timeout=20)
         self.display = line.split()[1]
         self.seen = 0  # picture lines already taken
+        self.windows = []  # the last picture's windows, bottom first: (name, (x, y, w, h))
 
     def next_shot(self, screen, timeout):
         """The next picture written after the last one taken: (path, rect, overflows,
@@ -80,11 +86,16 @@ class Client:
                 expect(m.group(4) == screen,
                        f"the next screen shown is {screen} (got {m.group(4)})")
                 buttons = {}
+                self.windows = []
                 for later in lines[i + 1:]:
                     b = BUTTON.search(later)
-                    if not b:
+                    w = WINDOW.search(later)
+                    if b:
+                        buttons[b.group(1)] = tuple(int(v) for v in b.group(2, 3, 4, 5))
+                    elif w:
+                        self.windows.append((w.group(1), tuple(int(v) for v in w.group(2, 3, 4, 5))))
+                    else:
                         break
-                    buttons[b.group(1)] = tuple(int(v) for v in b.group(2, 3, 4, 5))
                 keep = os.environ.get("HOWL_KEEP_SCREENSHOT")
                 if keep:
                     shutil.copyfile(m.group(1), os.path.join(keep, os.path.basename(m.group(1))))
@@ -313,8 +324,58 @@ def part_menus(args, tmp):
         client.kill()
 
 
+def overlap(a, b):
+    ax, ay, aw, ah = a
+    bx, by, bw, bh = b
+    return ax < bx + bw and bx < ax + aw and ay < by + bh and by < ay + ah
+
+
+def check_on_top(windows, name, what):
+    """`name` is drawn, and no window drawn after it covers any of it; returns its index in the
+    order drawn."""
+    names = [n for n, _ in windows]
+    print(f"{what}: windows in the order drawn: {windows}")
+    expect(name in names, f"{what}: its window {name} is drawn ({names})")
+    i = names.index(name)
+    over = [n for n, r in windows[i + 1:] if overlap(r, windows[i][1])]
+    expect(not over, f"{what}: nothing is drawn over {name} (over it: {over})")
+    return i
+
+
+def part_intermission(args, tmp):
+    client = Client(args, tmp, ["--bots", "3", "--bot-skill", "1", "--after-round-end"])
+    try:
+        client.next_shot("game", timeout=60)
+        client.proc.wait_for_line(r"^howl: round over after", timeout=180)
+        client.key("Escape")
+        path, rect, overflows, buttons = client.next_shot("menu", timeout=10)
+        windows = client.windows
+        menu = check_on_top(windows, "howl", "intermission menu")
+        names = [n for n, _ in windows]
+        expect("Scoreboard" in names, f"intermission menu: the scoreboard is up ({names})")
+        board = names.index("Scoreboard")
+        expect(board < menu, "intermission menu: the menu is drawn after (over) the scoreboard")
+        expect(overlap(windows[board][1], rect),
+               f"intermission menu: the menu {rect} covers part of the scoreboard "
+               f"{windows[board][1]}")
+        check_window(path, rect, "intermission menu")
+        check_fits(rect, overflows, buttons, "intermission menu")
+        client.click(buttons, "Settings")
+        path, rect, overflows, buttons = client.next_shot("settings", timeout=10)
+        check_on_top(client.windows, "Settings", "intermission settings")
+        expect("howl" not in [n for n, _ in client.windows],
+               "intermission settings: the menu is not drawn under Settings")
+        check_window(path, rect, "intermission settings")
+        check_fits(rect, overflows, buttons, "intermission settings")
+        client.key("Escape")
+        path, rect, _, buttons = client.next_shot("menu", timeout=10)
+        quit_client(client, buttons, "intermission")
+    finally:
+        client.kill()
+
+
 PARTS = {"connect-fail": part_connect_fail, "lost": part_lost, "shutdown": part_shutdown,
-         "disconnect": part_disconnect, "menus": part_menus}
+         "disconnect": part_disconnect, "menus": part_menus, "intermission": part_intermission}
 
 
 def main():
