@@ -32,9 +32,14 @@ STEP = 2                  # px between the pixels the player looks at
 MIN_AREA = 10             # looked-at pixels (40 px^2): smaller is past 40 m or barely showing
 CLICKS = 30               # per part, made within PLAY_S
 MIN_CLICKS = 16           # a part that makes fewer has measured too little to judge
-PLAY_S = 150              # seconds of play per part
+PLAY_S = 240              # s of play per part: the last targets of a round take a while to
+                          # find, so a part spans about two rounds
 PARK = (WIDTH * 0.5, 30)  # px: up in the sky, clear of the panning band and of the targets
 SCORE_WAIT_S = 1.0        # how long a click's point may take to show in the server's log
+WALK_SETTLE_S = 0.4       # s: walking speed is reached well within it (movement's acceleration)
+TURN_PX = 700             # px of right-drag a look round: 1.4 rad, under the 1.6 rad the
+                          # 640x360 view spans across, so the looks overlap a little
+TURNS_ROUND = 5           # looks that make a whole turn (5 x 1.4 rad)
 
 
 def red(r, g, b):
@@ -270,13 +275,21 @@ class Player:
     def turn(self, px, py=0):
         """Right-drag the camera round by `px` pixels and up or down by `py` (sensitivity 1: 500
         px a radian)."""
-        x0 = int(WIDTH * 0.5 - px * 0.5)
-        y0 = int(HEIGHT * 0.5 - py * 0.5)
-        # One xdotool run: the drag's motion events come at a hand's pace, a frame or so apart.
-        chain = ["mousemove", x0, y0, "mousedown", 3]
-        for k in range(1, 9):
-            chain += ["sleep", "0.03", "mousemove", int(x0 + px * k / 8), int(y0 + py * k / 8)]
-        chain += ["mouseup", 3, "mousemove", int(WIDTH * 0.5), int(HEIGHT * 0.5)]
+        # In strokes that fit inside the window (and clear of its panning edges), as a hand
+        # lifts and drags again. One xdotool run: the motion events come at a hand's pace, a
+        # frame or so apart.
+        strokes = max(1, int(max(abs(px), abs(py)) // 400) + (max(abs(px), abs(py)) % 400 > 0))
+        sx, sy = px / strokes, py / strokes
+        x0 = int(WIDTH * 0.5 - sx * 0.5)
+        y0 = int(HEIGHT * 0.5 - sy * 0.5)
+        chain = []
+        for _ in range(strokes):
+            chain += ["mousemove", x0, y0, "mousedown", 3]
+            for k in range(1, 9):
+                chain += ["sleep", "0.03", "mousemove", int(x0 + sx * k / 8),
+                          int(y0 + sy * k / 8)]
+            chain += ["mouseup", 3, "sleep", "0.03"]
+        chain += ["mousemove", int(WIDTH * 0.5), int(HEIGHT * 0.5)]
         self.d.xdotool(*chain)
         time.sleep(0.25)
 
@@ -288,6 +301,9 @@ class Player:
     def walk(self, on):
         if on and not self.walking:
             self.d.key_down("w")
+            # Up to speed before the look, as a person already walking is: a target's motion
+            # on screen between the two frames is then the motion it keeps until the click.
+            time.sleep(WALK_SETTLE_S)
         elif not on and self.walking:
             self.d.key_up("w")
         self.walking = on
@@ -345,13 +361,13 @@ def play(part):
                 display.key_up(side)
             elif not shot:
                 empty_turns += 1
-                if empty_turns >= 8:
+                if empty_turns >= TURNS_ROUND:
                     # Nothing all the way round: somewhere else, across the level.
                     player.walk(True)
                     time.sleep(2.5)
                     player.walk(False)
                     empty_turns = 0
-                player.turn(400)
+                player.turn(TURN_PX)
             else:
                 empty_turns = 0
     finally:
