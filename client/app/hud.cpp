@@ -233,13 +233,17 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
   }
 
   const bool intermission = in_match && g.round.phase == GameRound::Phase::kEnded;
+  // The banner above the scoreboard, and the scoreboard below the banner where the window is
+  // too short for the banner to fit above it.
+  const float banner_bottom_px = intermission ? BuildRoundBanner(g, in.feedback) : 0.0f;
   if (in_match && (in.show_scoreboard || intermission)) {
     std::vector<const GamePlayer*> sorted;
     for (const GamePlayer& p : g.players)
       sorted.push_back(&p);
     std::stable_sort(sorted.begin(), sorted.end(),
                      [](const GamePlayer* a, const GamePlayer* b) { return a->score > b->score; });
-    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.3f),
+    ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f,
+                                   std::max(io.DisplaySize.y * 0.3f, banner_bottom_px + 10.0f)),
                             ImGuiCond_Always, ImVec2(0.5f, 0.0f));
     ImGui::SetNextWindowBgAlpha(0.75f);
     ImGui::Begin("Scoreboard", nullptr,
@@ -272,7 +276,6 @@ HudActions Hud::Build(const HudInput& in, Settings* settings) {
     ImGui::End();
   }
 
-  if (intermission) BuildRoundBanner(g, in.feedback);
   if (net_graph_) BuildNetGraph(in);
   if (fidelity_ && in.fidelity != nullptr) BuildFidelity(*in.fidelity);
   if (in.feedback && in_match) BuildFeed(*in.feedback);
@@ -362,13 +365,15 @@ void Hud::BuildFeed(const MatchFeedback& feedback) {
   ImGui::End();
 }
 
-void Hud::BuildRoundBanner(const GameView& g, const MatchFeedback* feedback) {
+float Hud::BuildRoundBanner(const GameView& g, const MatchFeedback* feedback) {
   const ImGuiIO& io = ImGui::GetIO();
   const RoundBanner* banner = feedback ? feedback->banner() : nullptr;
-  // Centred, its bottom just above the scoreboard that shows during the intermission.
-  constexpr float kWidth_px = 380.0f;
-  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, io.DisplaySize.y * 0.3f - 10.0f),
-                          ImGuiCond_Always, ImVec2(0.5f, 1.0f));
+  // Centred, its bottom just above the scoreboard that shows during the intermission, and never
+  // above the window's top (its height as last drawn: at 640x360 it is taller than the room).
+  constexpr float kWidth_px = 380.0f, kMargin_px = 8.0f;
+  const float bottom = std::max(io.DisplaySize.y * 0.3f - 10.0f, banner_height_px_ + kMargin_px);
+  ImGui::SetNextWindowPos(ImVec2(io.DisplaySize.x * 0.5f, bottom), ImGuiCond_Always,
+                          ImVec2(0.5f, 1.0f));
   ImGui::SetNextWindowSizeConstraints(ImVec2(kWidth_px, 0.0f), ImVec2(kWidth_px, FLT_MAX));
   ImGui::SetNextWindowBgAlpha(0.8f);
   ImGui::Begin("##round_banner", nullptr,
@@ -400,7 +405,9 @@ void Hud::BuildRoundBanner(const GameView& g, const MatchFeedback* feedback) {
     std::snprintf(next, sizeof next, "Next round in %.0f s", g.round.countdown_s);
     CentredText(ImVec4(0.70f, 0.85f, 1.0f, 1.0f), next);
   }
+  banner_height_px_ = ImGui::GetWindowSize().y;
   ImGui::End();
+  return bottom;
 }
 
 void Hud::BuildMenu(HudActions* actions) {

@@ -100,13 +100,15 @@ class Hud {
   void BuildNetGraph(const HudInput& in);
   void BuildFidelity(const std::vector<PlayerFidelity>& players);
   void BuildFeed(const MatchFeedback& feedback);
-  void BuildRoundBanner(const GameView& game, const MatchFeedback* feedback);
+  // Returns the banner's bottom edge, window pixels.
+  float BuildRoundBanner(const GameView& game, const MatchFeedback* feedback);
 
   Platform* platform_ = nullptr;
   bool initialised_ = false;
   bool net_graph_ = false;
   bool fidelity_ = false;
   float net_graph_height_px_ = 0.0f;  // the net graph window's height last frame, pixels
+  float banner_height_px_ = 0.0f;     // the round banner's height last frame, pixels
   int* rebinding_ = nullptr;          // the binding waiting for a key press
   std::vector<float> frame_ms_history_;
   std::vector<float> ping_history_;

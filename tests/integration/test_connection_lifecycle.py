@@ -360,6 +360,10 @@ def part_intermission(args, tmp):
                f"{windows[board][1]}")
         check_window(path, rect, "intermission menu")
         check_fits(rect, overflows, buttons, "intermission menu")
+        # The round banner and the scoreboard under the menu fit the window too.
+        for name, (x, y, w, h) in windows:
+            expect(x >= 0 and y >= 0 and x + w <= WIDTH and y + h <= HEIGHT,
+                   f"intermission: window {name} {(x, y, w, h)} lies inside {WIDTH}x{HEIGHT}")
         client.click(buttons, "Settings")
         path, rect, overflows, buttons = client.next_shot("settings", timeout=10)
         check_on_top(client.windows, "Settings", "intermission settings")

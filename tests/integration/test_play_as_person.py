@@ -17,6 +17,7 @@ runs is not yet measured, so CTest labels it "person" and the default run leaves
 
 HOWL_KEEP_SCREENSHOT=DIR keeps the screen of every missed click and the last one."""
 
+import math
 import os
 import re
 import sys
@@ -115,6 +116,23 @@ def blobs(screen):
     return found
 
 
+def sky(r, g, b):
+    # The sky's blue (the horizon haze to the zenith); the level's greys and the floor's
+    # green-grey have at most half that much more blue than red.
+    return b > 200 and b - r > 25
+
+
+def openness(screen):
+    """The share of the screen that shows sky: a person walks toward the view with the most,
+    away from the walls and into the open."""
+    seen = total = 0
+    for y in range(0, screen.height, 8):
+        for x in range(0, screen.width, 8):
+            total += 1
+            seen += sky(*screen.pixel(x, y))
+    return seen / max(total, 1)
+
+
 def clickable(blob):
     x, y = blob["aim"]
     # Away from the panning edges and from the HUD's panel in the top-left corner.
@@ -174,6 +192,7 @@ class Player:
         self.d.move_pointer(*PARK)
         screen, found, frame_s = self.look()
         found = [b for b in found if clickable(b)]
+        self.last_openness = openness(screen)
         if not found:
             self.empty_looks = getattr(self, "empty_looks", 0) + 1
             if self.keep_dir and self.empty_looks % 10 == 0:
@@ -257,7 +276,9 @@ class Player:
             if 0 <= x + dx < screen.width and 0 <= y + dy < screen.height:
                 r, g, b = screen.pixel(x + dx, y + dy)
                 white += min(r, g, b) > 225 and max(r, g, b) - min(r, g, b) < 20
-                pink += r > 190 and g < 0.8 * r and b < 0.8 * r
+                # The dimmed red is drawn two-thirds opaque: over a dark wall it is as dark as
+                # (180, 90, 85), over the sky as pale as (235, 150, 150).
+                pink += r > 150 and g < 0.75 * r and b < 0.75 * r
         if pink >= 2:
             return "blocked"
         return "clear" if white >= 2 else None
@@ -343,7 +364,8 @@ def play(part):
         # inside the screen rather than in its top edge.
         player.turn(0, -130)
         started = time.monotonic()
-        empty_turns = 0
+        heading = 0.0  # px of right-drag turned since the start (500 px a radian)
+        looks = []     # (heading, openness) of the empty looks since the last shot or walk
         attempt = 0
         while len(player.clicks) < CLICKS and time.monotonic() - started < PLAY_S:
             attempt += 1
@@ -360,16 +382,23 @@ def play(part):
                 time.sleep(0.5)
                 display.key_up(side)
             elif not shot:
-                empty_turns += 1
-                if empty_turns >= TURNS_ROUND:
-                    # Nothing all the way round: somewhere else, across the level.
+                looks.append((heading, player.last_openness))
+                if len(looks) >= TURNS_ROUND:
+                    # Nothing all the way round: somewhere else, toward the most open view.
+                    best = max(looks, key=lambda look: look[1])[0]
+                    round_px = 2 * math.pi * 500
+                    delta = (best - heading + round_px / 2) % round_px - round_px / 2
+                    player.turn(delta)
+                    heading += delta
                     player.walk(True)
                     time.sleep(2.5)
                     player.walk(False)
-                    empty_turns = 0
-                player.turn(TURN_PX)
-            else:
-                empty_turns = 0
+                    looks = []
+                else:
+                    player.turn(TURN_PX)
+                    heading += TURN_PX
+            if shot:
+                looks = []
     finally:
         player.walk(False)
         if keep:
