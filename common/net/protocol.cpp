@@ -163,7 +163,9 @@ constexpr int kInAxes = 0, kInYaw = 1, kInAim = 2, kInButtons = 3, kInView = 4;
 namespace {
 
 // Inputs, once for writing and reading: the first in full, each next one (sequences are
-// consecutive) as the fields that changed from the one before.
+// consecutive) as the fields that changed from the one before. The yaw and the aim point turn and
+// slide on smoothly from tick to tick, so from the third input on each is sent against where the
+// two before it carry it: a steady turn or sweep costs its mask bit alone.
 template <class S>
 bool SerializeInputs(S& s, std::vector<InputCmd>& inputs) {
   constexpr bool kReading = S::kReading;
@@ -187,9 +189,19 @@ bool SerializeInputs(S& s, std::vector<InputCmd>& inputs) {
       continue;
     }
     const InputCmd& p = inputs[i - 1];
+    const InputCmd* pp = i >= 2 ? &inputs[i - 2] : nullptr;
+    const uint16_t yaw_base = pp ? static_cast<uint16_t>(p.yaw + (p.yaw - pp->yaw)) : p.yaw;
+    int64_t aim_base[3];
+    bool aim_base_fits = true;
+    for (int k = 0; k < 3; ++k) {
+      aim_base[k] = pp ? 2 * int64_t{p.aim[k]} - pp->aim[k] : p.aim[k];
+      aim_base_fits = aim_base_fits && aim_base[k] >= std::numeric_limits<int16_t>::min() &&
+                      aim_base[k] <= std::numeric_limits<int16_t>::max();
+    }
     if (kReading) {
       c = p;
       c.sequence = p.sequence + 1;
+      c.yaw = yaw_base;
     }
     // The view time advances one tick per input unless it says otherwise.
     const uint32_t view_base = p.view_time + kViewTimeScale;
@@ -197,8 +209,8 @@ bool SerializeInputs(S& s, std::vector<InputCmd>& inputs) {
     uint32_t mask = 0;
     if (!kReading) {
       if (c.forward != p.forward || c.right != p.right) mask |= 1u << kInAxes;
-      if (c.yaw != p.yaw) mask |= 1u << kInYaw;
-      if (c.aim[0] != p.aim[0] || c.aim[1] != p.aim[1] || c.aim[2] != p.aim[2]) {
+      if (c.yaw != yaw_base) mask |= 1u << kInYaw;
+      if (c.aim[0] != aim_base[0] || c.aim[1] != aim_base[1] || c.aim[2] != aim_base[2]) {
         mask |= 1u << kInAim;
       }
       if (c.buttons != p.buttons) mask |= 1u << kInButtons;
@@ -209,11 +221,16 @@ bool SerializeInputs(S& s, std::vector<InputCmd>& inputs) {
         (!SerializeBits(s, c.forward, 8) || !SerializeBits(s, c.right, 8))) {
       return false;
     }
-    if ((mask & (1u << kInYaw)) && !SerializeWrappingDelta(s, c.yaw, p.yaw)) return false;
+    if ((mask & (1u << kInYaw)) && !SerializeWrappingDelta(s, c.yaw, yaw_base)) return false;
     if (mask & (1u << kInAim)) {
       for (int k = 0; k < 3; ++k) {
-        if (!SerializeDelta16(s, c.aim[k], p.aim[k])) return false;
+        if (!SerializeDelta16(s, c.aim[k], aim_base[k])) return false;
       }
+    } else if (kReading) {
+      // Carried on: only a point inside the coordinate range.
+      if (!aim_base_fits) return false;
+      for (int k = 0; k < 3; ++k)
+        c.aim[k] = static_cast<int16_t>(aim_base[k]);
     }
     if ((mask & (1u << kInButtons)) && !SerializeBits(s, c.buttons, 8)) return false;
     if ((mask & (1u << kInView)) && !SerializeWrappingDelta(s, c.view_time, view_base)) {

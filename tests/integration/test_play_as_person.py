@@ -133,6 +133,37 @@ def openness(screen):
     return seen / max(total, 1)
 
 
+def lit_green(r, g, b):
+    # A target once hit: lit green (0.25, 0.9, 0.55); the floor's green-grey is nearly grey.
+    return g > 120 and g > 1.3 * r and g > 1.1 * b
+
+
+def covers_target(screen, at):
+    """Whether the crosshair drawn at `at` covers a target: inside its ring, 3 px out from its
+    centre dot all round (the ring itself runs 8-10 px out), a target's red, or the green it
+    turns when this very click hit it (the frame the crosshair shows there may come after)."""
+    x, y = at
+    on = 0
+    for k in range(8):
+        a = k * math.pi / 4
+        px, py = int(round(x + 3 * math.cos(a))), int(round(y + 3 * math.sin(a)))
+        if 0 <= px < screen.width and 0 <= py < screen.height:
+            colour = screen.pixel(px, py)
+            on += red(*colour) or lit_green(*colour)
+    return on >= 5
+
+
+def same_view(a, b):
+    """Whether two screens show much the same view (the player did not get anywhere): fewer than
+    a fifth of a coarse grid of pixels changed by more than a little."""
+    changed = total = 0
+    for y in range(0, a.height, 12):
+        for x in range(0, a.width, 12):
+            total += 1
+            changed += sum(abs(p - q) for p, q in zip(a.pixel(x, y), b.pixel(x, y))) > 30
+    return changed < 0.2 * total
+
+
 def clickable(blob):
     x, y = blob["aim"]
     # Away from the panning edges and from the HUD's panel in the top-left corner.
@@ -256,8 +287,11 @@ class Player:
             distance = float(m.group(1)) if m else None
         self.clicks.append({"scored": scored, "distance": distance, "moving": target["moving"],
                             "blocked": state == "blocked" and not scored,
+                            "covered": covers_target(at_click, (x, y)),
                             "walking": self.walking, "shoulder": self.shoulder,
                             "area": target["area"], "at": (round(x), round(y))})
+        if scored and self.keep_dir and len(self.clicks) <= 10:
+            at_click.write_png(os.path.join(self.keep_dir, f"person_hit_{len(self.clicks)}.png"))
         if not scored and self.keep_dir:
             n = len(self.clicks)
             screen.write_png(os.path.join(self.keep_dir, f"person_miss_{n}_look.png"))
@@ -390,9 +424,17 @@ def play(part):
                     delta = (best - heading + round_px / 2) % round_px - round_px / 2
                     player.turn(delta)
                     heading += delta
+                    before = display.capture()
                     player.walk(True)
                     time.sleep(2.5)
                     player.walk(False)
+                    if same_view(before, display.capture()):
+                        # Walked into something and stayed: the other way.
+                        player.turn(round_px / 2)
+                        heading += round_px / 2
+                        player.walk(True)
+                        time.sleep(2.5)
+                        player.walk(False)
                     looks = []
                 else:
                     player.turn(TURN_PX)
@@ -417,8 +459,15 @@ def play(part):
 
     blocked_at_click = [c for c in player.clicks if c["blocked"]]
     # Clicks the crosshair showed blocked in the frame they were read in are the HUD's warning
-    # heeded too late, not the aim missing: counted apart.
-    clicks = [c for c in player.clicks if not c["blocked"]]
+    # heeded too late, not the aim missing; a miss whose crosshair covered no target in that
+    # frame (the target moved on, or went behind something, after the look) is the player's
+    # hand, not the game: both counted apart. What is judged is what the issue asks: of the
+    # clicks with the crosshair on a target, how many score.
+    off_at_click = [c for c in player.clicks
+                    if not c["scored"] and not c["covered"] and not c["blocked"]]
+    clicks = [c for c in player.clicks if not c["blocked"] and c not in off_at_click]
+    # The reading is checked on the hits: nearly every click that scored had red under it.
+    covered_hits = sum(c["covered"] for c in player.clicks if c["scored"])
     scored = [c for c in clicks if c["scored"]]
     distances = [c["distance"] for c in scored if c["distance"] is not None]
 
@@ -433,13 +482,19 @@ def play(part):
           f"left {share([c for c in clicks if c['shoulder'] == 'left'])}, "
           f"moving on screen {share([c for c in clicks if c['moving']])}; "
           f"{player.blocked} passed over with the gun's line blocked, "
-          f"{len(blocked_at_click)} clicked as it closed; "
+          f"{len(blocked_at_click)} clicked as it closed, {len(off_at_click)} missed with the "
+          f"crosshair off the target when clicked ({covered_hits} of the "
+          f"{sum(c['scored'] for c in player.clicks)} hits read as on it); "
           + (f"hits from {min(distances):.1f} m to {max(distances):.1f} m" if distances
              else "no hits"))
     for c in clicks:
         if not c["scored"]:
             print(f"  missed: at {c['at']} area {c['area']} walking={c['walking']} "
                   f"shoulder={c['shoulder']} moving={c['moving']}")
+    hits = sum(c["scored"] for c in player.clicks)
+    lib.check(covered_hits >= 0.9 * hits,
+              f"{part}: the screen reads the crosshair on the target for nearly every hit "
+              f"({covered_hits} of {hits}), so the misses read as off it were off it")
     lib.check(len(clicks) >= MIN_CLICKS,
               f"{part}: {len(clicks)} clicks made (at least {MIN_CLICKS})")
     bar = 0.95 if part == "clean" else 0.90

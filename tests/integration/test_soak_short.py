@@ -7,9 +7,12 @@ bots (one process, there from start to end) animate every player they see (--ani
 memory stays flat too (the animations of players that left are dropped), and, in the normal
 build, the animation's fidelity over every player meets the gait bars for slide (<= 1 mm) and
 roll (< 0.1 degrees), with no non-finite tick; the leg penetration against its 10 mm bar and the
-deepest case, with where it happened, are printed (not asserted: an open case of the gait). --record DIR keeps the match, so howl-demo can replay what the watchers measured and
-find such a tick (penetration_max_at): tests/unit/anim/test_legs_in_the_match.cpp holds two that a
-600 s run with 64 players found.
+deepest case, with where it happened, are printed (not asserted: an open case). The server
+always records the match (kept in --record DIR, else in a temporary folder); past the bar the
+recording is replayed with howl-demo --states and the deepest player's states round that tick
+are printed, with what the replay itself measured, so the case can go into
+tests/unit/anim/test_legs_in_the_match.cpp (which holds two that a 600 s run with 64 players
+found).
 By hand, the long version (64 players with the watchers):
 test_soak_short.py --bin-dir B --source-dir S --bots 62 --duration 600
 """
@@ -19,9 +22,11 @@ import json
 import os
 import random
 import re
+import shutil
 import signal
 import subprocess
 import sys
+import tempfile
 import time
 
 from howl_testlib import Process, bound_port
@@ -68,9 +73,12 @@ def server_flags():
             else [])
 
 
+# The match is always recorded: where the watchers' legs went too deep, the recording is replayed
+# (howl-demo --states) and the case printed, so a run that meets it once says what it was.
+record_dir = args.record or tempfile.mkdtemp(prefix="howl-soak-")
 server = Process([os.path.join(args.bin_dir, "howl-server"), "--port", "0",
                   "--max-players", str(min(64, args.bots + WATCHERS)), *server_flags(),
-                  *(["--record", args.record] if args.record else [])], "server")
+                  "--record", record_dir], "server")
 port = bound_port(server)
 server.wait_for_line(r" start ", timeout=10)
 bot_args = [os.path.join(args.bin_dir, "howl-bot"), "--connect", f"127.0.0.1:{port}", "--quiet",
@@ -81,6 +89,7 @@ watchers = Process(bot_args + ["--count", str(WATCHERS), "--duration", f"{args.d
                                "watch", "--animate", "--report", "json"], "watchers")
 watch_rss_warm = None
 
+deepest = None  # the watched player whose legs went deepest, from the watchers' report
 running = []  # (Process, count, name)
 finished = []  # (rc, count, name)
 started_total = 0
@@ -190,6 +199,39 @@ finally:
     watchers.kill()
     server.kill()
 
+
+def explain_penetration(case):
+    """Replays the recording and prints the deepest case's player states round its tick, and
+    what the replay itself measured: the same depth means the states hold the case (a test can
+    replay them); none means the watchers saw something the recording does not hold."""
+    demos = [f for f in os.listdir(record_dir) if f.endswith(".howldemo")]
+    if not demos:
+        print("no recording to replay")
+        return
+    demo = os.path.join(record_dir, demos[0])
+    states = os.path.join(record_dir, "states.jsonl")
+    out = subprocess.run([os.path.join(args.bin_dir, "howl-demo"), demo, "--report", "json",
+                          "--states", states], capture_output=True, text=True, timeout=600)
+    if out.returncode != 0:
+        print(f"howl-demo failed: {out.stderr[-300:]}")
+        return
+    replayed = json.loads(out.stdout)["animation"]
+    same = [p for p in replayed["players"] if p["name"] == case["name"]]
+    print(f"replayed: worst {replayed['worst']['penetration_max_mm']:.1f} mm; "
+          f"{case['name']}: {[(p['penetration_max_mm'], p.get('penetration_max_at')) for p in same]}")
+    tick = case["penetration_max_at"]["tick"]
+    ids = {p["id"] for p in same}
+    with open(states) as f:
+        for line in f:
+            row = json.loads(line)
+            if row["player"] in ids and abs(row["tick"] - tick) <= 20:
+                print("  state " + line.strip())
+
+
+if deepest and deepest["penetration_max_mm"] > 10.0 and deepest.get("penetration_max_at"):
+    explain_penetration(deepest)
+if not args.record:
+    shutil.rmtree(record_dir, ignore_errors=True)
 log = server.stdout()
 started = set()
 ended = 0

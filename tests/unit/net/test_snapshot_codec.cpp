@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <random>
+#include <tuple>
+#include <vector>
 
 #include "common/net/bitstream.hpp"
 #include "common/net/snapshot_codec.hpp"
@@ -259,6 +261,37 @@ TEST(InputCodec, RoundTripAndRejects) {
   }
   const std::vector<uint8_t> zero_count = {0x00};
   EXPECT_FALSE(DecodeInputs(zero_count, &out, &error));
+}
+
+// A steady turn and sweep (the yaw and the aim point moving on by the same step each tick, as a
+// mouse drawn across the screen moves them): from the third input on nothing but the field mask
+// is sent, in both directions of the yaw's wrap and near the coordinate range's ends.
+TEST(InputCodec, ASteadyTurnCostsItsMaskAlone) {
+  auto sweep = [](int yaw_step, int aim_step, int16_t aim_start) {
+    std::vector<InputCmd> in(6);
+    for (size_t i = 0; i < in.size(); ++i) {
+      const int k = static_cast<int>(i);
+      in[i].sequence = 77 + static_cast<uint32_t>(i);
+      in[i].yaw = static_cast<uint16_t>(65500 + k * yaw_step);
+      for (int c = 0; c < 3; ++c)
+        in[i].aim[c] = static_cast<int16_t>(aim_start + (c + 1) * k * aim_step);
+      in[i].view_time = 9000u * kViewTimeScale + static_cast<uint32_t>(i) * kViewTimeScale;
+    }
+    return in;
+  };
+  std::vector<uint8_t> still, steady;
+  EncodeInputs(sweep(0, 0, 100), &still);
+  for (const auto& [yaw_step, aim_step, aim_start] :
+       std::vector<std::tuple<int, int, int16_t>>{{40, 9, 100}, {-40, -9, 100}, {40, 9, 32000}}) {
+    const std::vector<InputCmd> in = sweep(yaw_step, aim_step, aim_start);
+    EncodeInputs(in, &steady);
+    std::vector<InputCmd> out;
+    const char* error = nullptr;
+    ASSERT_TRUE(DecodeInputs(steady, &out, &error)) << error;
+    EXPECT_EQ(out, in);
+    // The second input's step, then masks: within 6 bytes of standing still.
+    EXPECT_LE(steady.size(), still.size() + 6) << yaw_step << " " << aim_step;
+  }
 }
 
 }  // namespace
