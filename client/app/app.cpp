@@ -63,16 +63,26 @@ void PrintFidelity(const std::vector<PlayerFidelity>& players) {
 
 // What the crosshair covers in the frame on screen (the view drawn last, which the player
 // clicked on): a target or another player where it is drawn, else the level.
-glm::vec3 CrosshairAimPoint(const Ray& ray, const CollisionWorld& world, const GameView& view) {
+// What a shot can hit as the view draws it: every target and every player but the local one.
+struct ViewShots {
   std::vector<ShotTarget> targets;
-  targets.reserve(view.targets.size());
-  for (const GameTarget& t : view.targets)
-    targets.push_back({t.position, t.radius});
   std::vector<ShotPlayer> players;
+};
+
+ViewShots ShotsOf(const GameView& view) {
+  ViewShots out;
+  out.targets.reserve(view.targets.size());
+  for (const GameTarget& t : view.targets)
+    out.targets.push_back({t.position, t.radius});
   for (const GamePlayer& p : view.players) {
-    if (!p.is_local && p.id <= 255) players.push_back({static_cast<uint8_t>(p.id), p.feet});
+    if (!p.is_local && p.id <= 255) out.players.push_back({static_cast<uint8_t>(p.id), p.feet});
   }
-  return AimPointOnRay(world, MoveParams{}, ray.origin, ray.dir, targets, players);
+  return out;
+}
+
+glm::vec3 CrosshairAimPoint(const Ray& ray, const CollisionWorld& world, const GameView& view) {
+  const ViewShots shots = ShotsOf(view);
+  return AimPointOnRay(world, MoveParams{}, ray.origin, ray.dir, shots.targets, shots.players);
 }
 
 int Fail(const std::string& error) {
@@ -358,14 +368,15 @@ int RunApp(const AppOptions& opt, FrameHook* hook) {
     hud_in.game = &view;
     hud_in.cursor_px = cursor;
     if (const GamePlayer* local = LocalPlayer(view)) {
-      // The shot goes from the gun to the aim point; something in between takes it.
+      // The shot goes from the gun to the aim point; something in between takes it: the
+      // level, or a target or player other than the one under the crosshair.
       const GunPose gun = ComputeGunPose(local->feet, command.yaw, command.aim_point);
-      const glm::vec3 to = command.aim_point - gun.muzzle;
-      const float len = glm::length(to);
-      RayHit hit;
-      if (len > 0.1f && world.Raycast(gun.muzzle, gun.forward, len - 0.05f, &hit)) {
-        hud_in.shot_blocked =
-            camera.WorldToScreen(hit.point, window_px, fov_deg, &hud_in.blocked_px);
+      const ViewShots shots = ShotsOf(view);
+      const Ray eye = camera.ScreenRay(cursor, window_px, fov_deg);
+      glm::vec3 stop;
+      if (GunLineBlocked(world, MoveParams{}, eye.origin, eye.dir, gun, command.aim_point,
+                         shots.targets, shots.players, &stop)) {
+        hud_in.shot_blocked = camera.WorldToScreen(stop, window_px, fov_deg, &hud_in.blocked_px);
       }
     }
     hud_in.feedback = &feedback;

@@ -4,6 +4,7 @@
 
 #include <glm/geometric.hpp>
 
+#include "common/sim/gun_pose.hpp"
 #include "common/world/collision.hpp"
 
 namespace howl {
@@ -55,6 +56,24 @@ glm::vec3 AimPointOnRay(const CollisionWorld& world, const MoveParams& move,
     }
   }
   return origin + dir * deepest;
+}
+
+bool GunLineBlocked(const CollisionWorld& world, const MoveParams& move, const glm::vec3& eye,
+                    const glm::vec3& dir, const GunPose& gun, const glm::vec3& aim_point,
+                    std::span<const ShotTarget> targets, std::span<const ShotPlayer> players,
+                    glm::vec3* stop) {
+  ShotResult covered, shot;
+  if (!ResolveShot(world, move, eye, eye + dir, targets, players, &covered)) return false;
+  if (!ResolveShot(world, move, gun, targets, players, &shot)) return false;
+  *stop = shot.end;
+  if (covered.hit == HitKind::kTarget || covered.hit == HitKind::kPlayer) {
+    return shot.hit != covered.hit || shot.index != covered.index;
+  }
+  // The level or nothing under the crosshair: anything nearer than the aim point takes the shot
+  // (5 cm short of it: the same wall met a little off the eye's point is no block).
+  constexpr float kSlack_m = 0.05f;
+  return shot.hit != HitKind::kNothing &&
+         shot.distance < glm::length(aim_point - gun.muzzle) - kSlack_m;
 }
 
 }  // namespace howl

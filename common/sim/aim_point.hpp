@@ -23,4 +23,16 @@ glm::vec3 AimPointOnRay(const CollisionWorld& world, const MoveParams& move,
                         const glm::vec3& origin, const glm::vec3& dir,
                         std::span<const ShotTarget> targets, std::span<const ShotPlayer> players);
 
+struct GunPose;
+
+// Whether the shot of `gun` (aimed at `aim_point`) lands on something other than what the ray
+// from `eye` along the unit `dir` covers (the crosshair): another target or player in its way,
+// the level in front of the aim point, or, the gun turned as far as it goes, off the thing
+// covered. `*stop` is where the shot does stop, world metres. The HUD warns with it, so a click
+// whose crosshair is clear scores what the crosshair covers.
+bool GunLineBlocked(const CollisionWorld& world, const MoveParams& move, const glm::vec3& eye,
+                    const glm::vec3& dir, const GunPose& gun, const glm::vec3& aim_point,
+                    std::span<const ShotTarget> targets, std::span<const ShotPlayer> players,
+                    glm::vec3* stop);
+
 }  // namespace howl

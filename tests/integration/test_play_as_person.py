@@ -5,14 +5,23 @@ The player looks at the screen for red targets, moves the pointer onto one, lead
 it moved on screen between two looks, clicks, and waits to see whether the server gave a point.
 Points come from the server's log ("score ... distance=D"), never from the client. It plays
 standing and walking, from both shoulders, turning the camera with the right mouse button to
-bring other targets into view, on the arena's static and rail targets.
+bring other targets into view, on the arena's static and rail targets; when a whole turn shows
+none it walks toward the view with the most sky (the open), and the other way when that walk
+gets nowhere.
+
+What is judged is the issue's figure: of the clicks with the crosshair on a target, the share
+that score. A click whose crosshair showed dimmed red in the frame it was read in (the gun's
+line blocked: the HUD's warning heeded too late) and a miss with no target's red under the
+pointer in the last frame before the click (the target moved on, or behind something, after the
+look: the hand, not the game) are counted apart and printed. That reading is checked on the
+hits: nearly every hit must read as on a target.
 
 --part clean: a direct loopback link; at least 95% of clicks on a target score.
 --part lag: through howl-netsim at 100 ms round trip (50 ms each way) and 2% loss each way; at
 least 90% score.
 
 Each part plays PLAY_S seconds and judges at least MIN_CLICKS clicks. Its pass rate over repeated
-runs is not yet measured, so CTest labels it "person" and the default run leaves it out
+runs is not yet 20 of 20, so CTest labels it "person" and the default run leaves it out
 (scripts/test.sh --person runs it).
 
 HOWL_KEEP_SCREENSHOT=DIR keeps the screen of every missed click and the last one."""
@@ -133,23 +142,17 @@ def openness(screen):
     return seen / max(total, 1)
 
 
-def lit_green(r, g, b):
-    # A target once hit: lit green (0.25, 0.9, 0.55); the floor's green-grey is nearly grey.
-    return g > 120 and g > 1.3 * r and g > 1.1 * b
-
-
 def covers_target(screen, at):
-    """Whether the crosshair drawn at `at` covers a target: inside its ring, 3 px out from its
-    centre dot all round (the ring itself runs 8-10 px out), a target's red, or the green it
-    turns when this very click hit it (the frame the crosshair shows there may come after)."""
+    """Whether a target's red lies under the pointer at `at`: 3 px out from it all round, inside
+    the crosshair's ring (8-10 px out) whether the crosshair is drawn there yet or a few pixels
+    off, where the pointer was a frame ago."""
     x, y = at
     on = 0
     for k in range(8):
         a = k * math.pi / 4
         px, py = int(round(x + 3 * math.cos(a))), int(round(y + 3 * math.sin(a)))
         if 0 <= px < screen.width and 0 <= py < screen.height:
-            colour = screen.pixel(px, py)
-            on += red(*colour) or lit_green(*colour)
+            on += red(*screen.pixel(px, py))
     return on >= 5
 
 
@@ -269,6 +272,9 @@ class Player:
         lead = time.monotonic() - check.taken_at + 0.5 * frame_s
         x, y = cx + vx * lead, cy + vy * lead
         self.d.move_pointer(x, y)
+        # What the player sees as it clicks: the last frame drawn before the click takes effect
+        # (the one after may already show the hit: the target lit green, the beam's glow).
+        seen = self.d.capture()
         self.d.click(1)
         # The frame the click was read in: walking on, the gun's line may have closed in the
         # moment since the look, and the crosshair says so.
@@ -287,15 +293,16 @@ class Player:
             distance = float(m.group(1)) if m else None
         self.clicks.append({"scored": scored, "distance": distance, "moving": target["moving"],
                             "blocked": state == "blocked" and not scored,
-                            "covered": covers_target(at_click, (x, y)),
+                            "covered": covers_target(seen, (x, y)),
                             "walking": self.walking, "shoulder": self.shoulder,
                             "area": target["area"], "at": (round(x), round(y))})
         if scored and self.keep_dir and len(self.clicks) <= 10:
-            at_click.write_png(os.path.join(self.keep_dir, f"person_hit_{len(self.clicks)}.png"))
+            seen.write_png(os.path.join(self.keep_dir, f"person_hit_{len(self.clicks)}.png"))
         if not scored and self.keep_dir:
             n = len(self.clicks)
             screen.write_png(os.path.join(self.keep_dir, f"person_miss_{n}_look.png"))
             check.write_png(os.path.join(self.keep_dir, f"person_miss_{n}_on_it.png"))
+            seen.write_png(os.path.join(self.keep_dir, f"person_miss_{n}_seen.png"))
             at_click.write_png(os.path.join(self.keep_dir, f"person_miss_{n}_click.png"))
         return True
 

@@ -102,6 +102,42 @@ TEST(AimPoint, NothingHitIsFarAlongTheRay) {
   EXPECT_NEAR(glm::distance(aim, kEye), kShotRange, 1e-3f);
 }
 
+// The HUD's blocked-shot warning: the crosshair on a far target, a hit target (still there,
+// lit) or another player between the gun and it takes the shot, and the warning must say so;
+// with the line clear, or the crosshair on the wall with nothing in front, it must not.
+TEST(GunLineBlocked, WarnsOfATargetOrPlayerInTheWayAndOfNothingElse) {
+  const CollisionWorld world = WallWorld();
+  const MoveParams move;
+  const ShotTarget far{{0.6f, 1.6f, 16.0f}, 0.4f};
+  const glm::vec3 dir = glm::normalize(far.centre - kEye);
+  auto blocked = [&](const std::vector<ShotTarget>& targets, const std::vector<ShotPlayer>& players,
+                     const glm::vec3& ray, glm::vec3* stop) {
+    const glm::vec3 aim = AimPointOnRay(world, move, kEye, ray, targets, players);
+    const GunPose gun = ComputeGunPose({0, 0, 0}, FacingForAim({0, 0, 0}, 0.0f, aim), aim);
+    return GunLineBlocked(world, move, kEye, ray, gun, aim, targets, players, stop);
+  };
+  glm::vec3 stop;
+  EXPECT_FALSE(blocked({far}, {}, dir, &stop)) << "a clear line";
+  // Another target on the gun's line, beside and below the eye's: just off the gun's side of
+  // the line from the muzzle to the far target, 3 m out.
+  const GunPose gun = ComputeGunPose({0, 0, 0}, 0.0f, far.centre);
+  const glm::vec3 near_centre = gun.muzzle + glm::normalize(far.centre - gun.muzzle) * 3.0f;
+  const ShotTarget near{near_centre, 0.4f};
+  ShotResult eye_hit;
+  ASSERT_TRUE(ResolveShot(world, move, kEye, kEye + dir, std::vector<ShotTarget>{far, near},
+                          std::vector<ShotPlayer>{}, &eye_hit));
+  ASSERT_EQ(eye_hit.index, 0)
+      << "the eye's ray passes the near target by: the crosshair is on the far one";
+  EXPECT_TRUE(blocked({far, near}, {}, dir, &stop)) << "a target in the way";
+  EXPECT_LT(glm::length(stop - near_centre), 0.45f) << "the warning marks where the shot stops";
+  // A player standing there instead.
+  const ShotPlayer in_way{7, near_centre - glm::vec3(0.0f, 1.0f, 0.0f)};
+  EXPECT_TRUE(blocked({far}, {in_way}, dir, &stop)) << "a player in the way";
+  // The crosshair on the wall behind, nothing in front: clear.
+  const glm::vec3 at_wall = glm::normalize(glm::vec3(-3.0f, 2.0f, 20.0f) - kEye);
+  EXPECT_FALSE(blocked({far}, {}, at_wall, &stop));
+}
+
 TEST(FacingForAim, TurnsOnlyWhenTheGunCannotReach) {
   // Ahead, within the mount's turn: the camera's facing stays.
   EXPECT_FLOAT_EQ(FacingForAim({0, 0, 0}, 0.0f, {2, 1, 10}), 0.0f);
