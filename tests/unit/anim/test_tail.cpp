@@ -21,6 +21,7 @@
 #include "common/world/collision.hpp"
 #include "common/world/level.hpp"
 #include "tests/unit/anim/committed_assets.hpp"
+#include "tests/unit/box_mesh.hpp"
 
 namespace howl {
 namespace {
@@ -28,20 +29,6 @@ namespace {
 const std::string& kSource = anim_test::kSourceDir;
 constexpr float kClearanceSlack = 1e-3f;  // metres below the profile's clearance a test allows
 constexpr float kSampleSpacing = 0.02f;   // metres between probes along a tail bone
-
-// A closed, outward-facing box (12 triangles), world metres.
-void AddBox(const glm::vec3& lo, const glm::vec3& hi, std::vector<glm::vec3>* pos,
-            std::vector<uint32_t>* idx) {
-  const uint32_t b = static_cast<uint32_t>(pos->size());
-  for (int i = 0; i < 8; ++i)
-    pos->push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-  const uint32_t faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  for (const auto& f : faces) {
-    for (uint32_t v : f)
-      idx->push_back(b + v);
-  }
-}
 
 AnimateInput Pose(const glm::vec3& root, float yaw, const glm::vec3& velocity, float dt,
                   const CollisionWorld* world) {

@@ -11,6 +11,7 @@
 
 #include "client/app/camera.hpp"
 #include "common/world/collision.hpp"
+#include "tests/unit/box_mesh.hpp"
 
 namespace howl {
 namespace {
@@ -24,20 +25,6 @@ constexpr float kFov = 60.0f;        // degrees
 // looks along +Z at yaw 0).
 const glm::vec3 kPivotFromFeet{-0.6f, 1.5f, 0.0f};
 constexpr float kEyeRoom = 0.3f;  // metres round the lens that must be free of geometry
-
-// A closed, outward-facing box (12 triangles), world metres.
-void AddBox(const glm::vec3& lo, const glm::vec3& hi, std::vector<glm::vec3>* pos,
-            std::vector<uint32_t>* idx) {
-  const uint32_t b = static_cast<uint32_t>(pos->size());
-  for (int i = 0; i < 8; ++i)
-    pos->push_back({(i & 1) ? hi.x : lo.x, (i & 2) ? hi.y : lo.y, (i & 4) ? hi.z : lo.z});
-  const uint32_t faces[12][3] = {{0, 2, 1}, {1, 2, 3}, {4, 5, 6}, {5, 7, 6}, {0, 1, 4}, {1, 5, 4},
-                                 {2, 6, 3}, {3, 6, 7}, {0, 4, 2}, {2, 4, 6}, {1, 3, 5}, {3, 7, 5}};
-  for (const auto& f : faces) {
-    for (uint32_t v : f)
-      idx->push_back(b + v);
-  }
-}
 
 // A floor (y = 0, 40 m square round the origin, 0.5 m thick) and a pillar 2 m wide and 8 m
 // tall whose near face is 1.2 m behind a player at the origin looking along +Z.
